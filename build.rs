@@ -1,1 +1,39 @@
-fn main(){}
+//! Generates the MuJoCo 2.2 / OSMesa bindings with bindgen from the system headers that
+//! `libmujoco-dev` and `libosmesa6-dev` install, and compiles the small C error-trap shim.
+use std::env;
+use std::path::PathBuf;
+
+fn main() {
+    let c_dir = PathBuf::from("src/mujoco/c");
+    for f in ["wrapper.h", "shim.h", "shim.c"] {
+        println!("cargo:rerun-if-changed={}", c_dir.join(f).display());
+    }
+    if !std::path::Path::new("/usr/include/mujoco/mujoco.h").exists() {
+        println!(
+            "cargo:warning=<mujoco/mujoco.h> not found: run `make deps` (installs libmujoco-dev, libosmesa6-dev, libclang-dev)"
+        );
+    }
+
+    cc::Build::new().file(c_dir.join("shim.c")).warnings(true).compile("graspsim_shim");
+
+    let bindings = bindgen::Builder::default()
+        .header(c_dir.join("wrapper.h").to_string_lossy())
+        .clang_arg(format!("-I{}", c_dir.display()))
+        .allowlist_function("mj.*")
+        .allowlist_function("mju_.*")
+        .allowlist_function("OSMesa.*")
+        .allowlist_function("gs_.*")
+        .allowlist_type("mj.*")
+        .allowlist_var("mj.*")
+        .allowlist_var("OSMESA_.*")
+        .derive_default(true)
+        .prepend_enum_name(false)
+        .layout_tests(false)
+        .generate()
+        .expect("bindgen failed on <mujoco/mujoco.h>; is libmujoco-dev 2.2.2 installed?");
+    let out = PathBuf::from(env::var("OUT_DIR").unwrap()).join("mujoco_sys.rs");
+    bindings.write_to_file(&out).expect("could not write bindings");
+
+    println!("cargo:rustc-link-lib=mujoco");
+    println!("cargo:rustc-link-lib=OSMesa");
+}

@@ -24,7 +24,8 @@
   <worldbody>
     <light name="top" pos="0.45 0 1.5" dir="0 0 -1" directional="true" diffuse="0.6 0.6 0.6"/>
     <geom name="table" type="box" pos="0.4 0 -0.025" size="0.7 0.8 0.025" material="table_mat"
-          contype="1" conaffinity="3" friction="0.6 0.005 0.0001"/>
+          contype="1" conaffinity="3" friction="0.6 0.005 0.0001"
+          solref="0.004 1" solimp="0.95 0.99 0.001"/>
     <camera name="overview" pos="1.3 0.9 0.9" xyaxes="-0.57 0.82 0 -0.35 -0.24 0.9" fovy="50"/>
   </worldbody>
 </mujoco>

@@ -7,7 +7,8 @@
     <body name="bar" pos="0.5 0 0.001">
       <freejoint name="bar_free"/>
       <geom name="bar_geom" type="box" size="0.005 0.075 0.001" density="7900" material="steel"
-            contype="1" conaffinity="3" friction="0.4 0.005 0.0001"/>
+            contype="1" conaffinity="3" friction="0.4 0.005 0.0001"
+            solref="0.004 1" solimp="0.95 0.99 0.001"/>
     </body>
   </worldbody>
 </mujoco>

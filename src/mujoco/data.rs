@@ -93,6 +93,17 @@ impl Data {
         self.check_warnings()
     }
 
+    /// Positions, orientations and the quantities Jacobians need (mj_kinematics + mj_comPos),
+    /// without collision detection or dynamics: cheap enough for inverse kinematics.
+    pub fn kinematics(&mut self) {
+        // SAFETY: pointers valid; these stages raise no MuJoCo errors.
+        unsafe {
+            sys::mj_kinematics(self.model.ptr, self.ptr);
+            sys::mj_comPos(self.model.ptr, self.ptr);
+            sys::mj_camlight(self.model.ptr, self.ptr);
+        }
+    }
+
     /// Back to the model's reference configuration (qpos0, zero velocity, time 0).
     pub fn reset(&mut self) {
         // SAFETY: pointers valid; mj_resetData raises no errors.

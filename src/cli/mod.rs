@@ -1,0 +1,7 @@
+//! The `sim` command's subcommands, as library functions so tests can call them too.
+pub mod bench;
+pub mod info;
+pub mod render;
+
+/// Errors reported to the user as one line.
+pub type CliResult = Result<(), Box<dyn std::error::Error>>;

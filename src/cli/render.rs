@@ -1,0 +1,57 @@
+use std::fs;
+use std::path::PathBuf;
+
+use clap::Args;
+use serde_json::json;
+
+use super::CliResult;
+use crate::camera::{Renderer, DEFAULT_SIZE, WRIST_CAMERA};
+use crate::images;
+use crate::scene;
+use crate::setup;
+
+#[derive(Args, Debug)]
+pub struct RenderArgs {
+    /// Scene name (see `sim info --list`).
+    #[arg(long)]
+    pub scene: String,
+    /// Seed for generated scenes (file scenes ignore it).
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+    /// Image width and height in pixels.
+    #[arg(long, default_value_t = DEFAULT_SIZE)]
+    pub size: usize,
+    /// Camera to render.
+    #[arg(long, default_value = WRIST_CAMERA)]
+    pub camera: String,
+    /// Output directory.
+    #[arg(long)]
+    pub out: PathBuf,
+}
+
+pub fn run(args: &RenderArgs) -> CliResult {
+    if args.size == 0 || args.size > 4096 {
+        return Err(format!("--size {}: must be between 1 and 4096 pixels", args.size).into());
+    }
+    let mut sim = setup::start(scene::load_scene(&args.scene)?)?;
+    let mut renderer = Renderer::new(&sim.model, args.size, args.size)?;
+    let frame = renderer.render(&mut sim.data, &args.camera)?;
+    fs::create_dir_all(&args.out).map_err(|e| format!("{}: {e}", args.out.display()))?;
+    images::save_depth_mm(&frame, &args.out.join("depth.png"))?;
+    images::save_depth_preview(&frame, &args.out.join("depth_vis.png"))?;
+    images::save_rgb(&frame, &args.out.join("rgb.png"))?;
+    let k = frame.intrinsics;
+    let pose = frame.pose.to_homogeneous();
+    let rows: Vec<Vec<f64>> = (0..4).map(|r| (0..4).map(|c| pose[(r, c)]).collect()).collect();
+    let camera = json!({
+        "camera": args.camera, "scene": args.scene,
+        "width": k.width, "height": k.height, "fx": k.fx, "fy": k.fy, "cx": k.cx, "cy": k.cy,
+        "pose": rows,
+        "depth_units": "millimetres in depth.png; 0 = no reading",
+        "pose_convention": "world-from-camera, camera axes x right, y down, z forward (OpenCV)",
+    });
+    let path = args.out.join("camera.json");
+    fs::write(&path, serde_json::to_string_pretty(&camera)? + "\n").map_err(|e| format!("{}: {e}", path.display()))?;
+    println!("wrote depth.png, depth_vis.png, rgb.png, camera.json to {}", args.out.display());
+    Ok(())
+}

@@ -1,0 +1,42 @@
+//! Scripted motion: smooth joint-space moves and holds executed through the joint servo.
+use crate::mujoco::{Data, MjError};
+use crate::robot::Robot;
+
+/// Minimum-jerk blend s(t) in [0, 1] and its time derivative, for t in [0, T].
+fn min_jerk(t: f64, duration: f64) -> (f64, f64) {
+    let x = (t / duration).clamp(0.0, 1.0);
+    let s = x * x * x * (10.0 - 15.0 * x + 6.0 * x * x);
+    let ds = 30.0 * x * x * (1.0 - x) * (1.0 - x) / duration;
+    (s, ds)
+}
+
+/// Move the arm from its current servo target to `q_goal` over `duration` seconds (minimum-jerk
+/// profile), stepping physics; the gripper keeps its current command.
+pub fn move_joints(data: &mut Data, robot: &Robot, q_goal: &[f64; 6], duration: f64) -> Result<(), MjError> {
+    let q_start: [f64; 6] = robot.act.map(|a| data.ctrl()[a]);
+    let dt = data.model().timestep();
+    let steps = (duration / dt).ceil().max(1.0) as usize;
+    for k in 1..=steps {
+        let (s, ds) = min_jerk(k as f64 * dt, duration);
+        let mut q = [0.0; 6];
+        let mut qd = [0.0; 6];
+        for i in 0..6 {
+            q[i] = q_start[i] + s * (q_goal[i] - q_start[i]);
+            qd[i] = ds * (q_goal[i] - q_start[i]);
+        }
+        robot.command_arm(data, &q, &qd);
+        data.step()?;
+    }
+    Ok(())
+}
+
+/// Hold the arm at its current servo target for `duration` seconds.
+pub fn hold(data: &mut Data, robot: &Robot, duration: f64) -> Result<(), MjError> {
+    let q: [f64; 6] = robot.act.map(|a| data.ctrl()[a]);
+    let dt = data.model().timestep();
+    for _ in 0..(duration / dt).ceil() as usize {
+        robot.command_arm(data, &q, &[0.0; 6]);
+        data.step()?;
+    }
+    Ok(())
+}

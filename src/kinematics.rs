@@ -1,6 +1,6 @@
 //! Differential kinematics on MuJoCo's site Jacobian: damped least squares, pose errors and a
 //! numerical inverse-kinematics solver built on them.
-use nalgebra::{Matrix6, Point3, Rotation3, Vector3, Vector6};
+use nalgebra::{Matrix6, Point3, Rotation3, UnitQuaternion, Vector3, Vector6};
 
 use crate::mujoco::{Data, MjError};
 use crate::robot::{site_position, site_rotation, Robot};
@@ -24,13 +24,18 @@ pub fn arm_jacobian(data: &Data, robot: &Robot, site: usize) -> Result<Matrix6<f
 /// in the world frame.
 pub fn pose_error(p: &Point3<f64>, r: &Rotation3<f64>, p_target: &Point3<f64>, r_target: &Rotation3<f64>) -> Vector6<f64> {
     let dp = p_target - p;
-    let dr = (r_target * r.inverse()).scaled_axis();
+    // Through a quaternion: MuJoCo's matrices are orthonormal only to rounding, which can push
+    // Rotation3's acos out of its domain near zero error.
+    let dr = UnitQuaternion::from_rotation_matrix(&(r_target * r.inverse())).scaled_axis();
     Vector6::new(dp.x, dp.y, dp.z, dr.x, dr.y, dr.z)
 }
 
 /// Damped least squares: joint motion that best produces twist `e`, with damping that grows
 /// near singularities (where the smallest singular value of J drops below `sigma_min`).
 pub fn dls(j: &Matrix6<f64>, e: &Vector6<f64>, lambda_max: f64, sigma_min: f64) -> Vector6<f64> {
+    if !j.iter().chain(e.iter()).all(|x| x.is_finite()) {
+        return Vector6::zeros();
+    }
     let smallest = j.singular_values().min();
     let lambda = if smallest >= sigma_min { 1e-4 } else { lambda_max * (1.0 - (smallest / sigma_min).powi(2)).max(1e-4) };
     let jjt = j * j.transpose() + Matrix6::identity() * (lambda * lambda);
@@ -67,6 +72,9 @@ pub fn solve_ik(
         err = pose_error(&p, &r, target_p, target_r);
         if err.fixed_rows::<3>(0).norm() < 1e-6 && err.fixed_rows::<3>(3).norm() < 1e-6 {
             return Ok(q);
+        }
+        if !err.iter().all(|e| e.is_finite()) {
+            break;
         }
         let j = arm_jacobian(scratch, robot, site).map_err(|_| IkError { pos_err_mm: f64::NAN, rot_err_deg: f64::NAN })?;
         let dq = dls(&j, &err, 0.05, 0.02);

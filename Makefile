@@ -1,0 +1,32 @@
+# graspsim: `make run` and `make test` work from a fresh Debian 12 machine.
+# Build outputs go to a fixed directory outside the clone so warm runs reuse them.
+export CARGO_TARGET_DIR ?= $(HOME)/.cache/graspsim-target
+CARGO ?= cargo
+SIM := $(CARGO_TARGET_DIR)/release/sim
+OUT ?= out
+
+.PHONY: deps build run test test-wgpu bench clean
+
+deps:
+	@./scripts/deps.sh
+
+build: deps
+	$(CARGO) build --release --bin sim
+
+run: build
+	$(SIM) render --scene bar --out $(OUT)/bar
+	@echo "wrist-camera pictures of the bar scene: $(OUT)/bar/{rgb.png,depth.png,depth_vis.png,camera.json}"
+
+test: deps
+	$(CARGO) test --release
+
+test-wgpu:
+	@./scripts/deps.sh --wgpu
+	$(CARGO) test --release --features wgpu
+
+bench: build
+	$(SIM) bench
+	$(CARGO) bench --bench core
+
+clean:
+	rm -rf $(OUT)

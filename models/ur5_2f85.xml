@@ -115,6 +115,11 @@
     </body>
   </worldbody>
 
+  <contact>
+    <!-- The base stands on the table: a permanent contact that would only cost solver time. -->
+    <exclude body1="world" body2="base"/>
+  </contact>
+
   <equality>
     <!-- Couples the fingers like the 2F-85 linkage; stiff so 60 N of grip barely stretches it. -->
     <joint name="finger_coupling" joint1="right_finger_slide" joint2="left_finger_slide"

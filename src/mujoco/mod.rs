@@ -54,3 +54,13 @@ pub fn version() -> String {
     // SAFETY: returns a static NUL-terminated string.
     unsafe { CStr::from_ptr(sys::mj_versionString()).to_string_lossy().into_owned() }
 }
+
+/// Raise `message` through MuJoCo's own `mju_error` inside a guarded call and return what the
+/// trap caught: a self-check that fatal MuJoCo errors come back as `Err` instead of exiting.
+pub fn check_error_trap(message: &str) -> Result<(), MjError> {
+    ensure_handlers();
+    let c = std::ffi::CString::new(message).map_err(|_| MjError::Invalid("message contains NUL".into()))?;
+    // SAFETY: c is NUL-terminated and outlives the call; the shim's guard catches the error.
+    let rc = unsafe { sys::gs_raise_error(c.as_ptr()) };
+    if rc != 0 { Err(MjError::Fatal(last_error())) } else { Ok(()) }
+}

@@ -71,3 +71,4 @@ int gs_render_offscreen(const mjModel* m, mjData* d, const mjvOption* opt, mjvCa
     mjr_readPixels(rgb, depth, viewport, con);
   });
 }
+int gs_raise_error(const char* msg) { GUARD(mju_error(msg)); }

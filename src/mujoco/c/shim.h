@@ -29,4 +29,6 @@ int gs_make_scene(const mjModel* m, mjvScene* scn, int maxgeom);
 int gs_render_offscreen(const mjModel* m, mjData* d, const mjvOption* opt, mjvCamera* cam,
                         mjvScene* scn, mjrContext* con, int width, int height,
                         unsigned char* rgb, float* depth);
+/* Raises msg through mju_error inside a guard: exercises the trap end to end. */
+int gs_raise_error(const char* msg);
 #endif

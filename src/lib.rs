@@ -9,3 +9,4 @@ pub mod motion;
 pub mod cli;
 pub mod setup;
 pub mod bench;
+pub mod control;

@@ -10,3 +10,4 @@ pub mod cli;
 pub mod setup;
 pub mod bench;
 pub mod control;
+pub mod grasp;

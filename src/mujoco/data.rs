@@ -146,6 +146,7 @@ impl Data {
         qfrc_bias, qfrc_bias_mut, qfrc_bias, |m: &Model| m.nv();
         xpos, xpos_mut, xpos, |m: &Model| 3 * m.nbody();
         xquat, xquat_mut, xquat, |m: &Model| 4 * m.nbody();
+        xipos, xipos_mut, xipos, |m: &Model| 3 * m.nbody();
         xmat, xmat_mut, xmat, |m: &Model| 9 * m.nbody();
         site_xpos, site_xpos_mut, site_xpos, |m: &Model| 3 * m.nsite();
         site_xmat, site_xmat_mut, site_xmat, |m: &Model| 9 * m.nsite();

@@ -1,0 +1,4 @@
+//! Grasp synthesis: per-pixel grasp maps from a source (the oracle or a network), the chosen
+//! grasp, and its place in the world.
+pub mod maps;
+pub mod oracle;

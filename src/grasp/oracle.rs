@@ -1,0 +1,199 @@
+//! The oracle grasp source: analytic antipodal grasp maps from the simulator's ground truth.
+//!
+//! For every pixel of a graspable object (from a segmentation render) and each of `ANGLES`
+//! closing directions it measures the object's chord through the pixel, then keeps the
+//! direction whose chord is narrowest and checks that the grasp is physically sound:
+//! - the chord fits the gripper's stroke with room to open around it;
+//! - the pixel lies in the central third of the chord (GG-CNN's label convention);
+//! - both contacts are antipodal: the object's outward boundary normal at each end lies within
+//!   the friction cone around the closing direction;
+//! - the pads' sweep, from fully open to the contacts, crosses nothing standing higher than
+//!   the surface under them (other tools, or other parts of the same tool such as ring handles).
+//! Quality then falls off with distance from the object's centre of mass (in the world, from
+//! the simulator), because long steel tools held far from it twist out of the pads.
+use std::f32::consts::PI;
+
+use nalgebra::Point3;
+
+use super::maps::GraspMaps;
+use crate::camera::Frame;
+use crate::robot::MAX_OPENING;
+
+pub const ANGLES: usize = 12;
+/// Friction coefficient assumed for the antipodal test (below the pads' 1.0, for margin).
+pub const FRICTION: f32 = 0.5;
+/// Opening added around the object's width before closing, metres.
+pub const OPENING_MARGIN: f64 = 0.02;
+/// Pad size: thickness along the closing direction and width across it, metres.
+pub const PAD_THICKNESS: f64 = 0.008;
+pub const PAD_WIDTH: f64 = 0.022;
+/// Scale of the centre-of-mass preference, metres.
+pub const COM_SCALE: f64 = 0.05;
+/// Anything this much higher than the surface under the pads blocks them, metres.
+pub const BLOCK_HEIGHT: f32 = 0.001;
+
+/// What the oracle may know about the scene: which object each pixel shows and where each
+/// object's centre of mass is.
+pub struct GroundTruth<'a> {
+    /// Per pixel: object index (into `com`), or -1 for table, robot and background.
+    pub labels: &'a [i32],
+    pub com: &'a [Point3<f64>],
+}
+
+pub struct Oracle;
+
+impl Oracle {
+    pub fn maps(&self, frame: &Frame, truth: &GroundTruth) -> GraspMaps {
+        let (w, h) = (frame.width(), frame.height());
+        let n = w * h;
+        let mut maps = GraspMaps { size: w, quality: vec![0.0; n], angle: vec![0.0; n], width_px: vec![0.0; n] };
+        let dirs: Vec<(f32, f32)> = (0..ANGLES)
+            .map(|k| {
+                let a = -PI / 2.0 + PI * k as f32 / ANGLES as f32;
+                // Grasp axis in (col, row): row grows downwards, angles count counter-clockwise.
+                (a.cos(), -a.sin())
+            })
+            .collect();
+        let ctx = Ctx { frame, labels: truth.labels, w, h };
+        for row in 0..h {
+            for col in 0..w {
+                let label = truth.labels[row * w + col];
+                let z = frame.depth[row * w + col];
+                if label < 0 || z <= 0.0 {
+                    continue;
+                }
+                let px_per_m = frame.intrinsics.fx as f32 / z;
+                let max_px = (MAX_OPENING - OPENING_MARGIN) as f32 * px_per_m;
+                // Narrowest chord through this pixel.
+                let mut best: Option<(usize, f32, f32)> = None;
+                for (k, &(dx, dy)) in dirs.iter().enumerate() {
+                    let plus = ctx.run(col, row, dx, dy, label, max_px);
+                    let minus = ctx.run(col, row, -dx, -dy, label, max_px);
+                    let len = plus + minus;
+                    if len <= max_px && best.map_or(true, |b| len < b.1 + b.2) {
+                        best = Some((k, plus, minus));
+                    }
+                }
+                let Some((k, plus, minus)) = best else { continue };
+                let chord = plus + minus;
+                if (plus - minus).abs() > chord / 3.0 + 1.0 {
+                    continue; // outside the chord's central third
+                }
+                let (dx, dy) = dirs[k];
+                let (c, r) = (col as f32, row as f32);
+                let end_plus = (c + dx * plus, r + dy * plus);
+                let end_minus = (c - dx * minus, r - dy * minus);
+                if !ctx.within_cone(end_plus, (dx, dy), label) || !ctx.within_cone(end_minus, (-dx, -dy), label) {
+                    continue;
+                }
+                let opening_m = ((chord / px_per_m) as f64 + OPENING_MARGIN).min(MAX_OPENING);
+                let opening_px = opening_m as f32 * px_per_m;
+                if !ctx.pads_clear((c, r), (dx, dy), chord, opening_px, px_per_m) {
+                    continue;
+                }
+                let Some(p) = frame.deproject(col, row) else { continue };
+                let com = truth.com[label as usize];
+                let d = ((p.x - com.x).powi(2) + (p.y - com.y).powi(2)).sqrt();
+                let i = row * w + col;
+                maps.quality[i] = (1.0 / (1.0 + (d / COM_SCALE).powi(2))) as f32;
+                maps.angle[i] = -PI / 2.0 + PI * k as f32 / ANGLES as f32;
+                maps.width_px[i] = opening_px;
+            }
+        }
+        maps
+    }
+}
+
+struct Ctx<'a> {
+    frame: &'a Frame,
+    labels: &'a [i32],
+    w: usize,
+    h: usize,
+}
+
+impl Ctx<'_> {
+    fn label_at(&self, x: f32, y: f32) -> i32 {
+        let (xi, yi) = (x.round(), y.round());
+        if xi < 0.0 || yi < 0.0 || xi >= self.w as f32 || yi >= self.h as f32 {
+            return -2;
+        }
+        self.labels[yi as usize * self.w + xi as usize]
+    }
+
+    fn depth_at(&self, x: f32, y: f32) -> Option<f32> {
+        let (xi, yi) = (x.round(), y.round());
+        if xi < 0.0 || yi < 0.0 || xi >= self.w as f32 || yi >= self.h as f32 {
+            return None;
+        }
+        let z = self.frame.depth[yi as usize * self.w + xi as usize];
+        (z > 0.0).then_some(z)
+    }
+
+    /// Distance (px) from (x, y) along (dx, dy) to the edge of object `label`, up to `limit`
+    /// (returns a value above `limit` if the object continues).
+    fn run(&self, x: usize, y: usize, dx: f32, dy: f32, label: i32, limit: f32) -> f32 {
+        let mut t = 0.5;
+        while t <= limit + 1.0 {
+            if self.label_at(x as f32 + dx * t, y as f32 + dy * t) != label {
+                return t - 0.5;
+            }
+            t += 1.0;
+        }
+        limit + 2.0
+    }
+
+    /// Is the object's outward normal at boundary point `end` within the friction cone
+    /// around `dir`? The normal points from the centroid of the object's pixels near `end`.
+    fn within_cone(&self, end: (f32, f32), dir: (f32, f32), label: i32) -> bool {
+        let (mut sx, mut sy, mut n) = (0.0f32, 0.0f32, 0);
+        for oy in -3i32..=3 {
+            for ox in -3i32..=3 {
+                let (x, y) = (end.0 + ox as f32, end.1 + oy as f32);
+                if self.label_at(x, y) == label {
+                    sx += ox as f32;
+                    sy += oy as f32;
+                    n += 1;
+                }
+            }
+        }
+        if n == 0 {
+            return false;
+        }
+        let (nx, ny) = (-sx / n as f32, -sy / n as f32);
+        let norm = (nx * nx + ny * ny).sqrt();
+        if norm < 1e-3 {
+            return false;
+        }
+        let cos = (nx * dir.0 + ny * dir.1) / norm;
+        cos >= (1.0 / (1.0 + FRICTION * FRICTION).sqrt())
+    }
+
+    /// Pads sweep from the open position to the contacts on both sides; nothing there may
+    /// stand higher than the surface under the pads.
+    fn pads_clear(&self, centre: (f32, f32), dir: (f32, f32), chord: f32, opening_px: f32, px_per_m: f32) -> bool {
+        let across = (-dir.1, dir.0);
+        let half_width = 0.5 * PAD_WIDTH as f32 * px_per_m;
+        let inner = 0.5 * chord + 1.0;
+        let outer = 0.5 * opening_px + PAD_THICKNESS as f32 * px_per_m;
+        let mut floor = 0.0f32; // deepest reading = the surface the pads come down to
+        let mut samples = Vec::with_capacity(40);
+        for side in [1.0f32, -1.0] {
+            for i in 0..5 {
+                let t = inner + (outer - inner) * i as f32 / 4.0;
+                for j in 0..5 {
+                    let s = -half_width + 2.0 * half_width * j as f32 / 4.0;
+                    let x = centre.0 + side * dir.0 * t + across.0 * s;
+                    let y = centre.1 + side * dir.1 * t + across.1 * s;
+                    match self.depth_at(x, y) {
+                        Some(z) => {
+                            floor = floor.max(z);
+                            samples.push(z);
+                        }
+                        None => return false,
+                    }
+                }
+            }
+        }
+        samples.iter().all(|&z| z >= floor - BLOCK_HEIGHT * 1.5)
+    }
+}

@@ -43,7 +43,7 @@
               rgba="0.25 0.25 0.28 1"/>
       </default>
       <default class="finger">
-        <joint type="slide" axis="1 0 0" limited="true" range="0 0.0425" armature="0.02" damping="150"
+        <joint type="slide" axis="1 0 0" limited="true" range="0 0.0425" armature="0.02" damping="600"
                solreflimit="0.004 1" solimplimit="0.95 0.99 0.001"/>
       </default>
     </default>

@@ -11,3 +11,4 @@ pub mod setup;
 pub mod bench;
 pub mod control;
 pub mod grasp;
+pub mod trial;

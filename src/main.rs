@@ -16,6 +16,8 @@ enum Cmd {
     Render(cli::render::RenderArgs),
     /// List a scene's bodies, joints, actuators and cameras.
     Info(cli::info::InfoArgs),
+    /// Run one closed-loop grasp trial.
+    Run(cli::run::RunArgs),
     /// Measure physics and rendering speed.
     Bench(cli::bench::BenchArgs),
 }
@@ -25,6 +27,7 @@ fn main() -> ExitCode {
         Cmd::Render(args) => cli::render::run(&args),
         Cmd::Info(args) => cli::info::run(&args),
         Cmd::Bench(args) => cli::bench::run(&args),
+        Cmd::Run(args) => cli::run::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

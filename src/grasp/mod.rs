@@ -2,3 +2,5 @@
 //! grasp, and its place in the world.
 pub mod maps;
 pub mod oracle;
+pub mod select;
+pub mod source;

@@ -134,6 +134,7 @@ impl Model {
         let r = self.slice_f64(self.raw().jnt_range, 2 * self.njnt());
         limited.then(|| (r[2 * joint], r[2 * joint + 1]))
     }
+    pub fn jnt_body(&self, joint: usize) -> usize { self.slice_i32(self.raw().jnt_bodyid, self.njnt())[joint] as usize }
     pub fn body_mass(&self, body: usize) -> f64 { self.slice_f64(self.raw().body_mass, self.nbody())[body] }
     pub fn body_parent(&self, body: usize) -> usize { self.slice_i32(self.raw().body_parentid, self.nbody())[body] as usize }
     pub fn geom_body(&self, geom: usize) -> usize { self.slice_i32(self.raw().geom_bodyid, self.ngeom())[geom] as usize }

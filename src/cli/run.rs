@@ -1,0 +1,91 @@
+use std::path::PathBuf;
+
+use clap::Args;
+
+use super::CliResult;
+use crate::grasp::oracle::Oracle;
+use crate::grasp::source::GraspSource;
+use crate::trial::{run_trial, AttemptConfig, TrialResult, TrialSpec, World};
+
+#[derive(Args, Debug)]
+pub struct RunArgs {
+    /// Scene: single, clutter, or a file scene such as bar.
+    #[arg(long, default_value = "clutter")]
+    pub scene: String,
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+    /// Grasp source: oracle, or a network name.
+    #[arg(long, default_value = "oracle")]
+    pub grasp: String,
+    /// Predict once from the pre-grasp pose and execute without regenerating.
+    #[arg(long)]
+    pub open_loop: bool,
+    /// Push the target tool by a seeded 3-8 cm and up to ±30° during the approach.
+    #[arg(long)]
+    pub move_object: bool,
+    /// Write one PNG per control step (depth, quality map, chosen grasp) into this directory.
+    #[arg(long)]
+    pub frames: Option<PathBuf>,
+    /// Print one JSON object on stdout.
+    #[arg(long)]
+    pub json: bool,
+}
+
+pub fn make_source(name: &str) -> Result<Box<dyn GraspSource>, String> {
+    match name {
+        "oracle" => Ok(Box::new(Oracle)),
+        other => Err(format!("unknown --grasp '{other}' (known: oracle)")),
+    }
+}
+
+pub fn run(args: &RunArgs) -> CliResult {
+    let mut source = make_source(&args.grasp)?;
+    if let Some(dir) = &args.frames {
+        std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    }
+    let mut sim = crate::setup::start(crate::scene::load_scene(&args.scene)?)?;
+    let _ = &mut sim;
+    let mut world = World::discover(sim.model.clone(), sim.data)?;
+    let spec = TrialSpec {
+        scene: &args.scene,
+        seed: args.seed,
+        clutter: args.scene == "clutter",
+        attempt: AttemptConfig { open_loop: args.open_loop, move_object: args.move_object.then_some(args.seed), frames_dir: args.frames.clone(), ..Default::default() },
+    };
+    let result = run_trial(&mut world, source.as_mut(), &spec)?;
+    if args.json {
+        println!("{}", serde_json::to_string(&result)?);
+    } else {
+        print_summary(&result);
+    }
+    Ok(())
+}
+
+pub fn print_summary(r: &TrialResult) {
+    println!(
+        "{} seed {} with {}{}{}: cleared {}/{} in {} attempt(s)",
+        r.scene,
+        r.seed,
+        r.grasp,
+        if r.open_loop { " (open loop)" } else { "" },
+        if r.move_object { " (object moved)" } else { "" },
+        r.cleared,
+        r.objects,
+        r.attempts.len()
+    );
+    for (i, a) in r.attempts.iter().enumerate() {
+        let t = a.step_times;
+        println!(
+            "  #{i}: {:<24} {:<12} {:>5.2} s sim, {} steps; ms/step render {:.2}, grasp {:.2}, control {:.2}, physics {:.2}  {}",
+            a.tool,
+            if a.success { "success".to_string() } else { format!("{:?}", a.reason.unwrap()).to_lowercase() },
+            a.sim_time_s,
+            a.control_steps,
+            t.render_ms,
+            t.grasp_source_ms,
+            t.control_ms,
+            t.physics_ms,
+            a.detail
+        );
+    }
+}

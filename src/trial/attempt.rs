@@ -1,0 +1,385 @@
+//! One grasp attempt: servo to the grasp regenerated every control step, close, lift, check.
+use std::path::PathBuf;
+use std::time::Instant;
+
+use nalgebra::{Point3, UnitQuaternion, Vector3};
+use rand::{Rng, SeedableRng};
+
+use super::frames::save_frame;
+use super::report::{Attempt, Reason, StepTimes};
+use super::world::World;
+use crate::camera::{Frame, Renderer, WRIST_CAMERA, WRIST_MIN_RANGE_M};
+use crate::control::{gripper_yaw, nearest_gripper_yaw, ControllerConfig, ResolvedRate, TopDownPose};
+use crate::grasp::maps::PeakParams;
+use crate::grasp::oracle::GroundTruth;
+use crate::grasp::select::{peaks, Selector, WorldGrasp};
+use crate::grasp::source::{GraspSource, Observation};
+use crate::mujoco::MjError;
+use crate::robot::MAX_OPENING;
+
+/// TCP height above the floor under the pads when closing: the pads are 19 mm tall and the
+/// TCP is their centre, so their lower edges end 0.3 mm above the surface.
+pub const GRASP_TCP_ABOVE_FLOOR: f64 = 0.0098;
+pub const LIFT_HEIGHT: f64 = 0.15;
+pub const SUCCESS_HEIGHT: f64 = 0.10;
+
+#[derive(Debug, Clone)]
+pub struct AttemptConfig {
+    pub open_loop: bool,
+    /// Seed of the object push, if the object is moved during the approach.
+    pub move_object: Option<u64>,
+    pub frames_dir: Option<PathBuf>,
+    pub frame_size: usize,
+    pub approach_timeout_s: f64,
+    pub controller: ControllerConfig,
+    pub peaks: PeakParams,
+}
+
+impl Default for AttemptConfig {
+    fn default() -> Self {
+        AttemptConfig {
+            open_loop: false,
+            move_object: None,
+            frames_dir: None,
+            frame_size: 300,
+            approach_timeout_s: 8.0,
+            controller: ControllerConfig::default(),
+            peaks: PeakParams { min_distance: 10, threshold: 0.05, max_peaks: 10, exclude_border: false },
+        }
+    }
+}
+
+struct Clock {
+    times: StepTimes,
+    steps: usize,
+}
+
+impl Clock {
+    fn add(t: &mut f64, since: Instant) {
+        *t += since.elapsed().as_secs_f64() * 1e3;
+    }
+    fn mean(&self) -> StepTimes {
+        let n = self.steps.max(1) as f64;
+        StepTimes {
+            render_ms: self.times.render_ms / n,
+            grasp_source_ms: self.times.grasp_source_ms / n,
+            control_ms: self.times.control_ms / n,
+            physics_ms: self.times.physics_ms / n,
+        }
+    }
+}
+
+/// A planned push of the target object during the approach.
+struct Push {
+    object: usize,
+    shift: Vector3<f64>,
+    turn: f64,
+    steps_left: usize,
+}
+
+/// A push lasts this many control steps (0.5 s at 50 Hz).
+const PUSH_STEPS: usize = 25;
+
+/// Run one attempt from the arm's current pose. `frame_index` numbers the saved frames.
+pub fn run_attempt(
+    world: &mut World,
+    renderer: &mut Renderer,
+    source: &mut dyn GraspSource,
+    cfg: &AttemptConfig,
+    frame_index: &mut usize,
+) -> Attempt {
+    let t_start = world.data.time();
+    let mut clock = Clock { times: StepTimes::default(), steps: 0 };
+    let result = approach_and_grasp(world, renderer, source, cfg, frame_index, &mut clock);
+    let (tool, success, reason, grasp, detail) = match result {
+        Ok(o) => (o.tool, o.reason.is_none(), o.reason, o.grasp, o.detail),
+        Err(e) => {
+            // Every MuJoCo error inside a trial (instability, full buffers, engine errors) ends
+            // the attempt as unstable; the message says which.
+            (String::new(), false, Some(Reason::Unstable), None, e.to_string())
+        }
+    };
+    Attempt { tool, success, reason, sim_time_s: world.data.time() - t_start, control_steps: clock.steps, step_times: clock.mean(), grasp, detail }
+}
+
+struct Outcome {
+    tool: String,
+    reason: Option<Reason>,
+    grasp: Option<WorldGrasp>,
+    detail: String,
+}
+
+fn fail(reason: Reason, tool: String, grasp: Option<WorldGrasp>, detail: impl Into<String>) -> Result<Outcome, MjError> {
+    Ok(Outcome { tool, reason: Some(reason), grasp, detail: detail.into() })
+}
+
+fn approach_and_grasp(
+    world: &mut World,
+    renderer: &mut Renderer,
+    source: &mut dyn GraspSource,
+    cfg: &AttemptConfig,
+    frame_index: &mut usize,
+    clock: &mut Clock,
+) -> Result<Outcome, MjError> {
+    let robot = world.robot.clone();
+    let mut ctl = ResolvedRate::new(cfg.controller, &world.data, &robot);
+    let mut selector = Selector::default();
+    let mut target: Option<WorldGrasp> = None;
+    let mut target_object: Option<usize> = None;
+    let mut frozen = false;
+    let mut no_grasp_steps = 0;
+    let mut push: Option<Push> = None;
+    let start_z = robot.tcp_position(&world.data).z;
+    let t_end = world.data.time() + cfg.approach_timeout_s;
+    let mut best_err = f64::INFINITY;
+    let mut stalled_steps = 0;
+
+    loop {
+        if world.data.time() > t_end {
+            let tool = name_of(world, target_object);
+            return fail(Reason::Timeout, tool, target, "approach did not reach the grasp in time");
+        }
+        clock.steps += 1;
+        // Sense.
+        let t = Instant::now();
+        let mut frame = renderer.render(&mut world.data, WRIST_CAMERA)?;
+        frame.apply_min_range(WRIST_MIN_RANGE_M);
+        let labels = if source.needs_truth() && !frozen {
+            let ids = renderer.render_geom_ids(&mut world.data, WRIST_CAMERA)?;
+            Some(world.labels(&ids))
+        } else {
+            None
+        };
+        Clock::add(&mut clock.times.render_ms, t);
+
+        // Perceive: regenerate the grasp (closed loop), or predict once (open loop).
+        let t = Instant::now();
+        let update = !frozen && (!cfg.open_loop || target.is_none());
+        let mut shown = None;
+        if update {
+            let coms = world.coms();
+            let truth = labels.as_deref().map(|l| GroundTruth { labels: l, com: &coms });
+            let maps = source.maps(&Observation { frame: &frame, truth }).map_err(MjError::Invalid)?;
+            let cands = peaks(&maps, &cfg.peaks);
+            let close = target.map_or(false, |g| camera_distance(&frame, &g) < 0.3);
+            match selector.choose(&frame, &cands, close) {
+                Some(g) => {
+                    target = Some(g);
+                    no_grasp_steps = 0;
+                    if let Some(l) = &labels {
+                        let i = g.pixel.row * frame.width() + g.pixel.col;
+                        if l[i] >= 0 {
+                            target_object = Some(l[i] as usize);
+                        }
+                    }
+                }
+                None if target.is_none() => {
+                    no_grasp_steps += 1;
+                    if no_grasp_steps >= 5 {
+                        return fail(Reason::NoGrasp, String::new(), None, "no grasp above threshold in 5 frames");
+                    }
+                }
+                None => {}
+            }
+            shown = Some(maps);
+        }
+        if let Some(g) = target {
+            if camera_distance(&frame, &g) < WRIST_MIN_RANGE_M as f64 + 0.02 {
+                frozen = true;
+            }
+        }
+        Clock::add(&mut clock.times.grasp_source_ms, t);
+        if let Some(dir) = &cfg.frames_dir {
+            save_frame(dir, *frame_index, &frame, shown.as_ref(), target.map(|g| g.pixel));
+            *frame_index += 1;
+        }
+
+        // Act.
+        let t = Instant::now();
+        let Some(g) = target else {
+            // Nothing to aim at yet: hold still this step.
+            let hold = TopDownPose { position: robot.tcp_position(&world.data), yaw: gripper_yaw(&robot, &world.data) };
+            let tp = Instant::now();
+            ctl.step(&mut world.data, &robot, &hold, |_| {})?;
+            Clock::add(&mut clock.times.physics_ms, tp);
+            continue;
+        };
+        if target_object.is_none() {
+            target_object = nearest_object(world, &g);
+        }
+        let r = (g.position[0].powi(2) + g.position[1].powi(2)).sqrt();
+        if !(0.25..=0.8).contains(&r) {
+            return fail(Reason::Unreachable, name_of(world, target_object), Some(g), format!("grasp {r:.3} m from the base axis"));
+        }
+        let tcp = robot.tcp_position(&world.data);
+        let goal_z = g.floor_z + GRASP_TCP_ABOVE_FLOOR;
+        let xy_err = ((tcp.x - g.position[0]).powi(2) + (tcp.y - g.position[1]).powi(2)).sqrt();
+        let yaw = nearest_gripper_yaw(g.yaw, gripper_yaw(&robot, &world.data));
+        let yaw_err = (yaw - gripper_yaw(&robot, &world.data)).abs();
+        let z_cmd = goal_z + (2.5 * xy_err + 0.1 * yaw_err).min(0.35);
+        let pose = TopDownPose { position: Point3::new(g.position[0], g.position[1], z_cmd.min(start_z.max(goal_z))), yaw };
+        robot.command_opening(&mut world.data, g.opening.min(MAX_OPENING));
+        if push.is_none() && cfg.move_object.is_some() && tcp.z < start_z - 0.08 {
+            if let Some(object) = target_object {
+                let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(cfg.move_object.unwrap());
+                let dist = rng.gen_range(0.03..0.08);
+                let dir = rng.gen_range(0.0..std::f64::consts::TAU);
+                let turn = rng.gen_range(-30f64..30.0).to_radians();
+                push = Some(Push { object, shift: Vector3::new(dist * dir.cos(), dist * dir.sin(), 0.0), turn, steps_left: PUSH_STEPS });
+            }
+        }
+        Clock::add(&mut clock.times.control_ms, t);
+        let tp = Instant::now();
+        let tracking = ctl.step(&mut world.data, &robot, &pose, |_| {})?;
+        if let Some(p) = push.as_mut() {
+            apply_push(world, p);
+        }
+        Clock::add(&mut clock.times.physics_ms, tp);
+
+        if robot_collides(world) {
+            return fail(Reason::Collision, name_of(world, target_object), Some(g), "the arm or gripper body hit something");
+        }
+        let at_goal = (tcp.z - goal_z).abs() < 0.0004 && xy_err < 0.0015 && yaw_err < 2f64.to_radians();
+        if at_goal && tracking.position_error < 0.002 {
+            break;
+        }
+        if tracking.position_error < best_err - 1e-4 {
+            best_err = tracking.position_error;
+            stalled_steps = 0;
+        } else {
+            stalled_steps += 1;
+            if stalled_steps > 100 {
+                return fail(Reason::Unreachable, name_of(world, target_object), Some(g), "the arm stopped short of the grasp (joint limits)");
+            }
+        }
+    }
+
+    let g = target.expect("approach ends with a target");
+    close_lift_check(world, &mut ctl, g, target_object, clock)
+}
+
+/// Moves the pushed object one control step's share of its shift and turn (kinematically,
+/// like a hand sliding it across the table) and zeroes its velocity.
+fn apply_push(world: &mut World, p: &mut Push) {
+    if p.steps_left == 0 {
+        return;
+    }
+    p.steps_left -= 1;
+    let frac = 1.0 / PUSH_STEPS as f64;
+    let o = world.objects[p.object].clone();
+    let q = world.data.qpos_mut();
+    q[o.qpos_adr] += p.shift.x * frac;
+    q[o.qpos_adr + 1] += p.shift.y * frac;
+    let cur = UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(q[o.qpos_adr + 3], q[o.qpos_adr + 4], q[o.qpos_adr + 5], q[o.qpos_adr + 6]));
+    let turned = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), p.turn * frac) * cur;
+    q[o.qpos_adr + 3] = turned.w;
+    q[o.qpos_adr + 4] = turned.i;
+    q[o.qpos_adr + 5] = turned.j;
+    q[o.qpos_adr + 6] = turned.k;
+    for k in 0..6 {
+        world.data.qvel_mut()[o.dof_adr + k] = 0.0;
+    }
+}
+
+fn close_lift_check(world: &mut World, ctl: &mut ResolvedRate, g: WorldGrasp, target_object: Option<usize>, clock: &mut Clock) -> Result<Outcome, MjError> {
+    let robot = world.robot.clone();
+    // Hold exactly at the grasp height (the approach stops within a fraction of a millimetre).
+    let here = Point3::new(g.position[0], g.position[1], g.floor_z + GRASP_TCP_ABOVE_FLOOR);
+    let yaw = gripper_yaw(&robot, &world.data);
+    let hold = TopDownPose { position: here, yaw };
+    let rate = ctl.config.rate_hz;
+    let steps = |s: f64| (s * rate).round() as usize;
+    // Let the arm come to rest at the grasp height before the pads move.
+    for _ in 0..steps(0.2) {
+        clock.steps += 1;
+        ctl.step(&mut world.data, &robot, &hold, |_| {})?;
+    }
+    if std::env::var_os("GRASPSIM_DEBUG").is_some() {
+        eprintln!("before close: tcp {:?} rot {:?}", robot.tcp_position(&world.data), robot.tcp_rotation(&world.data));
+    }
+    robot.command_close(&mut world.data);
+    for _ in 0..steps(0.6) {
+        clock.steps += 1;
+        ctl.step(&mut world.data, &robot, &hold, |_| {})?;
+    }
+    if std::env::var_os("GRASPSIM_DEBUG").is_some() {
+        eprintln!("close: tcp {:?} opening {:.4} grasp {:?}", robot.tcp_position(&world.data), robot.opening(&world.data), g.position);
+        for c in world.data.contacts() { eprintln!("  {} - {} f {:.2}", world.model.name(crate::mujoco::ObjKind::Geom, c.geom1), world.model.name(crate::mujoco::ObjKind::Geom, c.geom2), c.force[0]); }
+    }
+    let grasped = held_object(world).or(target_object);
+    let tool = name_of(world, grasped);
+    let Some(obj) = grasped else {
+        return fail(Reason::Missed, tool, Some(g), "nothing between the pads");
+    };
+    let z0 = world.object_com(obj).z;
+    let lifted = TopDownPose { position: Point3::new(here.x, here.y, here.z + LIFT_HEIGHT), yaw };
+    let mut max_rise: f64 = 0.0;
+    for _ in 0..steps(2.0) {
+        clock.steps += 1;
+        ctl.step(&mut world.data, &robot, &lifted, |_| {})?;
+        max_rise = max_rise.max(world.object_com(obj).z - z0);
+    }
+    for _ in 0..steps(1.0) {
+        clock.steps += 1;
+        ctl.step(&mut world.data, &robot, &lifted, |_| {})?;
+        max_rise = max_rise.max(world.object_com(obj).z - z0);
+    }
+    let rise = world.object_com(obj).z - z0;
+    let held = held_object(world) == Some(obj);
+    if rise >= SUCCESS_HEIGHT && held {
+        Ok(Outcome { tool, reason: None, grasp: Some(g), detail: format!("lifted {:.0} mm", rise * 1e3) })
+    } else if max_rise > 0.03 {
+        fail(Reason::Slipped, tool, Some(g), format!("rose {:.0} mm, then slipped", max_rise * 1e3))
+    } else {
+        fail(Reason::Missed, tool, Some(g), format!("rose {:.0} mm", max_rise * 1e3))
+    }
+}
+
+/// The object both pads touch, if any.
+pub fn held_object(world: &World) -> Option<usize> {
+    let pads = world.robot.pad_geoms;
+    let mut touching = [Vec::new(), Vec::new()];
+    for c in world.data.contacts() {
+        for (k, &pad) in pads.iter().enumerate() {
+            let other = if c.geom1 == pad { c.geom2 } else if c.geom2 == pad { c.geom1 } else { continue };
+            let o = world.geom_object[other];
+            if o >= 0 {
+                touching[k].push(o as usize);
+            }
+        }
+    }
+    touching[0].iter().find(|o| touching[1].contains(o)).copied()
+}
+
+fn robot_collides(world: &World) -> bool {
+    let fingers: Vec<usize> = ["left_finger", "right_finger"]
+        .iter()
+        .filter_map(|n| world.model.id(crate::mujoco::ObjKind::Body, n).ok())
+        .collect();
+    world.data.contacts().iter().any(|c| {
+        let b1 = world.model.geom_body(c.geom1);
+        let b2 = world.model.geom_body(c.geom2);
+        let r1 = world.robot.owns_body(b1) && !fingers.contains(&b1);
+        let r2 = world.robot.owns_body(b2) && !fingers.contains(&b2);
+        (r1 || r2) && c.force[0] > 1.0
+    })
+}
+
+fn camera_distance(frame: &Frame, g: &WorldGrasp) -> f64 {
+    let cam = frame.pose.translation.vector;
+    cam.z - g.position[2]
+}
+
+fn nearest_object(world: &World, g: &WorldGrasp) -> Option<usize> {
+    (0..world.objects.len())
+        .filter(|&i| world.on_table(i))
+        .min_by(|&a, &b| {
+            let da = (world.object_com(a).xy() - Point3::from(g.position).xy()).norm();
+            let db = (world.object_com(b).xy() - Point3::from(g.position).xy()).norm();
+            da.total_cmp(&db)
+        })
+}
+
+fn name_of(world: &World, obj: Option<usize>) -> String {
+    obj.map(|i| world.objects[i].name.clone()).unwrap_or_default()
+}

@@ -1,0 +1,12 @@
+//! Closed-loop grasp trials: the arm servos to a grasp regenerated from every wrist-camera
+//! frame, then closes, lifts, holds and is checked; in clutter, picked tools go to the bin.
+pub mod attempt;
+pub mod frames;
+pub mod report;
+pub mod run;
+pub mod world;
+
+pub use attempt::{run_attempt, AttemptConfig};
+pub use report::{Attempt, Reason, StepTimes, TrialResult};
+pub use run::{run_trial, TrialSpec};
+pub use world::{World, WorldObject};

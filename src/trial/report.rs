@@ -1,0 +1,50 @@
+//! What a trial reports: per attempt, success or the reason it failed, and where time went.
+use serde::Serialize;
+
+use crate::grasp::select::WorldGrasp;
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Reason {
+    NoGrasp,
+    Missed,
+    Slipped,
+    Collision,
+    Unreachable,
+    Timeout,
+    Unstable,
+}
+
+/// Mean wall-clock milliseconds per control step.
+#[derive(Debug, Clone, Copy, Default, Serialize)]
+pub struct StepTimes {
+    pub render_ms: f64,
+    pub grasp_source_ms: f64,
+    pub control_ms: f64,
+    pub physics_ms: f64,
+}
+
+#[derive(Debug, Clone, Serialize)]
+pub struct Attempt {
+    /// Instance name of the tool grasped (or aimed at).
+    pub tool: String,
+    pub success: bool,
+    pub reason: Option<Reason>,
+    pub sim_time_s: f64,
+    pub control_steps: usize,
+    pub step_times: StepTimes,
+    pub grasp: Option<WorldGrasp>,
+    pub detail: String,
+}
+
+#[derive(Debug, Clone, Serialize)]
+pub struct TrialResult {
+    pub scene: String,
+    pub seed: u64,
+    pub grasp: String,
+    pub open_loop: bool,
+    pub move_object: bool,
+    pub objects: usize,
+    pub cleared: usize,
+    pub attempts: Vec<Attempt>,
+}

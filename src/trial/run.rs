@@ -1,0 +1,106 @@
+//! A whole trial: one attempt in `single`; in clutter, pick → lift → drop into the bin until
+//! the table is clear or three attempts in a row fail.
+use nalgebra::Point3;
+
+use super::attempt::{run_attempt, AttemptConfig};
+use super::report::TrialResult;
+use super::world::World;
+use crate::camera::Renderer;
+use crate::control::{gripper_yaw, ResolvedRate, TopDownPose};
+use crate::grasp::source::GraspSource;
+use crate::motion::move_joints;
+use crate::mujoco::MjError;
+use crate::robot::{HOME_Q, MAX_OPENING};
+
+pub const MAX_FAILURES_IN_ROW: usize = 3;
+
+pub struct TrialSpec<'a> {
+    pub scene: &'a str,
+    pub seed: u64,
+    pub clutter: bool,
+    pub attempt: AttemptConfig,
+}
+
+pub fn run_trial(world: &mut World, source: &mut dyn GraspSource, spec: &TrialSpec) -> Result<TrialResult, MjError> {
+    let mut renderer = Renderer::new(&world.model, spec.attempt.frame_size, spec.attempt.frame_size)?;
+    let on_table_at_start = (0..world.objects.len()).filter(|&i| world.on_table(i)).count();
+    let mut attempts = Vec::new();
+    let mut failures_in_row = 0;
+    let mut frame_index = 0;
+    let max_attempts = if spec.clutter { 2 * on_table_at_start + MAX_FAILURES_IN_ROW } else { 1 };
+    while attempts.len() < max_attempts {
+        if (0..world.objects.len()).all(|i| !world.on_table(i)) {
+            break;
+        }
+        let mut cfg = spec.attempt.clone();
+        cfg.move_object = spec.attempt.move_object.map(|s| s.wrapping_mul(1000).wrapping_add(attempts.len() as u64));
+        let attempt = run_attempt(world, &mut renderer, source, &cfg, &mut frame_index);
+        let success = attempt.success;
+        let unstable = attempt.reason == Some(super::Reason::Unstable);
+        attempts.push(attempt);
+        if unstable {
+            break;
+        }
+        if success {
+            failures_in_row = 0;
+            if spec.clutter {
+                drop_in_bin(world)?;
+            }
+        } else {
+            failures_in_row += 1;
+            if spec.clutter {
+                release_and_retreat(world)?;
+            }
+        }
+        if failures_in_row >= MAX_FAILURES_IN_ROW {
+            break;
+        }
+    }
+    let cleared = if spec.clutter {
+        on_table_at_start - (0..world.objects.len()).filter(|&i| world.on_table(i)).count()
+    } else {
+        attempts.iter().filter(|a| a.success).count()
+    };
+    Ok(TrialResult {
+        scene: spec.scene.into(),
+        seed: spec.seed,
+        grasp: source.name().into(),
+        open_loop: spec.attempt.open_loop,
+        move_object: spec.attempt.move_object.is_some(),
+        objects: on_table_at_start,
+        cleared,
+        attempts,
+    })
+}
+
+fn servo_to(world: &mut World, pose: TopDownPose, seconds: f64) -> Result<(), MjError> {
+    let robot = world.robot.clone();
+    let mut ctl = ResolvedRate::new(Default::default(), &world.data, &robot);
+    ctl.converge(&mut world.data, &robot, &pose, 0.005, 0.05, seconds)?;
+    Ok(())
+}
+
+fn drop_in_bin(world: &mut World) -> Result<(), MjError> {
+    let robot = world.robot.clone();
+    let yaw = gripper_yaw(&robot, &world.data);
+    let [x, y] = world.drop_xy;
+    servo_to(world, TopDownPose { position: Point3::new(x, y, 0.3), yaw }, 4.0)?;
+    robot.command_opening(&mut world.data, MAX_OPENING);
+    servo_to(world, TopDownPose { position: Point3::new(x, y, 0.3), yaw }, 0.6)?;
+    go_home(world)
+}
+
+fn release_and_retreat(world: &mut World) -> Result<(), MjError> {
+    let robot = world.robot.clone();
+    robot.command_opening(&mut world.data, MAX_OPENING);
+    let p = robot.tcp_position(&world.data);
+    let yaw = gripper_yaw(&robot, &world.data);
+    servo_to(world, TopDownPose { position: Point3::new(p.x, p.y, p.z.max(0.25)), yaw }, 2.0)?;
+    go_home(world)
+}
+
+fn go_home(world: &mut World) -> Result<(), MjError> {
+    let robot = world.robot.clone();
+    move_joints(&mut world.data, &robot, &HOME_Q, 1.5)?;
+    crate::motion::hold(&mut world.data, &robot, 0.2)
+}

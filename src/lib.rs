@@ -3,3 +3,5 @@ pub mod mujoco;
 pub mod camera;
 pub mod images;
 pub mod scene;
+pub mod tools;
+pub mod scenes;

@@ -143,6 +143,7 @@ impl Data {
         cam_xpos, cam_xpos_mut, cam_xpos, |m: &Model| 3 * m.ncam();
         cam_xmat, cam_xmat_mut, cam_xmat, |m: &Model| 9 * m.ncam();
         cvel, cvel_mut, cvel, |m: &Model| 6 * m.nbody();
+        qacc_warmstart, qacc_warmstart_mut, qacc_warmstart, |m: &Model| m.nv();
     }
 
     pub fn set_time(&mut self, t: f64) {

@@ -52,7 +52,7 @@ pub struct SceneArgs {
 pub struct RenderArgs {
     #[command(flatten)]
     pub src: SceneSource,
-    /// Cameras to render (default: overview, scene_top, wrist_cam).
+    /// Cameras to render (default: overview, scene_top, scene_oblique, wrist_cam).
     #[arg(long = "camera")]
     pub cameras: Vec<String>,
     #[arg(long, default_value_t = 640)]
@@ -153,8 +153,10 @@ pub fn run_render(args: &RenderArgs) -> Result<Vec<PathBuf>, ScenesError> {
     };
     let cams: Vec<String> = if args.cameras.is_empty() {
         let mut v = vec!["overview".to_string()];
-        if model.id(crate::mujoco::ObjKind::Camera, TOP_CAMERA).is_ok() {
-            v.push(TOP_CAMERA.into());
+        for c in [TOP_CAMERA, super::OBLIQUE_CAMERA] {
+            if model.id(crate::mujoco::ObjKind::Camera, c).is_ok() {
+                v.push(c.into());
+            }
         }
         v.push(crate::camera::WRIST_CAMERA.into());
         v

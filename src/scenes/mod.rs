@@ -28,6 +28,8 @@ pub const GENERATED_SCENES: &[(&str, &str)] = &[
 ];
 /// The camera every generated scene adds: straight down over the drop region.
 pub const TOP_CAMERA: &str = "scene_top";
+/// A close oblique view of the drop region, for pictures.
+pub const OBLIQUE_CAMERA: &str = "scene_oblique";
 
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct Region {
@@ -77,10 +79,30 @@ pub struct SizeCfg {
     pub njmax: usize,
 }
 
+/// A fixed camera the scene adds, looking from `pos` at `target` (m).
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct CameraCfg {
+    pub name: String,
     pub pos: [f64; 3],
+    pub target: [f64; 3],
     pub fovy: f64,
+}
+
+impl CameraCfg {
+    /// MJCF `xyaxes` (image right, image up) for a camera looking at the target with
+    /// the world's z up (or image up = +y when looking straight down).
+    pub fn xyaxes(&self) -> String {
+        let f = Vector3::from(self.target) - Vector3::from(self.pos);
+        let f = f.normalize();
+        let mut x = f.cross(&Vector3::z());
+        if x.norm() < 1e-9 {
+            x = Vector3::x();
+        }
+        let x = x.normalize();
+        let y = x.cross(&f).normalize();
+        let v: Vec<String> = x.iter().chain(y.iter()).map(|c| crate::tools::prim::fmt_fixed(*c, 6)).collect();
+        v.join(" ")
+    }
 }
 
 /// The contents of scenes/<kind>.json.
@@ -101,7 +123,8 @@ pub struct SceneConfig {
     /// Robot joint positions held while the tools settle (arm out of the way).
     pub arm_hold_qpos: Vec<f64>,
     pub size: SizeCfg,
-    pub top_camera: CameraCfg,
+    /// Cameras added to the scene (the first is the top-down view, `scene_top`).
+    pub cameras: Vec<CameraCfg>,
 }
 
 #[derive(Debug, thiserror::Error)]
@@ -145,6 +168,23 @@ pub struct Placement {
     /// Body position (m) and orientation (w x y z) before settling.
     pub pos: [f64; 3],
     pub quat: [f64; 4],
+}
+
+impl Placement {
+    /// A tool lying flat with its underside `height` m above the table at (x, y), turned
+    /// `yaw` about z, face up or (turned over about its length) face down.
+    pub fn flat(instance: &str, tool: &Tool, xy: [f64; 2], yaw: f64, face_down: bool, height: f64) -> Placement {
+        let roll = if face_down { std::f64::consts::PI } else { 0.0 };
+        let q = UnitQuaternion::from_euler_angles(roll, 0.0, yaw);
+        let z = if face_down { height + tool.bbox().max[2] * 1e-3 } else { height };
+        let c = q.into_inner().coords;
+        Placement {
+            instance: instance.into(),
+            tool: tool.name.clone(),
+            pos: [round9(xy[0]), round9(xy[1]), round9(z)],
+            quat: [round9(c[3]), round9(c[0]), round9(c[1]), round9(c[2])],
+        }
+    }
 }
 
 /// What a scene is made of: enough to recompose its MJCF byte for byte.
@@ -270,13 +310,19 @@ pub fn compose(spec: &SceneSpec) -> Result<String, ScenesError> {
     }
     writeln!(s, r#"  <size nconmax="{}" njmax="{}"/>"#, cfg.size.nconmax, cfg.size.njmax).unwrap();
     writeln!(s, "  <worldbody>").unwrap();
-    let c = &cfg.top_camera;
-    writeln!(
-        s,
-        r#"    <camera name="{TOP_CAMERA}" pos="{} {} {}" xyaxes="1 0 0 0 1 0" fovy="{}"/>"#,
-        c.pos[0], c.pos[1], c.pos[2], c.fovy
-    )
-    .unwrap();
+    for c in &cfg.cameras {
+        writeln!(
+            s,
+            r#"    <camera name="{}" pos="{} {} {}" xyaxes="{}" fovy="{}"/>"#,
+            c.name,
+            c.pos[0],
+            c.pos[1],
+            c.pos[2],
+            c.xyaxes(),
+            c.fovy
+        )
+        .unwrap();
+    }
     for o in &spec.objects {
         let t = tools::find(&o.tool).ok_or_else(|| ScenesError::UnknownTool(o.tool.clone()))?;
         s.push_str(&t.body_xml(&o.instance, o.pos, o.quat, "    "));

@@ -494,7 +494,7 @@ impl Scene {
             }
         }
         self.apply_hold();
-        self.data.forward()?;
+        self.forward_fixed()?;
         let wall = t0.elapsed().as_secs_f64();
         let (lin, ang) = self.max_speeds();
         let r = SettleReport {
@@ -509,6 +509,20 @@ impl Scene {
         };
         self.report = Some(r.clone());
         Ok(r)
+    }
+
+    /// `mj_forward`, repeated until it no longer changes qpos. MuJoCo renormalises the free
+    /// joints' quaternions in place, and renormalising is not idempotent in the last bit;
+    /// a state at the fixed point restores bit for bit (see `restore`).
+    pub fn forward_fixed(&mut self) -> Result<(), MjError> {
+        for _ in 0..8 {
+            let before: Vec<u64> = self.data.qpos().iter().map(|x| x.to_bits()).collect();
+            self.data.forward()?;
+            if self.data.qpos().iter().map(|x| x.to_bits()).eq(before.into_iter()) {
+                break;
+            }
+        }
+        Ok(())
     }
 
     /// World position (m) of a tool instance's body origin.
@@ -578,9 +592,13 @@ impl Scene {
         fill("qpos", s.data.qpos_mut(), &st.qpos)?;
         fill("qvel", s.data.qvel_mut(), &st.qvel)?;
         fill("ctrl", s.data.ctrl_mut(), &st.ctrl)?;
-        fill("qacc_warmstart", s.data.qacc_warmstart_mut(), &st.qacc_warmstart)?;
         s.data.set_time(time);
         s.data.forward()?;
+        // mj_forward renormalises quaternions in qpos and overwrites the solver's warm start
+        // with the acceleration it found; put the saved values back so that stepping on
+        // repeats the original run bit for bit.
+        fill("qpos", s.data.qpos_mut(), &st.qpos)?;
+        fill("qacc_warmstart", s.data.qacc_warmstart_mut(), &st.qacc_warmstart)?;
         Ok(s)
     }
 }

@@ -16,6 +16,12 @@ enum Cmd {
     Render(cli::render::RenderArgs),
     /// List a scene's bodies, joints, actuators and cameras.
     Info(cli::info::InfoArgs),
+    /// The surgical-tool library: list or regenerate it.
+    Tools(graspsim::tools::cli::ToolsArgs),
+    /// Build, settle, save or load a generated scene.
+    Scene(graspsim::scenes::cli::SceneArgs),
+    /// Pictures of a scene from all its cameras (overview, top, oblique, wrist).
+    Views(graspsim::scenes::cli::RenderArgs),
     /// Run one closed-loop grasp trial.
     Run(cli::run::RunArgs),
     /// Measure physics and rendering speed.
@@ -28,6 +34,11 @@ fn main() -> ExitCode {
         Cmd::Info(args) => cli::info::run(&args),
         Cmd::Bench(args) => cli::bench::run(&args),
         Cmd::Run(args) => cli::run::run(&args),
+        Cmd::Tools(args) => graspsim::tools::cli::run(&args).map_err(Into::into),
+        Cmd::Scene(args) => graspsim::scenes::cli::run_scene(&args).map(|s| print!("{s}")).map_err(Into::into),
+        Cmd::Views(args) => graspsim::scenes::cli::run_render(&args)
+            .map(|v| v.iter().for_each(|p| println!("wrote {}", p.display())))
+            .map_err(Into::into),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

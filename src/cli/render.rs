@@ -7,17 +7,12 @@ use serde_json::json;
 use super::CliResult;
 use crate::camera::{Renderer, DEFAULT_SIZE, WRIST_CAMERA};
 use crate::images;
-use crate::scene;
-use crate::setup;
+use crate::trial::World;
 
 #[derive(Args, Debug)]
 pub struct RenderArgs {
-    /// Scene name (see `sim info --list`).
-    #[arg(long)]
-    pub scene: String,
-    /// Seed for generated scenes (file scenes ignore it).
-    #[arg(long, default_value_t = 0)]
-    pub seed: u64,
+    #[command(flatten)]
+    pub src: crate::scenes::cli::SceneSource,
     /// Image width and height in pixels.
     #[arg(long, default_value_t = DEFAULT_SIZE)]
     pub size: usize,
@@ -33,9 +28,9 @@ pub fn run(args: &RenderArgs) -> CliResult {
     if args.size == 0 || args.size > 4096 {
         return Err(format!("--size {}: must be between 1 and 4096 pixels", args.size).into());
     }
-    let mut sim = setup::start(scene::load_scene(&args.scene)?)?;
-    let mut renderer = Renderer::new(&sim.model, args.size, args.size)?;
-    let frame = renderer.render(&mut sim.data, &args.camera)?;
+    let mut world = World::open(&args.src)?;
+    let mut renderer = Renderer::new(&world.model, args.size, args.size)?;
+    let frame = renderer.render(&mut world.data, &args.camera)?;
     fs::create_dir_all(&args.out).map_err(|e| format!("{}: {e}", args.out.display()))?;
     images::save_depth_mm(&frame, &args.out.join("depth.png"))?;
     images::save_depth_preview(&frame, &args.out.join("depth_vis.png"))?;
@@ -44,7 +39,7 @@ pub fn run(args: &RenderArgs) -> CliResult {
     let pose = frame.pose.to_homogeneous();
     let rows: Vec<Vec<f64>> = (0..4).map(|r| (0..4).map(|c| pose[(r, c)]).collect()).collect();
     let camera = json!({
-        "camera": args.camera, "scene": args.scene,
+        "camera": args.camera, "scene": args.src.scene, "seed": args.src.seed,
         "width": k.width, "height": k.height, "fx": k.fx, "fy": k.fy, "cx": k.cx, "cy": k.cy,
         "pose": rows,
         "depth_units": "millimetres in depth.png; 0 = no reading",

@@ -9,11 +9,8 @@ use crate::trial::{run_trial, AttemptConfig, TrialResult, TrialSpec, World};
 
 #[derive(Args, Debug)]
 pub struct RunArgs {
-    /// Scene: single, clutter, or a file scene such as bar.
-    #[arg(long, default_value = "clutter")]
-    pub scene: String,
-    #[arg(long, default_value_t = 0)]
-    pub seed: u64,
+    #[command(flatten)]
+    pub src: crate::scenes::cli::SceneSource,
     /// Grasp source: oracle, or a network name.
     #[arg(long, default_value = "oracle")]
     pub grasp: String,
@@ -43,14 +40,12 @@ pub fn run(args: &RunArgs) -> CliResult {
     if let Some(dir) = &args.frames {
         std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
     }
-    let mut sim = crate::setup::start(crate::scene::load_scene(&args.scene)?)?;
-    let _ = &mut sim;
-    let mut world = World::discover(sim.model.clone(), sim.data)?;
+    let mut world = World::open(&args.src)?;
     let spec = TrialSpec {
-        scene: &args.scene,
-        seed: args.seed,
-        clutter: args.scene == "clutter",
-        attempt: AttemptConfig { open_loop: args.open_loop, move_object: args.move_object.then_some(args.seed), frames_dir: args.frames.clone(), ..Default::default() },
+        scene: &args.src.scene,
+        seed: args.src.seed,
+        clutter: world.objects.len() > 1,
+        attempt: AttemptConfig { open_loop: args.open_loop, move_object: args.move_object.then_some(args.src.seed), frames_dir: args.frames.clone(), ..Default::default() },
     };
     let result = run_trial(&mut world, source.as_mut(), &spec)?;
     if args.json {

@@ -76,3 +76,37 @@ impl World {
     }
 }
 
+
+impl World {
+    /// Open a scene by name: generated scenes (single, clutter) are laid out from the seed and
+    /// settled; file scenes (empty, bar) are loaded as they are. The arm starts at home.
+    pub fn open(src: &crate::scenes::cli::SceneSource) -> Result<World, crate::scenes::ScenesError> {
+        use crate::scenes::cli::{is_generated, open};
+        if src.load.is_some() || is_generated(&src.scene) {
+            let scene = open(src)?;
+            let objects = scene
+                .objects
+                .iter()
+                .map(|o| WorldObject { name: o.instance.clone(), kind: o.tool.clone(), body: o.body, qpos_adr: o.qpos_adr, dof_adr: o.dof_adr })
+                .collect();
+            let model = scene.model.clone();
+            let drop_xy = match model.id(ObjKind::Site, "bin_drop") {
+                Ok(site) => {
+                    let mut d = scene.data;
+                    d.kinematics();
+                    let p = &d.site_xpos()[3 * site..3 * site + 3];
+                    let xy = [p[0], p[1]];
+                    return Ok(World::new(model, d, objects, xy)?);
+                }
+                Err(_) => [0.1, 0.45],
+            };
+            return Ok(World::new(model, scene.data, objects, drop_xy)?);
+        }
+        let model = Arc::new(crate::scene::load_scene(&src.scene).map_err(|e| match e {
+            crate::scene::SceneError::Unknown(n, k) => crate::scenes::ScenesError::UnknownScene(n, format!("single, clutter, {k}")),
+            crate::scene::SceneError::Mujoco(e) => crate::scenes::ScenesError::Mujoco(e),
+        })?);
+        let data = Data::new(model.clone())?;
+        Ok(World::discover(model, data)?)
+    }
+}

@@ -73,7 +73,7 @@ pub fn print_summary(r: &TrialResult) {
         println!(
             "  #{i}: {:<24} {:<12} {:>5.2} s sim, {} steps; ms/step render {:.2}, grasp {:.2}, control {:.2}, physics {:.2}  {}",
             a.tool,
-            if a.success { "success".to_string() } else { format!("{:?}", a.reason.unwrap()).to_lowercase() },
+            a.reason.map_or("success", |r| r.as_str()),
             a.sim_time_s,
             a.control_steps,
             t.render_ms,

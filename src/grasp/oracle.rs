@@ -1,7 +1,8 @@
 //! The oracle grasp source: analytic antipodal grasp maps from the simulator's ground truth.
 //!
 //! For every pixel of a graspable object (from a segmentation render) and each of `ANGLES`
-//! closing directions it measures the object's chord through the pixel, then keeps the
+//! closing directions it measures the object's outer extent through the pixel (the pads
+//! close on the outside of the object), then keeps the
 //! direction whose chord is narrowest and checks that the grasp is physically sound:
 //! - the chord fits the gripper's stroke with room to open around it;
 //! - the pixel lies in the central third of the chord (GG-CNN's label convention);
@@ -21,7 +22,7 @@ use crate::robot::MAX_OPENING;
 
 pub const ANGLES: usize = 12;
 /// Friction coefficient assumed for the antipodal test (below the pads' 1.0, for margin).
-pub const FRICTION: f32 = 0.5;
+pub const FRICTION: f32 = 1.0;
 /// Opening added around the object's width before closing, metres.
 pub const OPENING_MARGIN: f64 = 0.02;
 /// Pad size: thickness along the closing direction and width across it, metres.
@@ -129,17 +130,27 @@ impl Ctx<'_> {
         (z > 0.0).then_some(z)
     }
 
-    /// Distance (px) from (x, y) along (dx, dy) to the edge of object `label`, up to `limit`
-    /// (returns a value above `limit` if the object continues).
+    /// Distance (px) from (x, y) along (dx, dy) to the object's outermost edge within `limit`:
+    /// the pads close on the outside of the object, so gaps inside it (between the arms of
+    /// forceps, inside a ring handle) are spanned. Stops at another object or the image edge;
+    /// returns a value above `limit` if the object reaches past it.
     fn run(&self, x: usize, y: usize, dx: f32, dy: f32, label: i32, limit: f32) -> f32 {
+        let mut last = None;
         let mut t = 0.5;
         while t <= limit + 1.0 {
-            if self.label_at(x as f32 + dx * t, y as f32 + dy * t) != label {
-                return t - 0.5;
+            let l = self.label_at(x as f32 + dx * t, y as f32 + dy * t);
+            if l == label {
+                last = Some(t);
+            } else if l != -1 {
+                break;
             }
             t += 1.0;
         }
-        limit + 2.0
+        match last {
+            Some(t) if t > limit => limit + 2.0,
+            Some(t) => t + 0.5,
+            None => 0.0,
+        }
     }
 
     /// Is the object's outward normal at boundary point `end` within the friction cone
@@ -173,7 +184,8 @@ impl Ctx<'_> {
     fn pads_clear(&self, centre: (f32, f32), dir: (f32, f32), chord: f32, opening_px: f32, px_per_m: f32) -> bool {
         let across = (-dir.1, dir.0);
         let half_width = 0.5 * PAD_WIDTH as f32 * px_per_m;
-        let inner = 0.5 * chord + 1.0;
+        // Two pixels clear of the contact, so the object's own jagged edge does not count.
+        let inner = 0.5 * chord + 2.0;
         let outer = 0.5 * opening_px + PAD_THICKNESS as f32 * px_per_m;
         let mut floor = 0.0f32; // deepest reading = the surface the pads come down to
         let mut samples = Vec::with_capacity(40);

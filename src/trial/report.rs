@@ -15,6 +15,20 @@ pub enum Reason {
     Unstable,
 }
 
+impl Reason {
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Reason::NoGrasp => "no_grasp",
+            Reason::Missed => "missed",
+            Reason::Slipped => "slipped",
+            Reason::Collision => "collision",
+            Reason::Unreachable => "unreachable",
+            Reason::Timeout => "timeout",
+            Reason::Unstable => "unstable",
+        }
+    }
+}
+
 /// Mean wall-clock milliseconds per control step.
 #[derive(Debug, Clone, Copy, Default, Serialize)]
 pub struct StepTimes {

@@ -36,6 +36,17 @@ pub fn make_source(name: &str) -> Result<Box<dyn GraspSource>, String> {
 }
 
 pub fn run(args: &RunArgs) -> CliResult {
+    let result = trial(args)?;
+    if args.json {
+        println!("{}", serde_json::to_string(&result)?);
+    } else {
+        print_summary(&result);
+    }
+    Ok(())
+}
+
+/// Run the trial `args` describe and return its result.
+pub fn trial(args: &RunArgs) -> Result<TrialResult, Box<dyn std::error::Error>> {
     let mut source = make_source(&args.grasp)?;
     if let Some(dir) = &args.frames {
         std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
@@ -47,13 +58,21 @@ pub fn run(args: &RunArgs) -> CliResult {
         clutter: world.objects.len() > 1,
         attempt: AttemptConfig { open_loop: args.open_loop, move_object: args.move_object.then_some(args.src.seed), frames_dir: args.frames.clone(), ..Default::default() },
     };
-    let result = run_trial(&mut world, source.as_mut(), &spec)?;
-    if args.json {
-        println!("{}", serde_json::to_string(&result)?);
-    } else {
-        print_summary(&result);
+    Ok(run_trial(&mut world, source.as_mut(), &spec)?)
+}
+
+impl RunArgs {
+    /// A trial of `scene` with `seed` and the given grasp source, everything else default.
+    pub fn new(scene: &str, seed: u64, grasp: &str) -> RunArgs {
+        RunArgs {
+            src: crate::scenes::cli::SceneSource { scene: scene.into(), seed, objects: None, tool: None, split: None, load: None },
+            grasp: grasp.into(),
+            open_loop: false,
+            move_object: false,
+            frames: None,
+            json: false,
+        }
     }
-    Ok(())
 }
 
 pub fn print_summary(r: &TrialResult) {

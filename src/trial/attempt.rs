@@ -207,9 +207,9 @@ fn approach_and_grasp(
         if target_object.is_none() {
             target_object = nearest_object(world, &g);
         }
-        let r = (g.position[0].powi(2) + g.position[1].powi(2)).sqrt();
-        if !(0.25..=0.8).contains(&r) {
-            return fail(Reason::Unreachable, name_of(world, target_object), Some(g), format!("grasp {r:.3} m from the base axis"));
+        if clock.steps % 10 == 1 && !reachable(world, &g) {
+            let r = (g.position[0].powi(2) + g.position[1].powi(2)).sqrt();
+            return fail(Reason::Unreachable, name_of(world, target_object), Some(g), format!("no arm pose reaches the grasp {r:.3} m from the base axis"));
         }
         let tcp = robot.tcp_position(&world.data);
         let goal_z = g.floor_z + GRASP_TCP_ABOVE_FLOOR;
@@ -333,6 +333,15 @@ fn close_lift_check(world: &mut World, ctl: &mut ResolvedRate, g: WorldGrasp, ta
     } else {
         fail(Reason::Missed, tool, Some(g), format!("rose {:.0} mm", max_rise * 1e3))
     }
+}
+
+/// Can the arm put the TCP at the grasp, pointing down? (IK from the current joints.)
+fn reachable(world: &World, g: &WorldGrasp) -> bool {
+    let robot = &world.robot;
+    let mut scratch = world.data.clone();
+    let goal = Point3::new(g.position[0], g.position[1], g.floor_z + GRASP_TCP_ABOVE_FLOOR);
+    let q = robot.arm_q(&world.data);
+    crate::kinematics::solve_ik(&mut scratch, robot, robot.tcp_site, &goal, &crate::robot::top_down_rotation(g.yaw), &q).is_ok()
 }
 
 /// The object both pads touch, if any.

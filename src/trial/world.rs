@@ -63,11 +63,11 @@ impl World {
         (0..self.objects.len()).map(|i| self.object_com(i)).collect()
     }
 
-    /// Objects still lying in the work area (not lifted away or dropped in the bin).
+    /// Objects still lying on the table: not lifted, not dropped in the bin, not fallen off.
     pub fn on_table(&self, i: usize) -> bool {
         let p = self.object_com(i);
-        let d = ((p.x - crate::robot::WORK_CENTER[0]).powi(2) + (p.y - crate::robot::WORK_CENTER[1]).powi(2)).sqrt();
-        d < 0.3 && p.z < 0.05 && p.z > -0.05
+        let to_drop = ((p.x - self.drop_xy[0]).powi(2) + (p.y - self.drop_xy[1]).powi(2)).sqrt();
+        to_drop > 0.15 && p.z < 0.05 && p.z > -0.01
     }
 
     /// Object index each geom id in a segmentation render belongs to.

@@ -62,7 +62,6 @@ fn every_tool_settles_on_the_table_chunk2() {
 #[test]
 fn depth_camera_sees_thickness_of_every_type() {
     let mut checked = Vec::new();
-    let mut renderer: Option<Renderer> = None;
     for kind in ToolKind::ALL {
         let t = tools::catalog().into_iter().find(|t| t.kind == kind && t.split == Split::Seen).unwrap();
         let spec = SceneSpec {
@@ -74,8 +73,7 @@ fn depth_camera_sees_thickness_of_every_type() {
         let mut s = Scene::build(spec).unwrap();
         assert!(s.settle().unwrap().settled, "{} did not settle", t.name);
         // One renderer per model (it holds a copy of the model).
-        renderer = Some(Renderer::new(&s.model, 480, 480).unwrap());
-        let r = renderer.as_mut().unwrap();
+        let mut r = Renderer::new(&s.model, 480, 480).unwrap();
         let frame = r.render(&mut s.data, TOP_CAMERA).unwrap();
         let ids = r.render_geom_ids(&mut s.data, TOP_CAMERA).unwrap();
         let table = s.model.id(ObjKind::Geom, "table").unwrap() as i32;

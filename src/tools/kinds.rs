@@ -265,6 +265,14 @@ struct Rings {
     ratchet: bool,
 }
 
+/// Where to pinch a ring-handled tool: across the box lock, moved back towards the centre
+/// of mass (the rings are heavy) as far as the lock's back edge, where the pads also take
+/// the converging shanks.
+fn lock_grasp(b: &Builder, p: &Rings) -> [f64; 2] {
+    let com = b.com_xy()[0];
+    [r2(com.clamp(p.lock_x - 0.5 * p.ll, p.lock_x)), 0.0]
+}
+
 /// Rings, shanks, box lock and pivot screw. Returns the x where the jaws/blades start.
 fn ringed(b: &mut Builder, p: &Rings) -> f64 {
     let cx = p.rx + p.rw;
@@ -369,7 +377,8 @@ fn scissors(rng: &mut ChaCha8Rng, metz: bool, unseen: bool) -> Design {
     let h = (tip[1] - pts[n - 2][1]).atan2(tip[0] - pts[n - 2][0]);
     b.bulb("tip", tip, 2.5, 0.5 * w1, 0.5 * tb, h);
     let _ = l;
-    Design { b, grasp: ([p.lock_x, 0.0], "box_lock", FRAC_PI_2) }
+    let g = lock_grasp(&b, &p);
+    Design { b, grasp: (g, "box_lock", FRAC_PI_2) }
 }
 
 fn hemostat(rng: &mut ChaCha8Rng, unseen: bool, variant: usize) -> Design {
@@ -426,7 +435,8 @@ fn hemostat(rng: &mut ChaCha8Rng, unseen: bool, variant: usize) -> Design {
         pts = v;
     }
     b.poly("jaw", &pts, w0, w1, tj);
-    Design { b, grasp: ([p.lock_x, 0.0], "box_lock", FRAC_PI_2) }
+    let g = lock_grasp(&b, &p);
+    Design { b, grasp: (g, "box_lock", FRAC_PI_2) }
 }
 
 fn needle_holder(rng: &mut ChaCha8Rng, unseen: bool) -> Design {
@@ -457,7 +467,8 @@ fn needle_holder(rng: &mut ChaCha8Rng, unseen: bool) -> Design {
         let tj = u(rng, 4.5, 5.0);
         b.taper("jaw", [x0, 0.0], [l - 1.5, 0.0], w0, w1, tj, 3);
         b.bulb("tip", [l - 1.5, 0.0], 1.5, 0.5 * w1, 0.5 * tj, 0.0);
-        Design { b, grasp: ([p.lock_x, 0.0], "box_lock", FRAC_PI_2) }
+        let g = lock_grasp(&b, &p);
+    Design { b, grasp: (g, "box_lock", FRAC_PI_2) }
     } else {
         // Castroviejo: two bowed spring arms, a latch, a small pivot and short fine jaws.
         let l = u(rng, 140.0, 152.0);

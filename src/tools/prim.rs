@@ -240,6 +240,20 @@ impl Builder {
         self.push(role, Shape::Ellipsoid { c: [r2(c[0]), r2(c[1]), r2(rz)], radii: [r2(rx), r2(ry), r2(rz)], yaw });
     }
 
+    /// Centre of mass of all parts (uniform density), x and y, mm.
+    pub fn com_xy(&self) -> [f64; 2] {
+        let mut m = 0.0;
+        let mut c = [0.0; 2];
+        for p in &self.parts {
+            let v = p.shape.volume();
+            let (a, b) = p.shape.aabb();
+            m += v;
+            c[0] += v * 0.5 * (a[0] + b[0]);
+            c[1] += v * 0.5 * (a[1] + b[1]);
+        }
+        [c[0] / m, c[1] / m]
+    }
+
     /// Bounds of all parts: (min, max), mm.
     pub fn aabb(&self) -> ([f64; 3], [f64; 3]) {
         let mut lo = [f64::MAX; 3];

@@ -4,7 +4,7 @@
 //!
 //! All lengths are millimetres in the tool frame (x from the back end towards the tip,
 //! y across, z up from the flat underside at z = 0).
-use std::f64::consts::{FRAC_PI_2, PI};
+use std::f64::consts::FRAC_PI_2;
 
 use rand::Rng;
 use rand_chacha::ChaCha8Rng;
@@ -193,12 +193,11 @@ fn tissue_forceps(rng: &mut ChaCha8Rng, unseen: bool) -> Design {
     let mut b = Builder::default();
     let t = u(rng, 1.9, 2.3);
     let jl = u(rng, 12.0, 15.0);
-    let (l, g, tip_w, tip_x);
     if !unseen {
-        l = u(rng, 130.0, 160.0);
+        let l = u(rng, 130.0, 160.0);
         let wb = u(rng, 9.0, 11.0);
-        tip_w = u(rng, 3.0, 4.0);
-        g = u(rng, 5.0, 8.0);
+        let tip_w = u(rng, 3.0, 4.0);
+        let g = u(rng, 5.0, 8.0);
         b.plate("joint", [0.5 * jl, 0.0], jl, 2.0 * wb, t + 0.5);
         let arm = [[jl - 2.0, 0.5 * wb], [0.55 * l, 0.25 * (wb + g) + 0.5], [l, 0.5 * g + 0.5 * tip_w]];
         forceps_arms(&mut b, &arm, wb, tip_w, t);
@@ -206,15 +205,14 @@ fn tissue_forceps(rng: &mut ChaCha8Rng, unseen: bool) -> Design {
             let a = lerp2(arm[0], arm[1], 0.55);
             b.bar_z("grip", [a[0] - 11.0, s * a[1]], [a[0] + 11.0, s * a[1]], 0.8 * wb, t - 1.0, 1.5, 0.0);
         }
-        tip_x = l;
-        Design::finish_teeth(&mut b, tip_x, g, tip_w, t);
+        Design::finish_teeth(&mut b, l, g, t);
         Design { b, grasp: ([jl + 12.0, 0.0], "arms", FRAC_PI_2) }
     } else {
         // Adson: a broad flat grip that steps down to a long fine tip.
-        l = u(rng, 118.0, 126.0);
+        let l = u(rng, 118.0, 126.0);
         let wb = u(rng, 11.5, 13.0);
-        tip_w = u(rng, 2.0, 2.6);
-        g = u(rng, 4.0, 6.0);
+        let tip_w = u(rng, 2.0, 2.6);
+        let g = u(rng, 4.0, 6.0);
         b.plate("joint", [0.5 * jl, 0.0], jl, 2.0 * wb, t + 0.5);
         let xs = 0.52 * l;
         for s in [1.0, -1.0] {
@@ -231,16 +229,14 @@ fn tissue_forceps(rng: &mut ChaCha8Rng, unseen: bool) -> Design {
                 b.bar_z("grip", [x, s * (yc - 0.35 * wb)], [x, s * (yc + 0.35 * wb)], 1.6, t - 1.0, 1.5, 0.0);
             }
         }
-        tip_x = l;
-        Design::finish_teeth(&mut b, tip_x, g, tip_w, t);
+        Design::finish_teeth(&mut b, l, g, t);
         Design { b, grasp: ([jl + 14.0, 0.0], "arms", FRAC_PI_2) }
     }
 }
 
 impl Design {
     /// Rat teeth at the tips of a forceps (1 on one arm, 2 on the other), pointing inwards.
-    fn finish_teeth(b: &mut Builder, tip_x: f64, g: f64, tip_w: f64, t: f64) {
-        let _ = tip_w;
+    fn finish_teeth(b: &mut Builder, tip_x: f64, g: f64, t: f64) {
         let y_edge = 0.5 * g;
         b.bar("teeth", [tip_x - 1.0, y_edge + 0.3], [tip_x - 1.0, 0.3], 1.6, t);
         b.bar("teeth", [tip_x - 4.0, -y_edge - 0.3], [tip_x - 4.0, -0.3], 1.6, t);
@@ -304,7 +300,6 @@ fn ringed(b: &mut Builder, p: &Rings) -> f64 {
 
 fn scissors(rng: &mut ChaCha8Rng, metz: bool, unseen: bool) -> Design {
     let mut b = Builder::default();
-    let l;
     let mut p = Rings {
         rx: u(rng, 8.5, 10.0),
         ry: u(rng, 7.5, 8.8),
@@ -324,7 +319,7 @@ fn scissors(rng: &mut ChaCha8Rng, metz: bool, unseen: bool) -> Design {
     let (w0, w1, tb);
     let pts: Vec<[f64; 2]>;
     if !metz {
-        l = u(rng, 150.0, 175.0);
+        let l = u(rng, 150.0, 175.0);
         p.lock_x = r2(u(rng, 0.56, 0.6) * l);
         w0 = u(rng, 9.0, 11.0);
         w1 = u(rng, 4.0, 5.5);
@@ -340,7 +335,7 @@ fn scissors(rng: &mut ChaCha8Rng, metz: bool, unseen: bool) -> Design {
             vec![[x0, 0.0], [x0 + 0.5 * bl, 0.0], [x0 + bl, 0.0]]
         };
     } else {
-        l = if unseen { u(rng, 200.0, 215.0) } else { u(rng, 175.0, 200.0) };
+        let l = if unseen { u(rng, 200.0, 215.0) } else { u(rng, 175.0, 200.0) };
         p.lock_x = r2(u(rng, 0.7, 0.73) * l);
         p.ws = u(rng, 3.8, 4.4);
         p.ll = u(rng, 9.0, 10.5);
@@ -376,7 +371,6 @@ fn scissors(rng: &mut ChaCha8Rng, metz: bool, unseen: bool) -> Design {
     let n = pts.len();
     let h = (tip[1] - pts[n - 2][1]).atan2(tip[0] - pts[n - 2][0]);
     b.bulb("tip", tip, 2.5, 0.5 * w1, 0.5 * tb, h);
-    let _ = l;
     let g = lock_grasp(&b, &p);
     Design { b, grasp: (g, "box_lock", FRAC_PI_2) }
 }
@@ -568,7 +562,6 @@ fn probe(rng: &mut ChaCha8Rng, unseen: bool) -> Design {
         }
         b.bulb("bulb", p0, 1.9, 1.9, 1.6, 0.0);
         b.bulb("bulb", p4, 1.9, 1.9, 1.6, 0.0);
-        let _ = PI;
         Design { b, grasp: ([0.5 * (p0[0] + p1[0]) + 6.0, 0.0], "spatula", FRAC_PI_2) }
     }
 }

@@ -518,7 +518,7 @@ impl Scene {
         for _ in 0..8 {
             let before: Vec<u64> = self.data.qpos().iter().map(|x| x.to_bits()).collect();
             self.data.forward()?;
-            if self.data.qpos().iter().map(|x| x.to_bits()).eq(before.into_iter()) {
+            if self.data.qpos().iter().map(|x| x.to_bits()).eq(before) {
                 break;
             }
         }

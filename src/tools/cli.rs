@@ -75,7 +75,7 @@ pub fn run(args: &ToolsArgs) -> Result<(), ToolsError> {
 /// The library listing: a table, or (json) a JSON list of index entries.
 pub fn list(json: bool, split: Option<Split>) -> String {
     let infos: Vec<ToolInfo> =
-        catalog().iter().filter(|t| split.map_or(true, |s| t.split == s)).map(|t| t.info()).collect();
+        catalog().iter().filter(|t| split.is_none_or(|s| t.split == s)).map(|t| t.info()).collect();
     if json {
         let mut s = serde_json::to_string_pretty(&infos).expect("index serialises");
         s.push('\n');

@@ -167,6 +167,7 @@ impl Builder {
 
     /// A flat bar (box) whose centre line runs from `a` to `b`, width `w`, thickness `t`,
     /// underside at `z0`; `ext` lengthens it at both ends (to close joints of polylines).
+    #[allow(clippy::too_many_arguments)]
     pub fn bar_z(&mut self, role: &'static str, a: [f64; 2], b: [f64; 2], w: f64, z0: f64, t: f64, ext: f64) {
         let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
         let len = (dx * dx + dy * dy).sqrt();
@@ -199,6 +200,7 @@ impl Builder {
     }
 
     /// A straight bar tapering from `w0` to `w1` in `n` steps.
+    #[allow(clippy::too_many_arguments)]
     pub fn taper(&mut self, role: &'static str, a: [f64; 2], b: [f64; 2], w0: f64, w1: f64, t: f64, n: usize) {
         let pts: Vec<[f64; 2]> =
             (0..=n).map(|i| lerp2(a, b, i as f64 / n as f64)).collect();
@@ -216,6 +218,7 @@ impl Builder {
 
     /// A closed ring of `n` capsules along an ellipse (centre-line semi-axes `rx`, `ry`,
     /// turned `rot`), wire radius `rw`: a non-convex handle from convex pieces.
+    #[allow(clippy::too_many_arguments)]
     pub fn ring(&mut self, role: &'static str, c: [f64; 2], rx: f64, ry: f64, rot: f64, rw: f64, n: usize) {
         let pts: Vec<[f64; 2]> = (0..n)
             .map(|i| {

@@ -167,6 +167,7 @@ impl Builder {
 
     /// A flat bar (box) whose centre line runs from `a` to `b`, width `w`, thickness `t`,
     /// underside at `z0`; `ext` lengthens it at both ends (to close joints of polylines).
+    #[allow(clippy::too_many_arguments)]
     pub fn bar_z(&mut self, role: &'static str, a: [f64; 2], b: [f64; 2], w: f64, z0: f64, t: f64, ext: f64) {
         let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
         let len = (dx * dx + dy * dy).sqrt();
@@ -199,6 +200,7 @@ impl Builder {
     }
 
     /// A straight bar tapering from `w0` to `w1` in `n` steps.
+    #[allow(clippy::too_many_arguments)]
     pub fn taper(&mut self, role: &'static str, a: [f64; 2], b: [f64; 2], w0: f64, w1: f64, t: f64, n: usize) {
         let pts: Vec<[f64; 2]> =
             (0..=n).map(|i| lerp2(a, b, i as f64 / n as f64)).collect();
@@ -216,6 +218,7 @@ impl Builder {
 
     /// A closed ring of `n` capsules along an ellipse (centre-line semi-axes `rx`, `ry`,
     /// turned `rot`), wire radius `rw`: a non-convex handle from convex pieces.
+    #[allow(clippy::too_many_arguments)]
     pub fn ring(&mut self, role: &'static str, c: [f64; 2], rx: f64, ry: f64, rot: f64, rw: f64, n: usize) {
         let pts: Vec<[f64; 2]> = (0..n)
             .map(|i| {
@@ -238,6 +241,20 @@ impl Builder {
     pub fn bulb(&mut self, role: &'static str, c: [f64; 2], rx: f64, ry: f64, rz: f64, yaw: f64) {
         let yaw = (yaw * 1e6).round() / 1e6;
         self.push(role, Shape::Ellipsoid { c: [r2(c[0]), r2(c[1]), r2(rz)], radii: [r2(rx), r2(ry), r2(rz)], yaw });
+    }
+
+    /// Centre of mass of all parts (uniform density), x and y, mm.
+    pub fn com_xy(&self) -> [f64; 2] {
+        let mut m = 0.0;
+        let mut c = [0.0; 2];
+        for p in &self.parts {
+            let v = p.shape.volume();
+            let (a, b) = p.shape.aabb();
+            m += v;
+            c[0] += v * 0.5 * (a[0] + b[0]);
+            c[1] += v * 0.5 * (a[1] + b[1]);
+        }
+        [c[0] / m, c[1] / m]
     }
 
     /// Bounds of all parts: (min, max), mm.

@@ -13,9 +13,15 @@ deps:
 build: deps
 	$(CARGO) build --release --bin sim
 
+SEED ?= 3
+
 run: build
-	$(SIM) render --scene bar --out $(OUT)/bar
-	@echo "wrist-camera pictures of the bar scene: $(OUT)/bar/{rgb.png,depth.png,depth_vis.png,camera.json}"
+	rm -rf $(OUT)/frames && mkdir -p $(OUT)/frames
+	$(SIM) render --scene clutter --seed $(SEED) --out $(OUT)/clutter
+	$(SIM) run --scene clutter --seed $(SEED) --frames $(OUT)/frames --save $(OUT)/trial.json
+	@echo "wrist camera at the start: $(OUT)/clutter/{rgb.png,depth.png,depth_vis.png,camera.json}"
+	@echo "one picture per control step (depth, oracle quality, chosen grasp): $(OUT)/frames/"
+	@echo "trial result: $(OUT)/trial.json"
 
 test: deps
 	$(CARGO) test --release

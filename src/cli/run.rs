@@ -26,6 +26,9 @@ pub struct RunArgs {
     /// Print one JSON object on stdout.
     #[arg(long)]
     pub json: bool,
+    /// Also write the JSON result to this file.
+    #[arg(long)]
+    pub save: Option<PathBuf>,
 }
 
 pub fn make_source(name: &str) -> Result<Box<dyn GraspSource>, String> {
@@ -37,6 +40,9 @@ pub fn make_source(name: &str) -> Result<Box<dyn GraspSource>, String> {
 
 pub fn run(args: &RunArgs) -> CliResult {
     let result = trial(args)?;
+    if let Some(path) = &args.save {
+        std::fs::write(path, serde_json::to_string_pretty(&result)? + "\n").map_err(|e| format!("{}: {e}", path.display()))?;
+    }
     if args.json {
         println!("{}", serde_json::to_string(&result)?);
     } else {
@@ -71,6 +77,7 @@ impl RunArgs {
             move_object: false,
             frames: None,
             json: false,
+            save: None,
         }
     }
 }

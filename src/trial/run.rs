@@ -13,6 +13,8 @@ use crate::mujoco::MjError;
 use crate::robot::{HOME_Q, MAX_OPENING};
 
 pub const MAX_FAILURES_IN_ROW: usize = 3;
+/// TCP height at which a carried tool is released over the bin (its walls are 60 mm tall).
+const DROP_HEIGHT: f64 = 0.13;
 
 pub struct TrialSpec<'a> {
     pub scene: &'a str,
@@ -84,9 +86,12 @@ fn drop_in_bin(world: &mut World) -> Result<(), MjError> {
     let robot = world.robot.clone();
     let yaw = gripper_yaw(&robot, &world.data);
     let [x, y] = world.drop_xy;
+    // Carry high, then lower into the bin so the tool drops a few centimetres, not bounces out.
     servo_to(world, TopDownPose { position: Point3::new(x, y, 0.3), yaw }, 4.0)?;
+    servo_to(world, TopDownPose { position: Point3::new(x, y, DROP_HEIGHT), yaw }, 2.0)?;
     robot.command_opening(&mut world.data, MAX_OPENING);
-    servo_to(world, TopDownPose { position: Point3::new(x, y, 0.3), yaw }, 0.6)?;
+    servo_to(world, TopDownPose { position: Point3::new(x, y, DROP_HEIGHT), yaw }, 0.6)?;
+    servo_to(world, TopDownPose { position: Point3::new(x, y, 0.3), yaw }, 2.0)?;
     go_home(world)
 }
 

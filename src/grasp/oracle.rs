@@ -8,8 +8,9 @@
 //! - the pixel lies in the central third of the chord (GG-CNN's label convention);
 //! - both contacts are antipodal: the object's outward boundary normal at each end lies within
 //!   the friction cone around the closing direction;
-//! - the pads' sweep, from fully open to the contacts, crosses nothing standing higher than
-//!   the surface under them (other tools, or other parts of the same tool such as ring handles).
+//! - the pads, which come down to the highest surface under their sweep from fully open to
+//!   the contacts (the table, or a tool the grasped one lies on), still close on the part's
+//!   sides: it stands at least `MIN_PINCH` above that surface.
 //! Quality then falls off with distance from the object's centre of mass (in the world, from
 //! the simulator), because long steel tools held far from it twist out of the pads.
 use std::f32::consts::PI;
@@ -30,8 +31,8 @@ pub const PAD_THICKNESS: f64 = 0.008;
 pub const PAD_WIDTH: f64 = 0.022;
 /// Scale of the centre-of-mass preference, metres.
 pub const COM_SCALE: f64 = 0.05;
-/// Anything this much higher than the surface under the pads blocks them, metres.
-pub const BLOCK_HEIGHT: f32 = 0.001;
+/// The grasped part must rise this far above the surface the pads come down to, metres.
+pub const MIN_PINCH: f32 = 0.0015;
 
 /// What the oracle may know about the scene: which object each pixel shows and where each
 /// object's centre of mass is.
@@ -89,7 +90,7 @@ impl Oracle {
                 }
                 let opening_m = ((chord / px_per_m) as f64 + OPENING_MARGIN).min(MAX_OPENING);
                 let opening_px = opening_m as f32 * px_per_m;
-                if !ctx.pads_clear((c, r), (dx, dy), chord, opening_px, px_per_m) {
+                if !ctx.pads_clear((c, r), (dx, dy), chord, opening_px, px_per_m, z) {
                     continue;
                 }
                 let Some(p) = frame.deproject(col, row) else { continue };
@@ -179,16 +180,17 @@ impl Ctx<'_> {
         cos >= (1.0 / (1.0 + FRICTION * FRICTION).sqrt())
     }
 
-    /// Pads sweep from the open position to the contacts on both sides; nothing there may
-    /// stand higher than the surface under the pads.
-    fn pads_clear(&self, centre: (f32, f32), dir: (f32, f32), chord: f32, opening_px: f32, px_per_m: f32) -> bool {
+    /// Pads sweep from the open position to the contacts on both sides. They come down to
+    /// the highest surface under that sweep (the table, or a tool the grasped one lies on), and
+    /// the grasped part must stand at least `MIN_PINCH` above it, so the pads close on its
+    /// sides and not on its top. `z_object` is the object's depth at the grasp centre.
+    fn pads_clear(&self, centre: (f32, f32), dir: (f32, f32), chord: f32, opening_px: f32, px_per_m: f32, z_object: f32) -> bool {
         let across = (-dir.1, dir.0);
         let half_width = 0.5 * PAD_WIDTH as f32 * px_per_m;
         // Two pixels clear of the contact, so the object's own jagged edge does not count.
         let inner = 0.5 * chord + 2.0;
         let outer = 0.5 * opening_px + PAD_THICKNESS as f32 * px_per_m;
-        let mut floor = 0.0f32; // deepest reading = the surface the pads come down to
-        let mut samples = Vec::with_capacity(40);
+        let mut floor = f32::INFINITY; // nearest reading = highest surface the pads meet
         for side in [1.0f32, -1.0] {
             for i in 0..5 {
                 let t = inner + (outer - inner) * i as f32 / 4.0;
@@ -197,15 +199,12 @@ impl Ctx<'_> {
                     let x = centre.0 + side * dir.0 * t + across.0 * s;
                     let y = centre.1 + side * dir.1 * t + across.1 * s;
                     match self.depth_at(x, y) {
-                        Some(z) => {
-                            floor = floor.max(z);
-                            samples.push(z);
-                        }
+                        Some(z) => floor = floor.min(z),
                         None => return false,
                     }
                 }
             }
         }
-        samples.iter().all(|&z| z >= floor - BLOCK_HEIGHT * 1.5)
+        floor - z_object >= MIN_PINCH
     }
 }

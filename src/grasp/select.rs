@@ -4,7 +4,7 @@
 use nalgebra::{Point3, Vector3};
 
 use super::maps::{find_grasps, gaussian_blur, GraspCandidate, GraspMaps, PeakParams};
-use super::oracle::PAD_THICKNESS;
+use super::oracle::{OPENING_MARGIN, PAD_THICKNESS, PAD_WIDTH};
 use crate::camera::Frame;
 use crate::control::nearest_gripper_yaw;
 use crate::robot::MAX_OPENING;
@@ -60,18 +60,25 @@ pub fn to_world(frame: &Frame, g: &GraspCandidate) -> Option<WorldGrasp> {
     let dir_world = frame.pose.rotation * Vector3::new(c, -s, 0.0);
     let yaw = dir_world.y.atan2(dir_world.x);
     let opening = (g.width_px as f64 / px_per_m).clamp(0.0, MAX_OPENING);
-    // Floor: the deepest surface under the pads' footprint at the open position.
-    let reach = 0.5 * opening + 0.5 * PAD_THICKNESS;
-    let mut floor_z = f64::INFINITY;
+    // Floor: the highest surface under the pads' footprint, from fully open to just outside
+    // the grasped part (the oracle applies the same rule).
+    let reach = 0.5 * opening + PAD_THICKNESS;
+    let inner = 0.5 * (g.width_px as f64 / px_per_m - OPENING_MARGIN).max(0.0) + 2.0 / px_per_m;
+    let half_width = 0.5 * PAD_WIDTH;
+    let mut floor_z = f64::NEG_INFINITY;
     for side in [-1.0, 1.0] {
-        for t in [0.6, 0.8, 1.0] {
-            let d = side * reach * t * px_per_m;
-            let (u, v) = (g.col as f64 + c * d, g.row as f64 - s * d);
-            if u < 0.0 || v < 0.0 || u >= frame.width() as f64 || v >= frame.height() as f64 {
-                continue;
-            }
-            if let Some(p) = frame.deproject(u as usize, v as usize) {
-                floor_z = floor_z.min(p.z);
+        for i in 0..5 {
+            let t = inner + (reach - inner).max(0.0) * i as f64 / 4.0;
+            for j in 0..5 {
+                let a = -half_width + 2.0 * half_width * j as f64 / 4.0;
+                let (du, dv) = (side * t * c - a * s, -side * t * s - a * c);
+                let (u, v) = (g.col as f64 + du * px_per_m, g.row as f64 + dv * px_per_m);
+                if u < 0.0 || v < 0.0 || u >= frame.width() as f64 - 0.5 || v >= frame.height() as f64 - 0.5 {
+                    continue;
+                }
+                if let Some(p) = frame.deproject(u.round() as usize, v.round() as usize) {
+                    floor_z = floor_z.max(p.z);
+                }
             }
         }
     }

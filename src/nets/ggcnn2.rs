@@ -1,0 +1,102 @@
+//! GG-CNN2 (Morrison et al., IJRR 2020), as in dougsm/ggcnn `models/ggcnn2.py`: 66,676 parameters.
+//! Field names `f0 … f18` are the indices of PyTorch's `features` Sequential, so `features.N.*`
+//! state-dict keys map onto `fN.*`.
+
+use burn::module::Module;
+use burn::tensor::module::max_pool2d;
+use burn::tensor::ops::MaxPoolOptions;
+use burn::tensor::{Tensor, TensorData};
+
+use super::init::Init;
+use super::layers::{fused_heads, Conv};
+
+#[derive(Module, Debug)]
+pub struct GgCnn2 {
+    pub f0: Conv,
+    pub f2: Conv,
+    pub f5: Conv,
+    pub f7: Conv,
+    pub f10: Conv,
+    pub f12: Conv,
+    pub f15: Conv,
+    pub f18: Conv,
+    pub pos_output: Conv,
+    pub cos_output: Conv,
+    pub sin_output: Conv,
+    pub width_output: Conv,
+}
+
+fn pool2(x: Tensor<4>) -> Tensor<4> {
+    max_pool2d(x, MaxPoolOptions::new([2, 2]).with_stride([2, 2]))
+}
+
+/// Bilinear ×2 upsampling with `align_corners = true` (PyTorch's `UpsamplingBilinear2d`), written
+/// as two small matrix products so that it is exact, differentiable and GEMM-bound.
+pub fn upsample2_align_corners(x: Tensor<4>) -> Tensor<4> {
+    let [n, c, h, w] = x.dims();
+    let device = x.device();
+    let ah = interp_matrix(h, 2 * h);
+    let aw = interp_matrix(w, 2 * w);
+    let ah = Tensor::<2>::from_data(TensorData::new(ah, [2 * h, h]), &device);
+    let awt = Tensor::<2>::from_data(TensorData::new(aw, [2 * w, w]), &device).transpose();
+    // Rows: [n*c, h, w] x [w, 2w] -> [n*c, h, 2w]
+    let y = x.reshape([n * c, h, w]).matmul(awt.unsqueeze::<3>());
+    // Columns: [2h, h] x [n*c, h, 2w] -> [n*c, 2h, 2w]
+    let y = ah.unsqueeze::<3>().matmul(y);
+    y.reshape([n, c, 2 * h, 2 * w])
+}
+
+/// Row-major `[out, inp]` linear-interpolation matrix with aligned corners.
+fn interp_matrix(inp: usize, out: usize) -> Vec<f32> {
+    let mut m = vec![0.0f32; out * inp];
+    for o in 0..out {
+        let src = if out > 1 { o as f64 * (inp - 1) as f64 / (out - 1) as f64 } else { 0.0 };
+        let i0 = (src.floor() as usize).min(inp - 1);
+        let i1 = (i0 + 1).min(inp - 1);
+        let f = (src - i0 as f64) as f32;
+        m[o * inp + i0] += 1.0 - f;
+        m[o * inp + i1] += f;
+    }
+    m
+}
+
+impl GgCnn2 {
+    pub fn new(init: &mut Init) -> Self {
+        Self {
+            f0: Conv::new(init, 1, 16, 11, 1, 5),
+            f2: Conv::new(init, 16, 16, 5, 1, 2),
+            f5: Conv::new(init, 16, 16, 5, 1, 2),
+            f7: Conv::new(init, 16, 16, 5, 1, 2),
+            f10: Conv::dilated(init, 16, 32, 5, 1, 4, 2),
+            f12: Conv::dilated(init, 32, 32, 5, 1, 8, 4),
+            f15: Conv::new(init, 32, 16, 3, 1, 1),
+            f18: Conv::new(init, 16, 16, 3, 1, 1),
+            pos_output: Conv::new(init, 16, 1, 1, 1, 0),
+            cos_output: Conv::new(init, 16, 1, 1, 1, 0),
+            sin_output: Conv::new(init, 16, 1, 1, 1, 0),
+            width_output: Conv::new(init, 16, 1, 1, 1, 0),
+        }
+    }
+
+    pub fn forward(&self, x: Tensor<4>) -> Tensor<4> {
+        let x = self.f0.forward(x, true);
+        let x = pool2(self.f2.forward(x, true));
+        let x = self.f5.forward(x, true);
+        let x = pool2(self.f7.forward(x, true));
+        let x = self.f10.forward(x, true);
+        let x = self.f12.forward(x, true);
+        let x = self.f15.forward(upsample2_align_corners(x), true);
+        let x = self.f18.forward(upsample2_align_corners(x), true);
+        fused_heads(&[&self.pos_output, &self.cos_output, &self.sin_output, &self.width_output], x)
+    }
+
+    pub fn macs(&self, h: usize, w: usize) -> u64 {
+        let mut m = self.f0.macs(h, w) + self.f2.macs(h, w);
+        let (h2, w2) = (h / 2, w / 2);
+        m += self.f5.macs(h2, w2) + self.f7.macs(h2, w2);
+        let (h4, w4) = (h2 / 2, w2 / 2);
+        m += self.f10.macs(h4, w4) + self.f12.macs(h4, w4);
+        m += self.f15.macs(2 * h4, 2 * w4) + self.f18.macs(4 * h4, 4 * w4);
+        m + 4 * self.pos_output.macs(4 * h4, 4 * w4)
+    }
+}

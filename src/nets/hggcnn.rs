@@ -1,0 +1,296 @@
+//! HGG-CNN (Hybrid Generative Grasping CNN) and its ablations, after the paper's text:
+//! normalised input → Inception block → norm → Dense block → norm → SE layer → norm →
+//! four transposed convolutions → the GG-CNN heads, 8,806,986 parameters.
+//!
+//! # Choices the paper leaves open (and why)
+//! * Normalisation = BatchNorm2d (affine: 2 parameters per channel, running stats are buffers).
+//! * Inception block on the 1-channel input, four branches of `b = 32` channels each: 1×1, 3×3
+//!   and 5×5 convs and a 3×3 max-pool followed by a 1×1 projection (GoogLeNet), ReLU after each
+//!   conv; every branch has stride 3 (GG-CNN's first downsampling), so the block yields
+//!   100×100×128 — the "upper layer of 100×100×128" the paper mentions.
+//! * Between Inception and Dense block a parameter-free 4×4/4 max-pool brings 100×100 to
+//!   25×25, GG-CNN's bottleneck resolution (a dense block at 100×100 would cost ~100 GMAC).
+//! * Dense block: `L = 16` layers of growth `k = 72`, each BN → ReLU → 3×3 conv → dropout(0.2)
+//!   on the concatenation of the block input and all earlier outputs; output 128 + 16·72 = 1280.
+//! * SE layer: global average pool → FC 1280→80 (reduction 16) → ReLU → FC 80→1280 → sigmoid →
+//!   channel scaling. A BatchNorm before and after it, as the paper's figure describes.
+//! * Four transposed convs mirror GG-CNN's decoder with one stride-1 layer first to reduce the
+//!   channel count: 3×3/1 1280→128 (25), 3×3/2 128→64 (50), 5×5/2 64→32 (100),
+//!   9×9/3 32→16 (301), ReLU after each; then four 2×2 heads → 300×300.
+//!
+//! # Parameter count (width 1.0)
+//! ```text
+//! BN(1)                                  2
+//! Inception 32·(1+1) + 32·(9+1) + 32·(25+1) + 32·(1+1)       1,280
+//! BN(128)                              256
+//! Dense Σ_{i<16} [2·c_i + 9·72·c_i + 72], c_i = 128+72i   6,948,352
+//! BN(1280)                           2,560
+//! SE 1280·80+80 + 80·1280+1280     206,160
+//! BN(1280)                           2,560
+//! convT 1280·128·9+128           1,474,688
+//! convT 128·64·9+64                 73,792
+//! convT 64·32·25+32                 51,232
+//! convT 32·16·81+16                 41,488
+//! heads 4·(16·4+1)                     260
+//! total                          8,802,630   (paper: 8,806,986; −0.05 %)
+//! ```
+//! The width multiplier scales every channel count (`b`, `k`, decoder widths; at least 4);
+//! depth and kernel sizes stay. Ablations drop blocks: `inception-ggcnn` (no Dense, no SE),
+//! `dense-ggcnn` (Inception replaced by GG-CNN's 9×9/3 conv to the same 4·b channels, no SE),
+//! `hggcnn-nose` (no SE; the two norms around it collapse to one).
+
+use burn::module::{Module, Param};
+use burn::nn::{BatchNorm, BatchNormConfig, Dropout, DropoutConfig};
+use burn::tensor::activation::{relu, sigmoid};
+use burn::tensor::module::max_pool2d;
+use burn::tensor::ops::MaxPoolOptions;
+use burn::tensor::Tensor;
+use serde::{Deserialize, Serialize};
+
+use super::init::Init;
+use super::layers::{fused_heads, Conv, ConvT};
+
+/// Configuration of HGG-CNN and its ablations (stored in weight files).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct HggConfig {
+    pub width: f32,
+    pub inception: bool,
+    pub dense: bool,
+    pub se: bool,
+    pub branch: usize,
+    pub growth: usize,
+    pub layers: usize,
+    pub se_reduction: usize,
+    pub dropout: f64,
+    pub decoder: [usize; 4],
+}
+
+impl HggConfig {
+    /// The paper's full network.
+    pub fn full() -> Self {
+        Self {
+            width: 1.0,
+            inception: true,
+            dense: true,
+            se: true,
+            branch: 32,
+            growth: 72,
+            layers: 16,
+            se_reduction: 16,
+            dropout: 0.2,
+            decoder: [128, 64, 32, 16],
+        }
+    }
+
+    pub fn with_width(mut self, width: f32) -> Self {
+        self.width = width;
+        self
+    }
+
+    fn ch(&self, c: usize) -> usize {
+        ((c as f32 * self.width).round() as usize).max(4)
+    }
+}
+
+/// Fully connected layer, weight `[out, in]` (PyTorch layout).
+#[derive(Module, Debug)]
+pub struct Fc {
+    pub weight: Param<Tensor<2>>,
+    pub bias: Param<Tensor<1>>,
+}
+
+impl Fc {
+    fn new(init: &mut Init, cin: usize, cout: usize) -> Self {
+        Self { weight: init.uniform([cout, cin], cin), bias: init.uniform([cout], cin) }
+    }
+
+    fn forward(&self, x: Tensor<2>) -> Tensor<2> {
+        let [o] = self.bias.dims();
+        x.matmul(self.weight.val().transpose()) + self.bias.val().reshape([1, o])
+    }
+}
+
+#[derive(Module, Debug)]
+pub struct Inception {
+    pub b1: Conv,
+    pub b3: Conv,
+    pub b5: Conv,
+    pub bp: Conv,
+}
+
+impl Inception {
+    fn forward(&self, x: Tensor<4>) -> Tensor<4> {
+        let p = max_pool2d(
+            x.clone(),
+            MaxPoolOptions::new([3, 3]).with_stride([3, 3]).with_padding([1, 1]),
+        );
+        Tensor::cat(
+            vec![
+                self.b1.forward(x.clone(), true),
+                self.b3.forward(x.clone(), true),
+                self.b5.forward(x, true),
+                self.bp.forward(p, true),
+            ],
+            1,
+        )
+    }
+
+    fn macs(&self, h: usize, w: usize) -> u64 {
+        self.b1.macs(h, w) + self.b3.macs(h, w) + self.b5.macs(h, w) + self.bp.macs(h.div_ceil(3), w.div_ceil(3))
+    }
+}
+
+#[derive(Module, Debug)]
+pub struct DenseLayer {
+    pub norm: BatchNorm,
+    pub conv: Conv,
+    pub drop: Dropout,
+}
+
+#[derive(Module, Debug)]
+pub struct SeLayer {
+    pub fc1: Fc,
+    pub fc2: Fc,
+}
+
+impl SeLayer {
+    fn forward(&self, x: Tensor<4>) -> Tensor<4> {
+        let [n, c, h, w] = x.dims();
+        let s = x.clone().reshape([n, c, h * w]).mean_dim(2).reshape([n, c]);
+        let s = sigmoid(self.fc2.forward(relu(self.fc1.forward(s))));
+        x * s.reshape([n, c, 1, 1])
+    }
+}
+
+#[derive(Module, Debug)]
+pub struct HggCnn {
+    pub norm0: BatchNorm,
+    pub inception: Option<Inception>,
+    pub stem: Option<Conv>,
+    pub norm1: BatchNorm,
+    pub dense: Vec<DenseLayer>,
+    pub norm2: BatchNorm,
+    pub se: Option<SeLayer>,
+    pub norm3: Option<BatchNorm>,
+    pub convt1: ConvT,
+    pub convt2: ConvT,
+    pub convt3: ConvT,
+    pub convt4: ConvT,
+    pub pos_output: Conv,
+    pub cos_output: Conv,
+    pub sin_output: Conv,
+    pub width_output: Conv,
+}
+
+fn bn(init: &Init, c: usize) -> BatchNorm {
+    BatchNormConfig::new(c).init(init.device())
+}
+
+impl HggCnn {
+    pub fn new(init: &mut Init, cfg: &HggConfig) -> Self {
+        let b = cfg.ch(cfg.branch);
+        let c0 = 4 * b;
+        let (inception, stem) = if cfg.inception {
+            let inc = Inception {
+                b1: Conv::new(init, 1, b, 1, 3, 0),
+                b3: Conv::new(init, 1, b, 3, 3, 1),
+                b5: Conv::new(init, 1, b, 5, 3, 2),
+                bp: Conv::new(init, 1, b, 1, 1, 0),
+            };
+            (Some(inc), None)
+        } else {
+            (None, Some(Conv::new(init, 1, c0, 9, 3, 3)))
+        };
+        let mut dense = Vec::new();
+        let mut c = c0;
+        if cfg.dense {
+            let k = cfg.ch(cfg.growth);
+            for _ in 0..cfg.layers {
+                dense.push(DenseLayer {
+                    norm: bn(init, c),
+                    conv: Conv::new(init, c, k, 3, 1, 1),
+                    drop: DropoutConfig::new(cfg.dropout).init(),
+                });
+                c += k;
+            }
+        }
+        let (se, norm3) = if cfg.se {
+            let h = (c / cfg.se_reduction).max(1);
+            (Some(SeLayer { fc1: Fc::new(init, c, h), fc2: Fc::new(init, h, c) }), Some(bn(init, c)))
+        } else {
+            (None, None)
+        };
+        let d = cfg.decoder.map(|x| cfg.ch(x));
+        Self {
+            norm0: bn(init, 1),
+            inception,
+            stem,
+            norm1: bn(init, c0),
+            dense,
+            norm2: bn(init, c),
+            se,
+            norm3,
+            convt1: ConvT::new(init, c, d[0], 3, 1, 1, 0),
+            convt2: ConvT::new(init, d[0], d[1], 3, 2, 1, 1),
+            convt3: ConvT::new(init, d[1], d[2], 5, 2, 2, 1),
+            convt4: ConvT::new(init, d[2], d[3], 9, 3, 3, 1),
+            pos_output: Conv::new(init, d[3], 1, 2, 1, 0),
+            cos_output: Conv::new(init, d[3], 1, 2, 1, 0),
+            sin_output: Conv::new(init, d[3], 1, 2, 1, 0),
+            width_output: Conv::new(init, d[3], 1, 2, 1, 0),
+        }
+    }
+
+    pub fn forward(&self, x: Tensor<4>) -> Tensor<4> {
+        let x = self.norm0.forward(x);
+        let x = match (&self.inception, &self.stem) {
+            (Some(inc), _) => inc.forward(x),
+            (None, Some(stem)) => stem.forward(x, true),
+            (None, None) => x,
+        };
+        let x = self.norm1.forward(x);
+        let mut x = max_pool2d(x, MaxPoolOptions::new([4, 4]).with_stride([4, 4]));
+        for layer in &self.dense {
+            let y = layer.conv.forward(relu(layer.norm.forward(x.clone())), false);
+            let y = layer.drop.forward(y);
+            x = Tensor::cat(vec![x, y], 1);
+        }
+        let mut x = self.norm2.forward(x);
+        if let (Some(se), Some(norm3)) = (&self.se, &self.norm3) {
+            x = norm3.forward(se.forward(x));
+        }
+        let x = self.convt1.forward(x, true);
+        let x = self.convt2.forward(x, true);
+        let x = self.convt3.forward(x, true);
+        let x = self.convt4.forward(x, true);
+        fused_heads(&[&self.pos_output, &self.cos_output, &self.sin_output, &self.width_output], x)
+    }
+
+    pub fn macs(&self, h: usize, w: usize) -> u64 {
+        let mut m = 0;
+        let (h1, w1) = match (&self.inception, &self.stem) {
+            (Some(inc), _) => {
+                m += inc.macs(h, w);
+                (inc.b1.out_size(h), inc.b1.out_size(w))
+            }
+            (None, Some(stem)) => {
+                m += stem.macs(h, w);
+                (stem.out_size(h), stem.out_size(w))
+            }
+            _ => (h, w),
+        };
+        let (h2, w2) = (h1 / 4, w1 / 4);
+        for layer in &self.dense {
+            m += layer.conv.macs(h2, w2);
+        }
+        if let Some(se) = &self.se {
+            m += (se.fc1.weight.lazy_shape().num_elements() + se.fc2.weight.lazy_shape().num_elements()) as u64;
+        }
+        let (mut h, mut w) = (h2, w2);
+        for t in [&self.convt1, &self.convt2, &self.convt3, &self.convt4] {
+            m += t.macs(h, w);
+            (h, w) = (t.out_size(h), t.out_size(w));
+        }
+        m + 4 * self.pos_output.macs(h, w)
+    }
+}

@@ -1,0 +1,135 @@
+//! Parameter-holding layers. Field names (`weight`, `bias`) and weight layouts follow PyTorch so
+//! that dougsm/ggcnn state dicts map onto them one to one.
+
+use burn::module::{Module, Param};
+use burn::tensor::Tensor;
+
+use super::init::Init;
+use super::ops;
+
+/// 2-D convolution, weight `[out, in, k, k]`.
+#[derive(Module, Debug)]
+pub struct Conv {
+    pub weight: Param<Tensor<4>>,
+    pub bias: Param<Tensor<1>>,
+    pub stride: usize,
+    pub padding: usize,
+    pub dilation: usize,
+}
+
+impl Conv {
+    pub fn new(init: &mut Init, cin: usize, cout: usize, k: usize, stride: usize, padding: usize) -> Self {
+        Self::dilated(init, cin, cout, k, stride, padding, 1)
+    }
+
+    pub fn dilated(
+        init: &mut Init,
+        cin: usize,
+        cout: usize,
+        k: usize,
+        stride: usize,
+        padding: usize,
+        dilation: usize,
+    ) -> Self {
+        let fan_in = cin * k * k;
+        Self {
+            weight: init.uniform([cout, cin, k, k], fan_in),
+            bias: init.uniform([cout], fan_in),
+            stride,
+            padding,
+            dilation,
+        }
+    }
+
+    pub fn forward(&self, x: Tensor<4>, relu: bool) -> Tensor<4> {
+        ops::conv2d(
+            x,
+            self.weight.val(),
+            self.bias.val(),
+            ops::ConvSpec { stride: self.stride, padding: self.padding, dilation: self.dilation, relu },
+        )
+    }
+
+    pub fn out_size(&self, n: usize) -> usize {
+        let k = self.weight.lazy_shape()[2];
+        (n + 2 * self.padding - self.dilation * (k - 1) - 1) / self.stride + 1
+    }
+
+    /// Multiply-accumulates for an `h`×`w` input.
+    pub fn macs(&self, h: usize, w: usize) -> u64 {
+        let d = self.weight.lazy_shape().dims::<4>();
+        (d[0] * d[1] * d[2] * d[3] * self.out_size(h) * self.out_size(w)) as u64
+    }
+}
+
+/// 2-D transposed convolution, weight `[in, out, k, k]` (PyTorch layout).
+#[derive(Module, Debug)]
+pub struct ConvT {
+    pub weight: Param<Tensor<4>>,
+    pub bias: Param<Tensor<1>>,
+    pub stride: usize,
+    pub padding: usize,
+    pub output_padding: usize,
+}
+
+impl ConvT {
+    pub fn new(
+        init: &mut Init,
+        cin: usize,
+        cout: usize,
+        k: usize,
+        stride: usize,
+        padding: usize,
+        output_padding: usize,
+    ) -> Self {
+        // PyTorch computes fan_in of a transposed conv from weight dim 1 (= out channels).
+        let fan_in = cout * k * k;
+        Self {
+            weight: init.uniform([cin, cout, k, k], fan_in),
+            bias: init.uniform([cout], fan_in),
+            stride,
+            padding,
+            output_padding,
+        }
+    }
+
+    pub fn forward(&self, x: Tensor<4>, relu: bool) -> Tensor<4> {
+        ops::conv_transpose2d(
+            x,
+            self.weight.val(),
+            self.bias.val(),
+            ops::ConvTSpec {
+                stride: self.stride,
+                padding: self.padding,
+                output_padding: self.output_padding,
+                relu,
+            },
+        )
+    }
+
+    pub fn out_size(&self, n: usize) -> usize {
+        let k = self.weight.lazy_shape()[2];
+        (n - 1) * self.stride + k + self.output_padding - 2 * self.padding
+    }
+
+    /// Multiply-accumulates for an `h`×`w` input (each input pixel meets every tap once).
+    pub fn macs(&self, h: usize, w: usize) -> u64 {
+        let d = self.weight.lazy_shape().dims::<4>();
+        (d[0] * d[1] * d[2] * d[3] * h * w) as u64
+    }
+}
+
+/// Runs several 1-channel heads that share an input as one convolution: their weights are
+/// concatenated along the output dimension (cheap, and differentiable, so training sees
+/// the same fused op). Four separate heads cost ~4x one fused head.
+pub fn fused_heads(heads: &[&Conv], x: Tensor<4>) -> Tensor<4> {
+    let w = Tensor::cat(heads.iter().map(|h| h.weight.val()).collect(), 0);
+    let b = Tensor::cat(heads.iter().map(|h| h.bias.val()).collect(), 0);
+    let h0 = heads[0];
+    ops::conv2d(
+        x,
+        w,
+        b,
+        ops::ConvSpec { stride: h0.stride, padding: h0.padding, dilation: h0.dilation, relu: false },
+    )
+}

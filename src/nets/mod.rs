@@ -1,0 +1,25 @@
+//! Grasp networks on Burn: GG-CNN, GG-CNN2, HGG-CNN and its ablations, their pre- and
+//! post-processing, weights, and the fast convolution paths they run on.
+
+pub mod backend;
+pub mod cli;
+pub mod error;
+pub mod ggcnn;
+pub mod ggcnn2;
+pub mod hggcnn;
+pub mod init;
+pub mod layers;
+pub mod ops;
+pub mod registry;
+
+pub use backend::Backend;
+pub use error::NetError;
+pub use registry::{build, AnyNet, Net, NetConfig, DEFAULT_NET, INPUT_SIZE};
+pub mod postprocess;
+pub mod preprocess;
+pub mod source;
+pub mod weights;
+
+pub use postprocess::{GraspCandidate, GraspMaps, PeakParams};
+pub use source::NetGraspSource;
+pub mod train;

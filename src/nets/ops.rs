@@ -1,0 +1,156 @@
+//! Convolution entry points used by every net, with two implementations:
+//!
+//! * `stock`: Burn's own `conv2d` / `conv_transpose2d`.
+//! * `fast` (default): transposed convolutions by sub-pixel decomposition. A stride-`s`
+//!   transposed conv with a `k`×`k` kernel equals `s²` ordinary convs with `ceil(k/s)`-tap kernels,
+//!   one per output phase, followed by a pixel shuffle. All phases run as a single convolution
+//!   with `s²·out` channels, so no zeros are inserted and the work goes to the backend's GEMM.
+//!
+//! Both are written with Burn tensor ops only, so autodiff (training) and every backend get the
+//! same fast path. `set_fast(false)` selects the stock path (equivalence tests, benchmarks).
+
+use std::sync::atomic::{AtomicBool, Ordering};
+
+use burn::tensor::activation::relu;
+use burn::tensor::module::{conv2d as burn_conv2d, conv_transpose2d as burn_conv_transpose2d};
+use burn::tensor::ops::{ConvOptions, ConvTransposeOptions};
+use burn::tensor::{Tensor, TensorData};
+
+static FAST: AtomicBool = AtomicBool::new(true);
+
+/// Selects the fast paths (true, default) or Burn's stock ops (false), process-wide.
+pub fn set_fast(on: bool) {
+    FAST.store(on, Ordering::SeqCst);
+}
+
+pub fn fast() -> bool {
+    FAST.load(Ordering::SeqCst)
+}
+
+#[derive(Clone, Copy, Debug)]
+pub struct ConvSpec {
+    pub stride: usize,
+    pub padding: usize,
+    pub dilation: usize,
+    pub relu: bool,
+}
+
+#[derive(Clone, Copy, Debug)]
+pub struct ConvTSpec {
+    pub stride: usize,
+    pub padding: usize,
+    pub output_padding: usize,
+    pub relu: bool,
+}
+
+pub fn conv2d(x: Tensor<4>, w: Tensor<4>, b: Tensor<1>, s: ConvSpec) -> Tensor<4> {
+    let opts = ConvOptions::new([s.stride; 2], [s.padding; 2], [s.dilation; 2], 1);
+    let y = burn_conv2d(x, w, Some(b), opts);
+    if s.relu {
+        relu(y)
+    } else {
+        y
+    }
+}
+
+pub fn conv_transpose2d(x: Tensor<4>, w: Tensor<4>, b: Tensor<1>, s: ConvTSpec) -> Tensor<4> {
+    let y = if fast() {
+        conv_transpose2d_fast(x, w, b, s)
+    } else {
+        conv_transpose2d_stock(x, w, b, s)
+    };
+    if s.relu {
+        relu(y)
+    } else {
+        y
+    }
+}
+
+/// Burn's own transposed convolution (no activation).
+pub fn conv_transpose2d_stock(x: Tensor<4>, w: Tensor<4>, b: Tensor<1>, s: ConvTSpec) -> Tensor<4> {
+    let opts = ConvTransposeOptions::new([s.stride; 2], [s.padding; 2], [s.output_padding; 2], [1, 1], 1);
+    burn_conv_transpose2d(x, w, Some(b), opts)
+}
+
+/// The fast transposed convolution (no activation).
+pub fn conv_transpose2d_fast(x: Tensor<4>, w: Tensor<4>, b: Tensor<1>, s: ConvTSpec) -> Tensor<4> {
+    if s.stride > 1 {
+        conv_transpose2d_subpixel(x, w, b, s)
+    } else {
+        conv_transpose2d_stride1(x, w, b, s)
+    }
+}
+
+/// Stride 1: a transposed conv is a plain conv with the kernel flipped, in/out swapped and
+/// padding `k-1-p`.
+fn conv_transpose2d_stride1(x: Tensor<4>, w: Tensor<4>, b: Tensor<1>, s: ConvTSpec) -> Tensor<4> {
+    let k = w.dims()[2];
+    let wc = w.swap_dims(0, 1).flip([2, 3]);
+    let pad = k - 1 - s.padding;
+    let x = if s.output_padding > 0 {
+        x.pad([(0, s.output_padding), (0, s.output_padding)], burn::tensor::ops::PadMode::Constant(0.0))
+    } else {
+        x
+    };
+    let opts = ConvOptions::new_with_padding([1, 1], [(pad, pad), (pad, pad)], [1, 1], 1);
+    burn_conv2d(x, wc, Some(b), opts)
+}
+
+/// Index table mapping the sub-pixel kernel `[out·s·s, in, t, t]` to entries of the original
+/// weight `[in, out, k, k]`; entries that fall outside the kernel point at a trailing zero.
+fn subpixel_index(cin: usize, cout: usize, k: usize, s: usize, t: usize) -> Vec<i64> {
+    let zero = (cin * cout * k * k) as i64;
+    let mut idx = Vec::with_capacity(cout * s * s * cin * t * t);
+    for co in 0..cout {
+        for rh in 0..s {
+            for rw in 0..s {
+                for ci in 0..cin {
+                    for a in 0..t {
+                        for bb in 0..t {
+                            let kh = rh + (t - 1 - a) * s;
+                            let kw = rw + (t - 1 - bb) * s;
+                            idx.push(if kh < k && kw < k {
+                                (((ci * cout + co) * k + kh) * k + kw) as i64
+                            } else {
+                                zero
+                            });
+                        }
+                    }
+                }
+            }
+        }
+    }
+    idx
+}
+
+fn conv_transpose2d_subpixel(x: Tensor<4>, w: Tensor<4>, b: Tensor<1>, s: ConvTSpec) -> Tensor<4> {
+    let [n, _cin_x, ih, iw] = x.dims();
+    let [cin, cout, k, _] = w.dims();
+    let st = s.stride;
+    let t = k.div_ceil(st);
+    let oh = (ih - 1) * st + k + s.output_padding - 2 * s.padding;
+    let ow = (iw - 1) * st + k + s.output_padding - 2 * s.padding;
+    // Phase grid: output o = q*st + r - padding; q runs over 0..qh.
+    let qh = (oh + s.padding).div_ceil(st);
+    let qw = (ow + s.padding).div_ceil(st);
+    let pad_b = qh.saturating_sub(ih);
+    let pad_r = qw.saturating_sub(iw);
+
+    // Gather the sub-pixel kernel from the original weight (differentiable: `select`).
+    let device = w.device();
+    let flat = Tensor::cat(vec![w.reshape([cin * cout * k * k]), Tensor::zeros([1], &device)], 0);
+    let idx = subpixel_index(cin, cout, k, st, t);
+    let idx_t = Tensor::<1, burn::tensor::Int>::from_data(TensorData::new(idx, [cout * st * st * cin * t * t]), &device);
+    let wk = flat.select(0, idx_t).reshape([cout * st * st, cin, t, t]);
+    let bk = b.reshape([cout, 1]).expand([cout, st * st]).reshape([cout * st * st]);
+
+    let opts = ConvOptions::new_with_padding([1, 1], [(t - 1, pad_b), (t - 1, pad_r)], [1, 1], 1);
+    let z = burn_conv2d(x, wk, Some(bk), opts);
+    let [_, _, zh, zw] = z.dims();
+    // Pixel shuffle: [n, cout, st, st, zh, zw] -> [n, cout, zh, st, zw, st].
+    let y = z
+        .reshape([n, cout, st, st, zh, zw])
+        .permute([0, 1, 4, 2, 5, 3])
+        .reshape([n, cout, zh * st, zw * st]);
+    y.slice([0..n, 0..cout, s.padding..s.padding + oh, s.padding..s.padding + ow])
+}

@@ -1,0 +1,164 @@
+//! Post-processing of the four network maps as GG-CNN does it, and grasp extraction.
+
+use serde::Serialize;
+
+/// Width maps are predicted as a fraction of this many pixels.
+pub const WIDTH_SCALE: f32 = 150.0;
+
+/// Post-processed, blurred maps, each row-major `size`×`size`.
+#[derive(Clone, Debug)]
+pub struct GraspMaps {
+    pub size: usize,
+    pub quality: Vec<f32>,
+    /// Grasp angle in radians, in [-π/2, π/2].
+    pub angle: Vec<f32>,
+    pub width_px: Vec<f32>,
+}
+
+/// One grasp: a peak of the quality map.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct GraspCandidate {
+    pub row: usize,
+    pub col: usize,
+    pub angle: f32,
+    pub width_px: f32,
+    pub quality: f32,
+}
+
+impl GraspCandidate {
+    /// Corners `(row, col)` of the grasp rectangle: length = width along the grasp axis,
+    /// breadth = half the length (GG-CNN's convention).
+    pub fn rectangle(&self) -> [(f32, f32); 4] {
+        let (cy, cx) = (self.row as f32, self.col as f32);
+        let (s, c) = self.angle.sin_cos();
+        let (hl, hb) = (self.width_px / 2.0, self.width_px / 4.0);
+        // Grasp axis in image coords (row grows downwards): (-sin, cos); normal: (cos, sin).
+        let (ax, ay) = (c * hl, -s * hl);
+        let (nx, ny) = (s * hb, c * hb);
+        [
+            (cy + ay + ny, cx + ax + nx),
+            (cy - ay + ny, cx - ax + nx),
+            (cy - ay - ny, cx - ax - nx),
+            (cy + ay - ny, cx + ax - nx),
+        ]
+    }
+}
+
+/// Peak-finding parameters (GG-CNN: min distance 20 px, threshold 0.2).
+#[derive(Clone, Copy, Debug)]
+pub struct PeakParams {
+    pub min_distance: usize,
+    pub threshold: f32,
+    pub max_peaks: usize,
+    /// Skip peaks closer than `min_distance` to the border (skimage's default).
+    pub exclude_border: bool,
+}
+
+impl Default for PeakParams {
+    fn default() -> Self {
+        Self { min_distance: 20, threshold: 0.2, max_peaks: 10, exclude_border: true }
+    }
+}
+
+/// Separable Gaussian blur with edge-clamped borders and a kernel truncated at 4σ
+/// (scikit-image's `gaussian` defaults).
+pub fn gaussian_blur(img: &[f32], h: usize, w: usize, sigma: f32) -> Vec<f32> {
+    let r = (4.0 * sigma + 0.5) as isize;
+    let mut k: Vec<f32> = (-r..=r).map(|i| (-(i * i) as f32 / (2.0 * sigma * sigma)).exp()).collect();
+    let s: f32 = k.iter().sum();
+    k.iter_mut().for_each(|v| *v /= s);
+    let mut tmp = vec![0.0f32; h * w];
+    for y in 0..h {
+        for x in 0..w {
+            let mut acc = 0.0;
+            for (j, kv) in k.iter().enumerate() {
+                let xx = (x as isize + j as isize - r).clamp(0, w as isize - 1) as usize;
+                acc += kv * img[y * w + xx];
+            }
+            tmp[y * w + x] = acc;
+        }
+    }
+    let mut out = vec![0.0f32; h * w];
+    for y in 0..h {
+        for x in 0..w {
+            let mut acc = 0.0;
+            for (j, kv) in k.iter().enumerate() {
+                let yy = (y as isize + j as isize - r).clamp(0, h as isize - 1) as usize;
+                acc += kv * tmp[yy * w + x];
+            }
+            out[y * w + x] = acc;
+        }
+    }
+    out
+}
+
+/// Raw network maps (`[4, size, size]` row-major: quality, cos 2φ, sin 2φ, width/150) to
+/// blurred grasp maps.
+pub fn postprocess(raw: &[f32], size: usize) -> GraspMaps {
+    let n = size * size;
+    let (q, rest) = raw.split_at(n);
+    let (cos, rest) = rest.split_at(n);
+    let (sin, width) = rest.split_at(n);
+    let angle: Vec<f32> = cos.iter().zip(sin).map(|(&c, &s)| s.atan2(c) / 2.0).collect();
+    let width: Vec<f32> = width[..n].iter().map(|&v| v * WIDTH_SCALE).collect();
+    GraspMaps {
+        size,
+        quality: gaussian_blur(q, size, size, 2.0),
+        angle: gaussian_blur(&angle, size, size, 2.0),
+        width_px: gaussian_blur(&width, size, size, 1.0),
+    }
+}
+
+/// Sliding maximum over a (2r+1)-wide window along rows then columns (clamped borders).
+fn max_filter(img: &[f32], h: usize, w: usize, r: usize) -> Vec<f32> {
+    let mut tmp = vec![f32::NEG_INFINITY; h * w];
+    for y in 0..h {
+        for x in 0..w {
+            let (a, b) = (x.saturating_sub(r), (x + r).min(w - 1));
+            tmp[y * w + x] = img[y * w + a..=y * w + b].iter().copied().fold(f32::NEG_INFINITY, f32::max);
+        }
+    }
+    let mut out = vec![f32::NEG_INFINITY; h * w];
+    for y in 0..h {
+        let (a, b) = (y.saturating_sub(r), (y + r).min(h - 1));
+        for x in 0..w {
+            out[y * w + x] = (a..=b).map(|yy| tmp[yy * w + x]).fold(f32::NEG_INFINITY, f32::max);
+        }
+    }
+    out
+}
+
+/// Local maxima of the quality map, best first, at least `min_distance` apart (Chebyshev).
+pub fn find_grasps(maps: &GraspMaps, p: &PeakParams) -> Vec<GraspCandidate> {
+    let (s, md) = (maps.size, p.min_distance);
+    let mx = max_filter(&maps.quality, s, s, md);
+    let border = if p.exclude_border { md } else { 0 };
+    let mut cands: Vec<(usize, usize)> = Vec::new();
+    for y in border..s.saturating_sub(border) {
+        for x in border..s.saturating_sub(border) {
+            let v = maps.quality[y * s + x];
+            if v >= p.threshold && v >= mx[y * s + x] {
+                cands.push((y, x));
+            }
+        }
+    }
+    cands.sort_by(|a, b| maps.quality[b.0 * s + b.1].total_cmp(&maps.quality[a.0 * s + a.1]).then(a.cmp(b)));
+    let mut out: Vec<GraspCandidate> = Vec::new();
+    for (y, x) in cands {
+        if out.len() >= p.max_peaks {
+            break;
+        }
+        if out.iter().any(|g| g.row.abs_diff(y) <= md && g.col.abs_diff(x) <= md) {
+            continue;
+        }
+        let i = y * s + x;
+        out.push(GraspCandidate {
+            row: y,
+            col: x,
+            angle: maps.angle[i],
+            width_px: maps.width_px[i],
+            quality: maps.quality[i],
+        });
+    }
+    out
+}

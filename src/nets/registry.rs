@@ -1,0 +1,150 @@
+//! Net registry: name → configuration → constructor, parameter count and MACs.
+
+use burn::module::Module;
+use burn::tensor::{Device, Tensor};
+use serde::{Deserialize, Serialize};
+
+use super::ggcnn::GgCnn;
+use super::ggcnn2::GgCnn2;
+use super::hggcnn::{HggCnn, HggConfig};
+use super::init::Init;
+use super::NetError;
+
+/// Input side length every net is specified and measured at.
+pub const INPUT_SIZE: usize = 300;
+
+/// The grasp net the project ships as its default (chosen by the benchmark in NETS_NOTES.md).
+pub const DEFAULT_NET: &str = "ggcnn";
+
+/// The HGG-CNN configuration the project ships (the full net is too slow for a 50 Hz loop on CPU).
+pub const SHIPPED_HGGCNN: &str = "hggcnn-s";
+
+/// Configuration of one architecture; stored in weight files.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "arch", rename_all = "lowercase")]
+pub enum NetConfig {
+    Ggcnn,
+    Ggcnn2,
+    Hggcnn(HggConfig),
+}
+
+/// Every registered net, in listing order.
+pub fn names() -> Vec<&'static str> {
+    vec![
+        "ggcnn",
+        "ggcnn2",
+        "hggcnn",
+        "hggcnn-m",
+        "hggcnn-s",
+        "inception-ggcnn",
+        "dense-ggcnn",
+        "hggcnn-nose",
+    ]
+}
+
+pub fn config(name: &str) -> Result<NetConfig, NetError> {
+    let full = HggConfig::full();
+    Ok(match name {
+        "ggcnn" => NetConfig::Ggcnn,
+        "ggcnn2" => NetConfig::Ggcnn2,
+        "hggcnn" => NetConfig::Hggcnn(full),
+        "hggcnn-m" => NetConfig::Hggcnn(full.with_width(0.5)),
+        "hggcnn-s" => NetConfig::Hggcnn(full.with_width(0.25)),
+        "inception-ggcnn" => NetConfig::Hggcnn(HggConfig { dense: false, se: false, ..full }),
+        "dense-ggcnn" => NetConfig::Hggcnn(HggConfig { inception: false, se: false, ..full }),
+        "hggcnn-nose" => NetConfig::Hggcnn(HggConfig { se: false, ..full }),
+        _ => return Err(NetError::UnknownNet(name.to_string(), names().join(", "))),
+    })
+}
+
+/// Any of the registered architectures.
+#[derive(Module, Debug)]
+pub enum AnyNet {
+    Ggcnn(GgCnn),
+    Ggcnn2(GgCnn2),
+    Hggcnn(HggCnn),
+}
+
+impl AnyNet {
+    pub fn from_config(cfg: &NetConfig, device: &Device, seed: u64) -> Self {
+        let mut init = Init::new(seed, device);
+        match cfg {
+            NetConfig::Ggcnn => AnyNet::Ggcnn(GgCnn::new(&mut init)),
+            NetConfig::Ggcnn2 => AnyNet::Ggcnn2(GgCnn2::new(&mut init)),
+            NetConfig::Hggcnn(c) => AnyNet::Hggcnn(HggCnn::new(&mut init, c)),
+        }
+    }
+
+    /// `[n, 1, h, w]` depth → `[n, 4, h, w]`: quality, cos 2φ, sin 2φ, width/150.
+    pub fn forward(&self, x: Tensor<4>) -> Tensor<4> {
+        match self {
+            AnyNet::Ggcnn(m) => m.forward(x),
+            AnyNet::Ggcnn2(m) => m.forward(x),
+            AnyNet::Hggcnn(m) => m.forward(x),
+        }
+    }
+
+    pub fn macs(&self, h: usize, w: usize) -> u64 {
+        match self {
+            AnyNet::Ggcnn(m) => m.macs(h, w),
+            AnyNet::Ggcnn2(m) => m.macs(h, w),
+            AnyNet::Hggcnn(m) => m.macs(h, w),
+        }
+    }
+}
+
+/// A named, configured, initialised net.
+pub struct Net {
+    pub name: String,
+    pub config: NetConfig,
+    pub model: AnyNet,
+}
+
+/// Builds the named net with seeded random weights on `device`.
+pub fn build(name: &str, device: &Device, seed: u64) -> Result<Net, NetError> {
+    let config = config(name)?;
+    let model = AnyNet::from_config(&config, device, seed);
+    Ok(Net { name: name.to_string(), config, model })
+}
+
+/// One row of `sim nets`.
+#[derive(Clone, Debug, Serialize)]
+pub struct NetInfo {
+    pub name: String,
+    pub params: usize,
+    pub macs: u64,
+}
+
+pub fn info(name: &str, device: &Device) -> Result<NetInfo, NetError> {
+    let net = build(name, device, 0)?;
+    Ok(NetInfo {
+        name: name.to_string(),
+        params: trainable_params(&net.model),
+        macs: net.model.macs(INPUT_SIZE, INPUT_SIZE),
+    })
+}
+
+/// Trainable parameters, counted as PyTorch's `parameters()` does: BatchNorm's running mean and
+/// variance are buffers, not parameters (Burn's `num_params` counts them too).
+pub fn trainable_params<M: Module>(m: &M) -> usize {
+    struct Counter {
+        path: Vec<String>,
+        n: usize,
+    }
+    impl burn::module::ModuleVisitor for Counter {
+        fn enter_module(&mut self, name: &str, _container: &str) {
+            self.path.push(name.to_string());
+        }
+        fn exit_module(&mut self, _name: &str, _container: &str) {
+            self.path.pop();
+        }
+        fn visit_float<const D: usize>(&mut self, p: &burn::module::Param<Tensor<D>>) {
+            if !self.path.last().is_some_and(|n| n.starts_with("running_")) {
+                self.n += p.lazy_shape().num_elements();
+            }
+        }
+    }
+    let mut c = Counter { path: Vec::new(), n: 0 };
+    m.visit(&mut c);
+    c.n
+}

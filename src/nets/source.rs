@@ -1,0 +1,52 @@
+//! `NetGraspSource`: a loaded net on a device, turning depth images into grasp maps.
+
+use std::path::Path;
+
+use burn::tensor::{Device, Tensor, TensorData};
+
+use super::postprocess::{find_grasps, postprocess, GraspCandidate, GraspMaps, PeakParams};
+use super::preprocess::prepare;
+use super::registry::{self, Net, INPUT_SIZE};
+use super::{weights, Backend, NetError};
+
+pub struct NetGraspSource {
+    pub net: Net,
+    pub device: Device,
+    pub peaks: PeakParams,
+}
+
+impl NetGraspSource {
+    /// Net `name` on `backend`, with weights from `weights` (or seeded random weights when
+    /// `None`, for tests and benchmarks).
+    pub fn new(name: &str, weights_path: Option<&Path>, backend: Backend) -> Result<Self, NetError> {
+        let device = backend.device()?;
+        let net = match weights_path {
+            Some(p) => weights::load(name, p, &device)?,
+            None => registry::build(name, &device, 0)?,
+        };
+        Ok(Self { net, device, peaks: PeakParams::default() })
+    }
+
+    /// Raw network output `[4, 300, 300]` (row-major) for a 300×300 depth image in metres.
+    pub fn raw(&mut self, depth: &[f32]) -> Result<Vec<f32>, NetError> {
+        let s = INPUT_SIZE;
+        if depth.len() != s * s {
+            return Err(NetError::InputSize { found: depth.len(), expected: s * s, side: s });
+        }
+        let x = prepare(depth, s);
+        let x = Tensor::<4>::from_data(TensorData::new(x, [1, 1, s, s]), &self.device);
+        let y = self.net.model.forward(x);
+        y.into_data().try_into_vec::<f32>().map_err(|e| NetError::Readback(format!("{e:?}")))
+    }
+
+    pub fn predict(&mut self, depth: &[f32]) -> Result<GraspMaps, NetError> {
+        let raw = self.raw(depth)?;
+        Ok(postprocess(&raw, INPUT_SIZE))
+    }
+
+    /// Ranked grasp candidates for a depth image.
+    pub fn grasps(&mut self, depth: &[f32]) -> Result<Vec<GraspCandidate>, NetError> {
+        let maps = self.predict(depth)?;
+        Ok(find_grasps(&maps, &self.peaks))
+    }
+}

@@ -1,0 +1,124 @@
+//! Weight files: burnpack records carrying the net's name, configuration and a format version.
+
+use std::path::{Path, PathBuf};
+
+use burn::module::Module;
+use burn::store::burn_pack::Reader;
+use burn::store::{ApplyError, ApplyResult, BurnpackStore, ModuleSnapshot};
+use burn::tensor::Device;
+
+use super::registry::{self, AnyNet, Net, NetConfig};
+use super::NetError;
+
+/// Version of the metadata layout below; bump on incompatible changes.
+pub const FORMAT_VERSION: &str = "1";
+const KEY_FORMAT: &str = "graspsim_format";
+const KEY_NET: &str = "graspsim_net";
+const KEY_CONFIG: &str = "graspsim_config";
+
+fn werr(path: &Path, msg: impl Into<String>) -> NetError {
+    NetError::Weights { path: path.to_path_buf(), msg: msg.into() }
+}
+
+/// Writes `net` to `path` (overwriting), tagged with its name, configuration and format version.
+pub fn save(net: &Net, path: &Path) -> Result<(), NetError> {
+    save_tagged(&net.model, &net.name, &net.config, path)
+}
+
+/// Writes `model` tagged as net `name` with configuration `config` (which should describe it).
+pub fn save_tagged(model: &AnyNet, name: &str, config: &NetConfig, path: &Path) -> Result<(), NetError> {
+    let config = serde_json::to_string(config).expect("NetConfig serialises");
+    let mut store = BurnpackStore::from_file(path)
+        .auto_extension(false)
+        .overwrite(true)
+        .metadata(KEY_FORMAT, FORMAT_VERSION)
+        .metadata(KEY_NET, name)
+        .metadata(KEY_CONFIG, config);
+    let r = match model {
+        AnyNet::Ggcnn(m) => m.save_into(&mut store),
+        AnyNet::Ggcnn2(m) => m.save_into(&mut store),
+        AnyNet::Hggcnn(m) => m.save_into(&mut store),
+    };
+    r.map_err(|e| werr(path, format!("cannot write: {e}")))
+}
+
+/// Name and configuration stored in a weight file.
+pub fn read_header(path: &Path) -> Result<(String, NetConfig), NetError> {
+    if !path.exists() {
+        return Err(NetError::Io {
+            path: path.to_path_buf(),
+            source: std::io::Error::new(std::io::ErrorKind::NotFound, "no such file"),
+        });
+    }
+    let reader = Reader::from_file_exact(path)
+        .map_err(|e| werr(path, format!("not a readable burnpack file (truncated or corrupt?): {e}")))?;
+    let meta = reader.metadata();
+    match meta.get(KEY_FORMAT).map(String::as_str) {
+        Some(FORMAT_VERSION) => {}
+        Some(v) => return Err(werr(path, format!("format version {v}, this build reads {FORMAT_VERSION}"))),
+        None => return Err(werr(path, "no graspsim metadata (not written by graspsim?)")),
+    }
+    let name = meta.get(KEY_NET).cloned().ok_or_else(|| werr(path, "metadata lacks the net name"))?;
+    let cfg = meta.get(KEY_CONFIG).ok_or_else(|| werr(path, "metadata lacks the net configuration"))?;
+    let cfg: NetConfig =
+        serde_json::from_str(cfg).map_err(|e| werr(path, format!("bad net configuration: {e}")))?;
+    Ok((name, cfg))
+}
+
+/// Turns an apply result into an error naming the first problem, if any.
+pub(crate) fn check_applied(path: &Path, r: &ApplyResult) -> Result<(), NetError> {
+    if let Some(e) = r.errors.first() {
+        return Err(match e {
+            ApplyError::ShapeMismatch { path: t, expected, found } => NetError::ShapeMismatch {
+                path: path.to_path_buf(),
+                tensor: t.clone(),
+                expected: expected.to_vec(),
+                found: found.to_vec(),
+            },
+            other => werr(path, other.to_string()),
+        });
+    }
+    if let Some((t, _)) = r.missing.first() {
+        return Err(werr(path, format!("tensor '{t}' missing ({} missing in all)", r.missing.len())));
+    }
+    if let Some(t) = r.unused.first() {
+        return Err(werr(path, format!("unexpected tensor '{t}' ({} unused in all)", r.unused.len())));
+    }
+    Ok(())
+}
+
+fn apply(model: &mut AnyNet, store: &mut BurnpackStore, path: &Path) -> Result<(), NetError> {
+    let r = match model {
+        AnyNet::Ggcnn(m) => m.load_from(store),
+        AnyNet::Ggcnn2(m) => m.load_from(store),
+        AnyNet::Hggcnn(m) => m.load_from(store),
+    }
+    .map_err(|e| werr(path, format!("cannot read tensors (truncated or corrupt?): {e}")))?;
+    check_applied(path, &r)
+}
+
+/// Loads the weights at `path` into net `name`, checking that the file was made for it.
+pub fn load(name: &str, path: &Path, device: &Device) -> Result<Net, NetError> {
+    let expected_cfg = registry::config(name)?;
+    let (found, cfg) = read_header(path)?;
+    if found != name {
+        return Err(NetError::WrongNet { path: path.to_path_buf(), expected: name.into(), found });
+    }
+    if cfg != expected_cfg {
+        return Err(werr(path, format!("configuration {cfg:?} differs from net '{name}': {expected_cfg:?}")));
+    }
+    let mut net = registry::build(name, device, 0)?;
+    let mut store = BurnpackStore::from_file(path).auto_extension(false).validate(true);
+    apply(&mut net.model, &mut store, path)?;
+    Ok(net)
+}
+
+/// The default weight file for a net inside `dir` (e.g. `weights/ggcnn.bpk`).
+pub fn default_path(dir: &Path, name: &str) -> PathBuf {
+    dir.join(format!("{name}.bpk"))
+}
+
+#[allow(dead_code)]
+fn _assert_module(m: &AnyNet) -> usize {
+    m.num_params()
+}

@@ -1,0 +1,69 @@
+//! The fast convolution paths agree with Burn's stock ops (values and gradients).
+
+use burn::tensor::{Device, Tensor, TensorData};
+use graspsim::nets::ops::{conv_transpose2d_fast, conv_transpose2d_stock, ConvTSpec};
+use rand::{Rng, SeedableRng};
+
+fn rand_t<const D: usize>(shape: [usize; D], seed: u64, d: &Device) -> Tensor<D> {
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+    let n = shape.iter().product();
+    let v: Vec<f32> = (0..n).map(|_| rng.gen_range(-1.0..1.0)).collect();
+    Tensor::from_data(TensorData::new(v, shape), d)
+}
+
+fn max_abs_diff(a: Tensor<4>, b: Tensor<4>) -> f32 {
+    assert_eq!(a.dims(), b.dims());
+    let a = a.into_data().into_vec::<f32>().unwrap();
+    let b = b.into_data().into_vec::<f32>().unwrap();
+    a.iter().zip(&b).map(|(x, y)| (x - y).abs()).fold(0.0, f32::max)
+}
+
+// (cin, cout, k, stride, padding, output_padding, input side): GG-CNN's, HGG-CNN's and odd cases.
+const CASES: &[(usize, usize, usize, usize, usize, usize, usize)] = &[
+    (8, 8, 3, 2, 1, 1, 7),
+    (8, 16, 5, 2, 2, 1, 9),
+    (16, 32, 9, 3, 3, 1, 10),
+    (6, 5, 3, 1, 1, 0, 8),
+    (3, 4, 4, 2, 1, 0, 5),
+    (2, 3, 7, 3, 0, 2, 6),
+];
+
+#[test]
+fn subpixel_transposed_conv_matches_stock() {
+    let d = Device::flex();
+    for (i, &(cin, cout, k, s, p, op, n)) in CASES.iter().enumerate() {
+        let x = rand_t([2, cin, n, n + 1], 10 + i as u64, &d);
+        let w = rand_t([cin, cout, k, k], 20 + i as u64, &d);
+        let b = rand_t([cout], 30 + i as u64, &d);
+        let spec = ConvTSpec { stride: s, padding: p, output_padding: op, relu: false };
+        let a = conv_transpose2d_fast(x.clone(), w.clone(), b.clone(), spec);
+        let r = conv_transpose2d_stock(x, w, b, spec);
+        let diff = max_abs_diff(a, r);
+        assert!(diff < 1e-4, "case {i}: max abs diff {diff}");
+    }
+}
+
+#[test]
+fn subpixel_transposed_conv_gradients_match_stock() {
+    let d = Device::flex().autodiff();
+    for (i, &(cin, cout, k, s, p, op, n)) in CASES.iter().enumerate() {
+        let spec = ConvTSpec { stride: s, padding: p, output_padding: op, relu: false };
+        let mk = || {
+            (
+                rand_t([1, cin, n, n], 40 + i as u64, &d).require_grad(),
+                rand_t([cin, cout, k, k], 50 + i as u64, &d).require_grad(),
+                rand_t([cout], 60 + i as u64, &d).require_grad(),
+            )
+        };
+        let (x1, w1, b1) = mk();
+        let (x2, w2, b2) = mk();
+        let y1 = conv_transpose2d_fast(x1.clone(), w1.clone(), b1.clone(), spec);
+        let y2 = conv_transpose2d_stock(x2.clone(), w2.clone(), b2.clone(), spec);
+        let g1 = (y1.clone() * y1).sum().backward();
+        let g2 = (y2.clone() * y2).sum().backward();
+        let gx = max_abs_diff(x1.grad(&g1).unwrap(), x2.grad(&g2).unwrap());
+        let gw = max_abs_diff(w1.grad(&g1).unwrap(), w2.grad(&g2).unwrap());
+        let scale = 1.0 + x1.grad(&g1).unwrap().abs().max().into_scalar::<f32>();
+        assert!(gx / scale < 1e-4 && gw / scale < 1e-4, "case {i}: grad diffs x {gx} w {gw}");
+    }
+}

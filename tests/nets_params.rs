@@ -1,0 +1,91 @@
+//! Parameter counts, output shapes and determinism of every registered net.
+
+use burn::module::Module;
+use graspsim::nets::registry::trainable_params;
+use burn::tensor::{Device, Tensor, TensorData};
+use graspsim::nets::{build, registry};
+
+#[test]
+fn ggcnn_has_exactly_62420_parameters() {
+    let net = build("ggcnn", &Device::flex(), 0).unwrap();
+    assert_eq!(trainable_params(&net.model), 62_420);
+}
+
+#[test]
+fn ggcnn2_has_exactly_66676_parameters() {
+    let net = build("ggcnn2", &Device::flex(), 0).unwrap();
+    assert_eq!(trainable_params(&net.model), 66_676);
+}
+
+#[test]
+fn hggcnn_is_within_one_percent_of_the_paper() {
+    let net = build("hggcnn", &Device::flex(), 0).unwrap();
+    let n = trainable_params(&net.model) as f64;
+    let paper = 8_806_986.0;
+    assert!((n - paper).abs() / paper < 0.01, "hggcnn has {n} parameters");
+    assert_eq!(n as usize, 8_802_630, "the count documented in hggcnn.rs");
+}
+
+#[test]
+fn width_multiplier_shrinks_hggcnn() {
+    let d = Device::flex();
+    let full = trainable_params(&build("hggcnn", &d, 0).unwrap().model);
+    let m = trainable_params(&build("hggcnn-m", &d, 0).unwrap().model);
+    let s = trainable_params(&build("hggcnn-s", &d, 0).unwrap().model);
+    assert!(s < m && m < full);
+    let info = registry::info("hggcnn-s", &d).unwrap();
+    let info_full = registry::info("hggcnn", &d).unwrap();
+    assert!(info.macs * 10 < info_full.macs);
+}
+
+#[test]
+fn ablations_differ_from_the_full_net() {
+    let d = Device::flex();
+    let full = trainable_params(&build("hggcnn", &d, 0).unwrap().model);
+    for name in ["inception-ggcnn", "dense-ggcnn", "hggcnn-nose"] {
+        assert_ne!(trainable_params(&build(name, &d, 0).unwrap().model), full, "{name}");
+    }
+}
+
+#[test]
+fn macs_at_300() {
+    let d = Device::flex();
+    let g = registry::info("ggcnn", &d).unwrap().macs;
+    // conv 25.9M + 32M + 0.72M, convT 0.36M + 8M + 414.7M, heads 46.1M
+    assert_eq!(g, 25_920_000 + 32_000_000 + 720_000 + 360_000 + 8_000_000 + 414_720_000 + 46_080_000);
+    let g2 = registry::info("ggcnn2", &d).unwrap().macs;
+    assert!((1_500_000_000..1_650_000_000).contains(&g2), "{g2}");
+}
+
+#[test]
+fn unknown_net_is_an_error_naming_it() {
+    let e = build("resnet", &Device::flex(), 0).err().unwrap().to_string();
+    assert!(e.contains("resnet") && e.contains("ggcnn"), "{e}");
+}
+
+fn depth_input(d: &Device) -> Tensor<4> {
+    let v: Vec<f32> = (0..300 * 300).map(|i| ((i % 300) as f32 * 0.01).sin() * 0.1).collect();
+    Tensor::from_data(TensorData::new(v, [1, 1, 300, 300]), d)
+}
+
+#[test]
+fn every_net_maps_300x300_to_four_300x300_maps_deterministically() {
+    let d = Device::flex();
+    for name in registry::names() {
+        let net = build(name, &d, 1).unwrap();
+        let a = net.model.forward(depth_input(&d));
+        assert_eq!(a.dims(), [1, 4, 300, 300], "{name}");
+        let b = net.model.forward(depth_input(&d));
+        let (a, b) = (a.into_data().into_vec::<f32>().unwrap(), b.into_data().into_vec::<f32>().unwrap());
+        assert!(a == b, "{name}: same input twice gave different outputs");
+        assert!(a.iter().all(|v| v.is_finite()), "{name}");
+    }
+}
+
+#[test]
+fn same_seed_same_weights() {
+    let d = Device::flex();
+    let a = build("ggcnn", &d, 7).unwrap().model.forward(depth_input(&d)).into_data();
+    let b = build("ggcnn", &d, 7).unwrap().model.forward(depth_input(&d)).into_data();
+    assert_eq!(a.into_vec::<f32>().unwrap(), b.into_vec::<f32>().unwrap());
+}

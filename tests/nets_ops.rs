@@ -13,8 +13,8 @@ fn rand_t<const D: usize>(shape: [usize; D], seed: u64, d: &Device) -> Tensor<D>
 
 fn max_abs_diff(a: Tensor<4>, b: Tensor<4>) -> f32 {
     assert_eq!(a.dims(), b.dims());
-    let a = a.into_data().into_vec::<f32>().unwrap();
-    let b = b.into_data().into_vec::<f32>().unwrap();
+    let a = a.into_data().try_into_vec::<f32>().unwrap();
+    let b = b.into_data().try_into_vec::<f32>().unwrap();
     a.iter().zip(&b).map(|(x, y)| (x - y).abs()).fold(0.0, f32::max)
 }
 

@@ -1,6 +1,5 @@
 //! Parameter counts, output shapes and determinism of every registered net.
 
-use burn::module::Module;
 use graspsim::nets::registry::trainable_params;
 use burn::tensor::{Device, Tensor, TensorData};
 use graspsim::nets::{build, registry};
@@ -76,7 +75,7 @@ fn every_net_maps_300x300_to_four_300x300_maps_deterministically() {
         let a = net.model.forward(depth_input(&d));
         assert_eq!(a.dims(), [1, 4, 300, 300], "{name}");
         let b = net.model.forward(depth_input(&d));
-        let (a, b) = (a.into_data().into_vec::<f32>().unwrap(), b.into_data().into_vec::<f32>().unwrap());
+        let (a, b) = (a.into_data().try_into_vec::<f32>().unwrap(), b.into_data().try_into_vec::<f32>().unwrap());
         assert!(a == b, "{name}: same input twice gave different outputs");
         assert!(a.iter().all(|v| v.is_finite()), "{name}");
     }
@@ -87,5 +86,5 @@ fn same_seed_same_weights() {
     let d = Device::flex();
     let a = build("ggcnn", &d, 7).unwrap().model.forward(depth_input(&d)).into_data();
     let b = build("ggcnn", &d, 7).unwrap().model.forward(depth_input(&d)).into_data();
-    assert_eq!(a.into_vec::<f32>().unwrap(), b.into_vec::<f32>().unwrap());
+    assert_eq!(a.try_into_vec::<f32>().unwrap(), b.try_into_vec::<f32>().unwrap());
 }

@@ -27,8 +27,8 @@ fn round_trip_gives_identical_outputs() {
         let (n, cfg) = weights::read_header(&p).unwrap();
         assert_eq!((n.as_str(), &cfg), (name, &net.config));
         let loaded = weights::load(name, &p, &d).unwrap();
-        let a = net.model.forward(input(&d)).into_data().into_vec::<f32>().unwrap();
-        let b = loaded.model.forward(input(&d)).into_data().into_vec::<f32>().unwrap();
+        let a = net.model.forward(input(&d)).into_data().try_into_vec::<f32>().unwrap();
+        let b = loaded.model.forward(input(&d)).into_data().try_into_vec::<f32>().unwrap();
         assert!(a == b, "{name}: outputs differ after reload");
     }
 }

@@ -87,6 +87,41 @@ pub(crate) fn check_applied(path: &Path, r: &ApplyResult) -> Result<(), NetError
     Ok(())
 }
 
+/// Compares every tensor the net expects with the file's, before anything is loaded.
+fn check_shapes(model: &AnyNet, path: &Path) -> Result<(), NetError> {
+    let expected = match model {
+        AnyNet::Ggcnn(m) => m.collect(None, None, false),
+        AnyNet::Ggcnn2(m) => m.collect(None, None, false),
+        AnyNet::Hggcnn(m) => m.collect(None, None, false),
+    };
+    let reader = Reader::from_file_exact(path)
+        .map_err(|e| werr(path, format!("not a readable burnpack file (truncated or corrupt?): {e}")))?;
+    let found: std::collections::HashMap<String, Vec<usize>> = reader
+        .into_tensors()
+        .map_err(|e| werr(path, format!("cannot list tensors (truncated or corrupt?): {e}")))?
+        .into_iter()
+        .map(|t| (t.name.clone(), t.shape.to_vec()))
+        .collect();
+    for t in &expected {
+        match found.get(&t.name) {
+            None => return Err(werr(path, format!("tensor '{}' missing", t.name))),
+            Some(f) if *f != t.shape.to_vec() => {
+                return Err(NetError::ShapeMismatch {
+                    path: path.to_path_buf(),
+                    tensor: t.name.clone(),
+                    expected: t.shape.to_vec(),
+                    found: f.clone(),
+                })
+            }
+            Some(_) => {}
+        }
+    }
+    if found.len() != expected.len() {
+        return Err(werr(path, format!("file holds {} tensors, net expects {}", found.len(), expected.len())));
+    }
+    Ok(())
+}
+
 fn apply(model: &mut AnyNet, store: &mut BurnpackStore, path: &Path) -> Result<(), NetError> {
     let r = match model {
         AnyNet::Ggcnn(m) => m.load_from(store),
@@ -108,6 +143,7 @@ pub fn load(name: &str, path: &Path, device: &Device) -> Result<Net, NetError> {
         return Err(werr(path, format!("configuration {cfg:?} differs from net '{name}': {expected_cfg:?}")));
     }
     let mut net = registry::build(name, device, 0)?;
+    check_shapes(&net.model, path)?;
     let mut store = BurnpackStore::from_file(path).auto_extension(false).validate(true);
     apply(&mut net.model, &mut store, path)?;
     Ok(net)

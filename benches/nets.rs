@@ -1,1 +1,109 @@
-fn main() {}
+//! Forward and training-step timings of every grasp net at 300×300 (median of N runs).
+//!
+//! `cargo bench --bench nets [-- [--nets a,b] [--threads 1,2] [--stock] [--train] [--runs N]]`
+//! Plain std::time; no assertions. Thread counts run inside a dedicated rayon pool.
+
+use std::time::Instant;
+
+use burn::tensor::{Device, Tensor, TensorData};
+use graspsim::nets::registry::{self, AnyNet};
+use graspsim::nets::train::Trainer;
+use graspsim::nets::{ops, INPUT_SIZE};
+
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(|a, b| a.total_cmp(b));
+    v[v.len() / 2]
+}
+
+fn input(n: usize, d: &Device) -> Tensor<4> {
+    let s = INPUT_SIZE;
+    let v: Vec<f32> = (0..n * s * s).map(|i| ((i % 977) as f32 * 0.013).sin() * 0.2).collect();
+    Tensor::from_data(TensorData::new(v, [n, 1, s, s]), d)
+}
+
+fn time_forward(model: &AnyNet, d: &Device, runs: usize) -> f64 {
+    for _ in 0..2 {
+        let _ = model.forward(input(1, d)).into_data();
+    }
+    let mut ts = Vec::new();
+    for _ in 0..runs {
+        let x = input(1, d);
+        let t = Instant::now();
+        let _ = model.forward(x).into_data();
+        ts.push(t.elapsed().as_secs_f64() * 1e3);
+    }
+    median(ts)
+}
+
+fn time_train(name: &str, runs: usize) -> f64 {
+    let d = Device::flex().autodiff();
+    let mut model = registry::build(name, &d, 0).unwrap().model;
+    let x = input(8, &d);
+    let t = Tensor::<4>::zeros([8, 4, INPUT_SIZE, INPUT_SIZE], &d);
+    let mut tr = Trainer::adam(1e-3);
+    let mut ts = Vec::new();
+    for i in 0..runs + 1 {
+        let s = Instant::now();
+        let (m, _) = tr.step(model, x.clone(), t.clone());
+        model = m;
+        if i > 0 {
+            ts.push(s.elapsed().as_secs_f64() * 1e3);
+        }
+    }
+    median(ts)
+}
+
+fn arg(args: &[String], key: &str) -> Option<String> {
+    args.iter().position(|a| a == key).and_then(|i| args.get(i + 1).cloned())
+}
+
+fn main() {
+    let args: Vec<String> = std::env::args().collect();
+    let nets: Vec<String> = arg(&args, "--nets")
+        .map(|s| s.split(',').map(String::from).collect())
+        .unwrap_or_else(|| registry::names().into_iter().map(String::from).collect());
+    let threads: Vec<usize> = arg(&args, "--threads")
+        .map(|s| s.split(',').map(|t| t.parse().unwrap()).collect())
+        .unwrap_or(vec![1, 2]);
+    let runs: usize = arg(&args, "--runs").map(|s| s.parse().unwrap()).unwrap_or(15);
+    let modes: Vec<bool> = if args.iter().any(|a| a == "--stock") { vec![false, true] } else { vec![true] };
+    let train = args.iter().any(|a| a == "--train");
+    let d = Device::flex();
+
+    println!("| net | backend | path | threads | ms/forward | GMAC | GFLOP/s |");
+    println!("|---|---|---|---|---|---|---|");
+    for name in &nets {
+        let net = registry::build(name, &d, 0).unwrap();
+        let macs = net.model.macs(INPUT_SIZE, INPUT_SIZE) as f64;
+        for &fast in &modes {
+            ops::set_fast(fast);
+            for &th in &threads {
+                let pool = rayon::ThreadPoolBuilder::new().num_threads(th).build().unwrap();
+                let ms = pool.install(|| time_forward(&net.model, &d, runs));
+                println!(
+                    "| {name} | cpu (flex) | {} | {th} | {ms:.1} | {:.3} | {:.1} |",
+                    if fast { "fast" } else { "stock" },
+                    macs / 1e9,
+                    2.0 * macs / (ms * 1e6)
+                );
+            }
+        }
+    }
+    ops::set_fast(true);
+    if train {
+        println!();
+        println!("| net | path | threads | ms/train step (batch 8, 300x300, fwd+4 MSE+bwd+Adam) |");
+        println!("|---|---|---|---|");
+        for name in &nets {
+            for &fast in &modes {
+                ops::set_fast(fast);
+                for &th in &threads {
+                    let pool = rayon::ThreadPoolBuilder::new().num_threads(th).build().unwrap();
+                    let ms = pool.install(|| time_train(name, 3));
+                    println!("| {name} | {} | {th} | {ms:.0} |", if fast { "fast" } else { "stock" });
+                }
+            }
+        }
+        ops::set_fast(true);
+    }
+}

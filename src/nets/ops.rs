@@ -14,7 +14,8 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use burn::tensor::activation::relu;
 use burn::tensor::module::{conv2d as burn_conv2d, conv_transpose2d as burn_conv_transpose2d};
 use burn::tensor::ops::{ConvOptions, ConvTransposeOptions};
-use burn::tensor::{Tensor, TensorData};
+use burn::tensor::ops::PadMode;
+use burn::tensor::{s, Tensor, TensorData};
 
 static FAST: AtomicBool = AtomicBool::new(true);
 
@@ -44,8 +45,7 @@ pub struct ConvTSpec {
 }
 
 pub fn conv2d(x: Tensor<4>, w: Tensor<4>, b: Tensor<1>, s: ConvSpec) -> Tensor<4> {
-    let opts = ConvOptions::new([s.stride; 2], [s.padding; 2], [s.dilation; 2], 1);
-    let y = burn_conv2d(x, w, Some(b), opts);
+    let y = if fast() { conv2d_fast(x, w, b, s) } else { conv2d_stock(x, w, b, s) };
     if s.relu {
         relu(y)
     } else {
@@ -64,6 +64,127 @@ pub fn conv_transpose2d(x: Tensor<4>, w: Tensor<4>, b: Tensor<1>, s: ConvTSpec) 
     } else {
         y
     }
+}
+
+/// Burn's own convolution (no activation).
+pub fn conv2d_stock(x: Tensor<4>, w: Tensor<4>, b: Tensor<1>, s: ConvSpec) -> Tensor<4> {
+    let opts = ConvOptions::new([s.stride; 2], [s.padding; 2], [s.dilation; 2], 1);
+    burn_conv2d(x, w, Some(b), opts)
+}
+
+/// The fast convolution (no activation): picks the cheapest formulation for the layer's shape.
+pub fn conv2d_fast(x: Tensor<4>, w: Tensor<4>, b: Tensor<1>, s: ConvSpec) -> Tensor<4> {
+    let p = [(s.padding, s.padding), (s.padding, s.padding)];
+    conv2d_padded(x, w, b, s.stride, p, s.dilation)
+}
+
+/// Which formulation a convolution of this shape runs as.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ConvPath {
+    /// Burn's conv2d (the backend's own kernels).
+    Backend,
+    /// Taps stacked into columns, one GEMM.
+    Im2col,
+    /// One GEMM of all taps' weights with the input, then the taps' shifted outputs summed.
+    Shift,
+}
+
+pub fn choose_path(cin: usize, cout: usize, k: usize, stride: usize, dil: usize) -> ConvPath {
+    if stride == 1 && dil == 1 && k > 1 && k * k * cout <= cin {
+        // Output-light (the 2x2 heads): far fewer GEMM outputs than im2col would copy inputs.
+        ConvPath::Shift
+    } else if cin * k * k <= 256 {
+        // Input-light (first layers, sub-pixel phases): a small column matrix, one big GEMM.
+        ConvPath::Im2col
+    } else {
+        ConvPath::Backend
+    }
+}
+
+/// Convolution with explicit (possibly asymmetric) padding, via the path `choose_path` picks.
+pub fn conv2d_padded(
+    x: Tensor<4>,
+    w: Tensor<4>,
+    b: Tensor<1>,
+    stride: usize,
+    pad: [(usize, usize); 2],
+    dil: usize,
+) -> Tensor<4> {
+    let [co, ci, k, _] = w.dims();
+    match choose_path(ci, co, k, stride, dil) {
+        ConvPath::Shift => conv2d_shift(x, w, b, pad),
+        ConvPath::Im2col => conv2d_im2col(x, w, b, stride, pad, dil),
+        ConvPath::Backend => {
+            let opts = ConvOptions::new_with_padding([stride; 2], pad, [dil; 2], 1);
+            burn_conv2d(x, w, Some(b), opts)
+        }
+    }
+}
+
+/// Stride-1 convolution as `Y = W_taps · X` (`[k·k·out, in]` × `[in, hp·wp]`) followed by the
+/// sum over taps of `Y[tap]` shifted by the tap's offset.
+pub fn conv2d_shift(x: Tensor<4>, w: Tensor<4>, b: Tensor<1>, pad: [(usize, usize); 2]) -> Tensor<4> {
+    let [n, c, h, wd] = x.dims();
+    let [co, _, kh, kw] = w.dims();
+    let x = if pad == [(0, 0), (0, 0)] { x } else { x.pad([pad[0], pad[1]], PadMode::Constant(0.0)) };
+    let (hp, wp) = (h + pad[0].0 + pad[0].1, wd + pad[1].0 + pad[1].1);
+    let (oh, ow) = (hp - kh + 1, wp - kw + 1);
+    // [co, c, kh, kw] -> [kh, kw, co, c] -> [kh·kw·co, c]
+    let wt = w.permute([2, 3, 0, 1]).reshape([1, kh * kw * co, c]);
+    let y = wt.matmul(x.reshape([n, c, hp * wp])).reshape([n, kh * kw * co, hp, wp]);
+    let mut out: Option<Tensor<4>> = None;
+    for i in 0..kh {
+        for j in 0..kw {
+            let t = (i * kw + j) * co;
+            let part = y.clone().slice([0..n, t..t + co, i..i + oh, j..j + ow]);
+            out = Some(match out {
+                None => part,
+                Some(o) => o + part,
+            });
+        }
+    }
+    out.expect("kernel has at least one tap") + b.reshape([1, co, 1, 1])
+}
+
+/// im2col + one GEMM: every kernel tap is a strided slice of the padded input; the taps are
+/// stacked to `[n, c·k·k, oh·ow]` (the order of the weight's flattening) and multiplied by the
+/// weight `[out, c·k·k]`, which yields NCHW directly.
+pub fn conv2d_im2col(
+    x: Tensor<4>,
+    w: Tensor<4>,
+    b: Tensor<1>,
+    stride: usize,
+    pad: [(usize, usize); 2],
+    dil: usize,
+) -> Tensor<4> {
+    let [n, c, h, wd] = x.dims();
+    let [co, _, kh, kw] = w.dims();
+    let hp = h + pad[0].0 + pad[0].1;
+    let wp = wd + pad[1].0 + pad[1].1;
+    let oh = (hp - dil * (kh - 1) - 1) / stride + 1;
+    let ow = (wp - dil * (kw - 1) - 1) / stride + 1;
+    let x = if pad == [(0, 0), (0, 0)] { x } else { x.pad([pad[0], pad[1]], PadMode::Constant(0.0)) };
+    let cols = if kh == 1 && kw == 1 && stride == 1 {
+        x.reshape([n, c, oh * ow])
+    } else {
+        let mut taps = Vec::with_capacity(kh * kw);
+        for i in 0..kh {
+            for j in 0..kw {
+                let (r0, c0) = (i * dil, j * dil);
+                let t = x.clone().slice(s![
+                    ..,
+                    ..,
+                    r0..r0 + stride * (oh - 1) + 1;stride,
+                    c0..c0 + stride * (ow - 1) + 1;stride
+                ]);
+                taps.push(t.reshape([n, c, 1, oh * ow]));
+            }
+        }
+        Tensor::cat(taps, 2).reshape([n, c * kh * kw, oh * ow])
+    };
+    let wm = w.reshape([1, co, c * kh * kw]);
+    let y = wm.matmul(cols) + b.reshape([1, co, 1]);
+    y.reshape([n, co, oh, ow])
 }
 
 /// Burn's own transposed convolution (no activation).
@@ -87,13 +208,8 @@ fn conv_transpose2d_stride1(x: Tensor<4>, w: Tensor<4>, b: Tensor<1>, s: ConvTSp
     let k = w.dims()[2];
     let wc = w.swap_dims(0, 1).flip([2, 3]);
     let pad = k - 1 - s.padding;
-    let x = if s.output_padding > 0 {
-        x.pad([(0, s.output_padding), (0, s.output_padding)], burn::tensor::ops::PadMode::Constant(0.0))
-    } else {
-        x
-    };
-    let opts = ConvOptions::new_with_padding([1, 1], [(pad, pad), (pad, pad)], [1, 1], 1);
-    burn_conv2d(x, wc, Some(b), opts)
+    let p = (pad, pad + s.output_padding);
+    conv2d_padded(x, wc, b, 1, [p, p], 1)
 }
 
 /// Index table mapping the sub-pixel kernel `[out·s·s, in, t, t]` to entries of the original
@@ -144,8 +260,7 @@ fn conv_transpose2d_subpixel(x: Tensor<4>, w: Tensor<4>, b: Tensor<1>, s: ConvTS
     let wk = flat.select(0, idx_t).reshape([cout * st * st, cin, t, t]);
     let bk = b.reshape([cout, 1]).expand([cout, st * st]).reshape([cout * st * st]);
 
-    let opts = ConvOptions::new_with_padding([1, 1], [(t - 1, pad_b), (t - 1, pad_r)], [1, 1], 1);
-    let z = burn_conv2d(x, wk, Some(bk), opts);
+    let z = conv2d_padded(x, wk, bk, 1, [(t - 1, pad_b), (t - 1, pad_r)], 1);
     let [_, _, zh, zw] = z.dims();
     // Pixel shuffle: [n, cout, st, st, zh, zw] -> [n, cout, zh, st, zw, st].
     let y = z

@@ -67,3 +67,59 @@ fn subpixel_transposed_conv_gradients_match_stock() {
         assert!(gx / scale < 1e-4 && gw / scale < 1e-4, "case {i}: grad diffs x {gx} w {gw}");
     }
 }
+
+use graspsim::nets::ops::{choose_path, conv2d_fast, conv2d_stock, ConvPath, ConvSpec};
+
+// (cin, cout, k, stride, padding, dilation, side): one per path and GG-CNN/GG-CNN2 layer kind.
+const CONV_CASES: &[(usize, usize, usize, usize, usize, usize, usize)] = &[
+    (1, 8, 9, 3, 3, 1, 20),  // GG-CNN conv1: im2col
+    (32, 4, 2, 1, 0, 1, 11), // fused heads: shift
+    (3, 5, 3, 1, 1, 2, 9),   // dilated im2col
+    (16, 8, 5, 2, 2, 1, 12), // backend
+    (16, 4, 1, 1, 0, 1, 7),  // 1x1
+];
+
+#[test]
+fn fast_convolutions_match_stock() {
+    let d = Device::flex();
+    let mut paths = Vec::new();
+    for (i, &(cin, cout, k, s, p, dil, n)) in CONV_CASES.iter().enumerate() {
+        paths.push(choose_path(cin, cout, k, s, dil));
+        let x = rand_t([2, cin, n, n + 2], 70 + i as u64, &d);
+        let w = rand_t([cout, cin, k, k], 80 + i as u64, &d);
+        let b = rand_t([cout], 90 + i as u64, &d);
+        let spec = ConvSpec { stride: s, padding: p, dilation: dil, relu: false };
+        let diff = max_abs_diff(conv2d_fast(x.clone(), w.clone(), b.clone(), spec), conv2d_stock(x, w, b, spec));
+        assert!(diff < 1e-4, "conv case {i}: max abs diff {diff}");
+    }
+    assert!(paths.contains(&ConvPath::Im2col) && paths.contains(&ConvPath::Shift) && paths.contains(&ConvPath::Backend));
+}
+
+#[test]
+fn fast_convolution_gradients_match_stock() {
+    let d = Device::flex().autodiff();
+    for (i, &(cin, cout, k, s, p, dil, n)) in CONV_CASES.iter().enumerate() {
+        let spec = ConvSpec { stride: s, padding: p, dilation: dil, relu: false };
+        let mk = || {
+            (
+                rand_t([1, cin, n, n], 100 + i as u64, &d).require_grad(),
+                rand_t([cout, cin, k, k], 110 + i as u64, &d).require_grad(),
+                rand_t([cout], 120 + i as u64, &d).require_grad(),
+            )
+        };
+        let (x1, w1, b1) = mk();
+        let (x2, w2, b2) = mk();
+        let y1 = conv2d_fast(x1.clone(), w1.clone(), b1.clone(), spec);
+        let y2 = conv2d_stock(x2.clone(), w2.clone(), b2.clone(), spec);
+        let g1 = (y1.clone() * y1).sum().backward();
+        let g2 = (y2.clone() * y2).sum().backward();
+        let scale = 1.0 + w2.grad(&g2).unwrap().abs().max().into_scalar::<f32>();
+        let gx = max_abs_diff(x1.grad(&g1).unwrap(), x2.grad(&g2).unwrap()) / scale;
+        let gw = max_abs_diff(w1.grad(&g1).unwrap(), w2.grad(&g2).unwrap()) / scale;
+        let gb = max_abs_diff(
+            b1.grad(&g1).unwrap().reshape([1, 1, 1, cout]),
+            b2.grad(&g2).unwrap().reshape([1, 1, 1, cout]),
+        ) / scale;
+        assert!(gx < 1e-4 && gw < 1e-4 && gb < 1e-4, "conv case {i}: grad diffs x {gx} w {gw} b {gb}");
+    }
+}

@@ -1,6 +1,10 @@
 //! `sim nets [--json]`.
 
+use std::path::{Path, PathBuf};
+
 use burn::tensor::Device;
+
+use super::{Backend, NetGraspSource};
 
 use super::registry;
 use super::NetError;
@@ -28,9 +32,63 @@ pub struct NetsArgs {
     /// Print a JSON list of {name, params, macs}.
     #[arg(long)]
     pub json: bool,
+    /// Run this net once on a synthetic depth image and print its best grasps and timing.
+    #[arg(long, value_name = "NET")]
+    pub run: Option<String>,
+    /// Backend for --run.
+    #[arg(long, value_enum, default_value = "cpu")]
+    pub backend: Backend,
+    /// Weights for --run (a graspsim .bpk file); seeded random weights when absent.
+    #[arg(long, value_name = "PATH")]
+    pub weights: Option<PathBuf>,
+    /// Convert a dougsm/ggcnn PyTorch state dict (.pt) for --net into a graspsim weight file --out.
+    #[arg(long, value_name = "PT", requires_all = ["net", "out"])]
+    pub import: Option<PathBuf>,
+    /// Net of --import (ggcnn or ggcnn2).
+    #[arg(long)]
+    pub net: Option<String>,
+    /// Output path of --import.
+    #[arg(long)]
+    pub out: Option<PathBuf>,
 }
 
 /// Entry point for the `nets` subcommand.
 pub fn run(args: &NetsArgs) -> Result<(), NetError> {
+    if let (Some(pt), Some(net), Some(out)) = (&args.import, &args.net, &args.out) {
+        let device = Device::flex();
+        let n = super::import::import_pytorch(net, pt, &device)?;
+        super::weights::save(&n, out)?;
+        println!("imported {} into {}", pt.display(), out.display());
+        return Ok(());
+    }
+    if let Some(name) = &args.run {
+        return run_once(name, args.backend, args.weights.as_deref());
+    }
     list(args.json)
+}
+
+/// One synthetic forward: a table-top with a box, 0.5 m away.
+fn run_once(name: &str, backend: Backend, weights: Option<&Path>) -> Result<(), NetError> {
+    let mut src = NetGraspSource::new(name, weights, backend)?;
+    let s = super::INPUT_SIZE;
+    let mut depth = vec![0.5f32; s * s];
+    for r in 120..180 {
+        for c in 130..170 {
+            depth[r * s + c] = 0.45;
+        }
+    }
+    depth[0] = f32::NAN;
+    let _ = src.predict(&depth)?;
+    let t = std::time::Instant::now();
+    let maps = src.predict(&depth)?;
+    let ms = t.elapsed().as_secs_f64() * 1e3;
+    let grasps = super::postprocess::find_grasps(&maps, &src.peaks);
+    println!("{name} on {}: {ms:.1} ms (forward + post-processing)", backend.name());
+    for g in grasps.iter().take(5) {
+        println!(
+            "  grasp row {} col {} angle {:.3} rad width {:.1} px quality {:.3}",
+            g.row, g.col, g.angle, g.width_px, g.quality
+        );
+    }
+    Ok(())
 }

@@ -23,3 +23,4 @@ pub mod weights;
 pub use postprocess::{GraspCandidate, GraspMaps, PeakParams};
 pub use source::NetGraspSource;
 pub mod train;
+pub mod import;

@@ -21,18 +21,27 @@ fn input(n: usize, d: &Device) -> Tensor<4> {
     Tensor::from_data(TensorData::new(v, [n, 1, s, s]), d)
 }
 
-fn time_forward(model: &AnyNet, d: &Device, runs: usize) -> f64 {
+/// CPU time of the whole process (all threads), ms.
+fn cpu_ms() -> f64 {
+    let mut ts = libc::timespec { tv_sec: 0, tv_nsec: 0 };
+    unsafe { libc::clock_gettime(libc::CLOCK_PROCESS_CPUTIME_ID, &mut ts) };
+    ts.tv_sec as f64 * 1e3 + ts.tv_nsec as f64 / 1e6
+}
+
+/// (median wall ms, median CPU ms) per forward.
+fn time_forward(model: &AnyNet, d: &Device, runs: usize) -> (f64, f64) {
     for _ in 0..2 {
         let _ = model.forward(input(1, d)).into_data();
     }
-    let mut ts = Vec::new();
+    let (mut ts, mut cs) = (Vec::new(), Vec::new());
     for _ in 0..runs {
         let x = input(1, d);
-        let t = Instant::now();
+        let (t, c) = (Instant::now(), cpu_ms());
         let _ = model.forward(x).into_data();
+        cs.push(cpu_ms() - c);
         ts.push(t.elapsed().as_secs_f64() * 1e3);
     }
-    median(ts)
+    (median(ts), median(cs))
 }
 
 fn time_train(name: &str, runs: usize) -> f64 {
@@ -70,8 +79,8 @@ fn main() {
     let train = args.iter().any(|a| a == "--train");
     let d = Device::flex();
 
-    println!("| net | backend | path | threads | ms/forward | GMAC | GFLOP/s |");
-    println!("|---|---|---|---|---|---|---|");
+    println!("| net | backend | path | threads | ms/forward (wall) | CPU ms/forward | GMAC | GFLOP/s (wall) |");
+    println!("|---|---|---|---|---|---|---|---|");
     for name in &nets {
         let net = registry::build(name, &d, 0).unwrap();
         let macs = net.model.macs(INPUT_SIZE, INPUT_SIZE) as f64;
@@ -79,9 +88,9 @@ fn main() {
             ops::set_fast(fast);
             for &th in &threads {
                 let pool = rayon::ThreadPoolBuilder::new().num_threads(th).build().unwrap();
-                let ms = pool.install(|| time_forward(&net.model, &d, runs));
+                let (ms, cpu) = pool.install(|| time_forward(&net.model, &d, runs));
                 println!(
-                    "| {name} | cpu (flex) | {} | {th} | {ms:.1} | {:.3} | {:.1} |",
+                    "| {name} | cpu (flex) | {} | {th} | {ms:.1} | {cpu:.1} | {:.3} | {:.1} |",
                     if fast { "fast" } else { "stock" },
                     macs / 1e9,
                     2.0 * macs / (ms * 1e6)

@@ -1,32 +1,56 @@
+//! Per-layer timing of the convolution formulations on the nets' layer shapes (1 thread, min of 7).
 use std::time::Instant;
-use burn::tensor::{Device, Tensor};
-use graspsim::nets::{ops, registry, AnyNet};
+use burn::tensor::{Device, Distribution, Tensor};
+use graspsim::nets::ops::{conv2d_im2col, conv2d_shift, conv2d_stock, conv_transpose2d_fast, conv_transpose2d_stock, ConvSpec, ConvTSpec};
 
 fn tm<F: FnMut() -> Tensor<4>>(mut f: F) -> f64 {
     let _ = f().into_data();
     let mut v = vec![];
-    for _ in 0..5 { let s = Instant::now(); let _ = f().into_data(); v.push(s.elapsed().as_secs_f64()*1e3); }
-    v.sort_by(|a,b| a.total_cmp(b)); v[2]
+    for _ in 0..7 { let s = Instant::now(); let _ = f().into_data(); v.push(s.elapsed().as_secs_f64()*1e3); }
+    v.sort_by(|a,b| a.total_cmp(b)); v[0]
+}
+
+fn conv(d: &Device, name: &str, cin: usize, cout: usize, k: usize, s: usize, p: usize, dil: usize, h: usize) {
+    let x = Tensor::<4>::random([1, cin, h, h], Distribution::Default, d);
+    let w = Tensor::<4>::random([cout, cin, k, k], Distribution::Default, d);
+    let b = Tensor::<1>::zeros([cout], d);
+    let spec = ConvSpec { stride: s, padding: p, dilation: dil, relu: false };
+    let st = tm(|| conv2d_stock(x.clone(), w.clone(), b.clone(), spec));
+    let im = tm(|| conv2d_im2col(x.clone(), w.clone(), b.clone(), s, [(p, p), (p, p)], dil));
+    let sh = if s == 1 && dil == 1 { tm(|| conv2d_shift(x.clone(), w.clone(), b.clone(), [(p, p), (p, p)])) } else { f64::NAN };
+    println!("{name:<14} backend {st:7.2}  im2col {im:7.2}  shift {sh:7.2} ms");
+}
+
+fn convt(d: &Device, name: &str, cin: usize, cout: usize, k: usize, s: usize, p: usize, op: usize, h: usize) {
+    let x = Tensor::<4>::random([1, cin, h, h], Distribution::Default, d);
+    let w = Tensor::<4>::random([cin, cout, k, k], Distribution::Default, d);
+    let b = Tensor::<1>::zeros([cout], d);
+    let spec = ConvTSpec { stride: s, padding: p, output_padding: op, relu: false };
+    let st = tm(|| conv_transpose2d_stock(x.clone(), w.clone(), b.clone(), spec));
+    let f = tm(|| conv_transpose2d_fast(x.clone(), w.clone(), b.clone(), spec));
+    println!("{name:<14} stock   {st:7.2}  fast   {f:7.2} ms");
 }
 
 fn main() {
     let d = Device::flex();
-    let net = registry::build("ggcnn", &d, 0).unwrap();
-    let AnyNet::Ggcnn(g) = &net.model else { panic!() };
-    let x0 = Tensor::<4>::ones([1, 1, 300, 300], &d);
-    for fast in [false, true] {
-        ops::set_fast(fast);
-        let x1 = g.conv1.forward(x0.clone(), true);
-        let x2 = g.conv2.forward(x1.clone(), true);
-        let x3 = g.conv3.forward(x2.clone(), true);
-        let t1 = g.convt1.forward(x3.clone(), true);
-        let t2 = g.convt2.forward(t1.clone(), true);
-        let t3 = g.convt3.forward(t2.clone(), true);
-        println!("fast={fast} conv1 {:.2} conv2 {:.2} conv3 {:.2} t1 {:.2} t2 {:.2} t3 {:.2} heads {:.2} | total {:.2}",
-            tm(|| g.conv1.forward(x0.clone(), true)), tm(|| g.conv2.forward(x1.clone(), true)),
-            tm(|| g.conv3.forward(x2.clone(), true)), tm(|| g.convt1.forward(x3.clone(), true)),
-            tm(|| g.convt2.forward(t1.clone(), true)), tm(|| g.convt3.forward(t2.clone(), true)),
-            tm(|| graspsim::nets::layers::fused_heads(&[&g.pos_output, &g.cos_output, &g.sin_output, &g.width_output], t3.clone())),
-            tm(|| g.forward(x0.clone())));
-    }
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap();
+    pool.install(|| {
+        conv(&d, "g.conv1", 1, 32, 9, 3, 3, 1, 300);
+        conv(&d, "g.conv2", 32, 16, 5, 2, 2, 1, 100);
+        conv(&d, "g.conv3", 16, 8, 3, 2, 1, 1, 50);
+        convt(&d, "g.t1", 8, 8, 3, 2, 1, 1, 25);
+        convt(&d, "g.t2", 8, 16, 5, 2, 2, 1, 50);
+        convt(&d, "g.t3", 16, 32, 9, 3, 3, 1, 100);
+        conv(&d, "g.heads", 32, 4, 2, 1, 0, 1, 301);
+        conv(&d, "g2.f0", 1, 16, 11, 1, 5, 1, 300);
+        conv(&d, "g2.f2", 16, 16, 5, 1, 2, 1, 300);
+        conv(&d, "g2.f5", 16, 16, 5, 1, 2, 1, 150);
+        conv(&d, "g2.f10", 16, 32, 5, 1, 4, 2, 75);
+        conv(&d, "g2.f12", 32, 32, 5, 1, 8, 4, 75);
+        conv(&d, "g2.f15", 32, 16, 3, 1, 1, 1, 150);
+        conv(&d, "g2.f18", 16, 16, 3, 1, 1, 1, 300);
+        conv(&d, "g2.heads", 16, 4, 1, 1, 0, 1, 300);
+        conv(&d, "hs.dense", 120, 18, 3, 1, 1, 1, 25);
+        convt(&d, "hs.t4", 8, 4, 9, 3, 3, 1, 100);
+    });
 }

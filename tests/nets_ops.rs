@@ -84,7 +84,7 @@ fn fast_convolutions_match_stock() {
     let d = Device::flex();
     let mut paths = Vec::new();
     for (i, &(cin, cout, k, s, p, dil, n)) in CONV_CASES.iter().enumerate() {
-        paths.push(choose_path(cin, cout, k, s, dil));
+        paths.push(choose_path(cin, cout, k, s, dil, (n * n) / (s * s)));
         let x = rand_t([2, cin, n, n + 2], 70 + i as u64, &d);
         let w = rand_t([cout, cin, k, k], 80 + i as u64, &d);
         let b = rand_t([cout], 90 + i as u64, &d);

@@ -89,11 +89,13 @@ pub enum ConvPath {
     Shift,
 }
 
-pub fn choose_path(cin: usize, cout: usize, k: usize, stride: usize, dil: usize) -> ConvPath {
-    if stride == 1 && dil == 1 && k > 1 && k * k * cout <= cin {
-        // Output-light (the 2x2 heads): far fewer GEMM outputs than im2col would copy inputs.
+/// Picks the formulation for a `cin`→`cout`, `k`×`k` convolution with `out_px` output pixels.
+pub fn choose_path(cin: usize, cout: usize, k: usize, stride: usize, dil: usize, out_px: usize) -> ConvPath {
+    if stride == 1 && dil == 1 && k > 1 && k * k * cout <= 4 * cin {
+        // Output-light (the 2x2 heads, dense layers): the per-tap GEMM outputs are fewer than the
+        // input copies im2col would make. Measured per layer with examples/micro.rs.
         ConvPath::Shift
-    } else if cin * k * k <= 256 {
+    } else if cin * k * k <= 256 && cin * k * k * out_px <= 4 << 20 {
         // Input-light (first layers, sub-pixel phases): a small column matrix, one big GEMM.
         ConvPath::Im2col
     } else {
@@ -111,7 +113,10 @@ pub fn conv2d_padded(
     dil: usize,
 ) -> Tensor<4> {
     let [co, ci, k, _] = w.dims();
-    match choose_path(ci, co, k, stride, dil) {
+    let [_, _, h, wd] = x.dims();
+    let oh = (h + pad[0].0 + pad[0].1 - dil * (k - 1) - 1) / stride + 1;
+    let ow = (wd + pad[1].0 + pad[1].1 - dil * (k - 1) - 1) / stride + 1;
+    match choose_path(ci, co, k, stride, dil, oh * ow) {
         ConvPath::Shift => conv2d_shift(x, w, b, pad),
         ConvPath::Im2col => conv2d_im2col(x, w, b, stride, pad, dil),
         ConvPath::Backend => {
@@ -177,10 +182,16 @@ pub fn conv2d_im2col(
                     r0..r0 + stride * (oh - 1) + 1;stride,
                     c0..c0 + stride * (ow - 1) + 1;stride
                 ]);
-                taps.push(t.reshape([n, c, 1, oh * ow]));
+                taps.push(t.reshape([n, c * oh * ow]));
             }
         }
-        Tensor::cat(taps, 2).reshape([n, c * kh * kw, oh * ow])
+        // A row of ones folds the bias into the GEMM (saves a pass over the output).
+        taps.push(Tensor::ones([n, oh * ow], &x.device()));
+        let k_all = c * kh * kw + 1;
+        let cols = Tensor::cat(taps, 1).reshape([n, kh * kw * c + 1, oh * ow]);
+        // Column order is (tap, channel) + bias; permute the weight to match.
+        let wm = Tensor::cat(vec![w.permute([0, 2, 3, 1]).reshape([co, k_all - 1]), b.reshape([co, 1])], 1);
+        return wm.reshape([1, co, k_all]).matmul(cols).reshape([n, co, oh, ow]);
     };
     let wm = w.reshape([1, co, c * kh * kw]);
     let y = wm.matmul(cols) + b.reshape([1, co, 1]);
@@ -214,7 +225,7 @@ fn conv_transpose2d_stride1(x: Tensor<4>, w: Tensor<4>, b: Tensor<1>, s: ConvTSp
 
 /// Index table mapping the sub-pixel kernel `[out·s·s, in, t, t]` to entries of the original
 /// weight `[in, out, k, k]`; entries that fall outside the kernel point at a trailing zero.
-fn subpixel_index(cin: usize, cout: usize, k: usize, s: usize, t: usize) -> Vec<i64> {
+pub fn subpixel_index(cin: usize, cout: usize, k: usize, s: usize, t: usize) -> Vec<i64> {
     let zero = (cin * cout * k * k) as i64;
     let mut idx = Vec::with_capacity(cout * s * s * cin * t * t);
     for co in 0..cout {

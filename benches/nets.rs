@@ -1,6 +1,6 @@
 //! Forward and training-step timings of every grasp net at 300×300 (median of N runs).
 //!
-//! `cargo bench --bench nets [-- [--nets a,b] [--threads 1,2] [--stock] [--train] [--runs N]]`
+//! `cargo bench --bench nets [-- [--nets a,b] [--threads 1,2] [--stock] [--train] [--train-nets a,b] [--runs N]]`
 //! Plain std::time; no assertions. Thread counts run inside a dedicated rayon pool.
 
 use std::time::Instant;
@@ -103,7 +103,10 @@ fn main() {
         println!();
         println!("| net | path | threads | ms/train step (batch 8, 300x300, fwd+4 MSE+bwd+Adam) |");
         println!("|---|---|---|---|");
-        for name in &nets {
+        let train_nets: Vec<String> = arg(&args, "--train-nets")
+            .map(|s| s.split(',').map(String::from).collect())
+            .unwrap_or_else(|| vec!["ggcnn".into(), "ggcnn2".into(), registry::SHIPPED_HGGCNN.into()]);
+        for name in &train_nets {
             for &fast in &modes {
                 ops::set_fast(fast);
                 for &th in &threads {

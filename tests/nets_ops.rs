@@ -75,7 +75,9 @@ const CONV_CASES: &[(usize, usize, usize, usize, usize, usize, usize)] = &[
     (1, 8, 9, 3, 3, 1, 20),  // GG-CNN conv1: im2col
     (32, 4, 2, 1, 0, 1, 11), // fused heads: shift
     (3, 5, 3, 1, 1, 2, 9),   // dilated im2col
-    (16, 8, 5, 2, 2, 1, 12), // backend
+    (16, 8, 5, 2, 2, 1, 12), // GG-CNN conv2: polyphase
+    (12, 6, 5, 3, 1, 1, 13), // polyphase, odd sizes
+    (16, 16, 5, 1, 2, 1, 10), // GG-CNN2-like: backend
     (16, 4, 1, 1, 0, 1, 7),  // 1x1
 ];
 
@@ -92,7 +94,9 @@ fn fast_convolutions_match_stock() {
         let diff = max_abs_diff(conv2d_fast(x.clone(), w.clone(), b.clone(), spec), conv2d_stock(x, w, b, spec));
         assert!(diff < 1e-4, "conv case {i}: max abs diff {diff}");
     }
-    assert!(paths.contains(&ConvPath::Im2col) && paths.contains(&ConvPath::Shift) && paths.contains(&ConvPath::Backend));
+    for p in [ConvPath::Im2col, ConvPath::Shift, ConvPath::Backend, ConvPath::Polyphase] {
+        assert!(paths.contains(&p), "no case takes {p:?}");
+    }
 }
 
 #[test]

@@ -48,7 +48,7 @@ use burn::tensor::Tensor;
 use serde::{Deserialize, Serialize};
 
 use super::init::Init;
-use super::layers::{fused_heads, Conv, ConvT};
+use super::layers::{fused_heads_valid, Conv, ConvT};
 
 /// Configuration of HGG-CNN and its ablations (stored in weight files).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -262,8 +262,8 @@ impl HggCnn {
         let x = self.convt1.forward(x, true);
         let x = self.convt2.forward(x, true);
         let x = self.convt3.forward(x, true);
-        let x = self.convt4.forward(x, true);
-        fused_heads(&[&self.pos_output, &self.cos_output, &self.sin_output, &self.width_output], x)
+        let (x, valid) = self.convt4.forward_loose(x, true);
+        fused_heads_valid(&[&self.pos_output, &self.cos_output, &self.sin_output, &self.width_output], x, valid)
     }
 
     pub fn macs(&self, h: usize, w: usize) -> u64 {

@@ -107,6 +107,22 @@ impl ConvT {
         )
     }
 
+    /// Like `forward`, but the result may extend past its valid top-left `[h, w]` (returned);
+    /// feed it to [`fused_heads_valid`].
+    pub fn forward_loose(&self, x: Tensor<4>, relu: bool) -> (Tensor<4>, [usize; 2]) {
+        ops::conv_transpose2d_loose(
+            x,
+            self.weight.val(),
+            self.bias.val(),
+            ops::ConvTSpec {
+                stride: self.stride,
+                padding: self.padding,
+                output_padding: self.output_padding,
+                relu,
+            },
+        )
+    }
+
     pub fn out_size(&self, n: usize) -> usize {
         let k = self.weight.lazy_shape()[2];
         (n - 1) * self.stride + k + self.output_padding - 2 * self.padding
@@ -123,9 +139,22 @@ impl ConvT {
 /// concatenated along the output dimension (cheap, and differentiable, so training sees
 /// the same fused op). Four separate heads cost ~4x one fused head.
 pub fn fused_heads(heads: &[&Conv], x: Tensor<4>) -> Tensor<4> {
+    let [_, _, h, w] = x.dims();
+    fused_heads_valid(heads, x, [h, w])
+}
+
+/// [`fused_heads`] on the valid top-left `valid` part of `x` (see `ConvT::forward_loose`).
+pub fn fused_heads_valid(heads: &[&Conv], x: Tensor<4>, valid: [usize; 2]) -> Tensor<4> {
     let w = Tensor::cat(heads.iter().map(|h| h.weight.val()).collect(), 0);
     let b = Tensor::cat(heads.iter().map(|h| h.bias.val()).collect(), 0);
     let h0 = heads[0];
+    let [co, ci, k, _] = w.dims();
+    let unpadded = h0.stride == 1 && h0.padding == 0 && h0.dilation == 1;
+    if ops::fast() && unpadded && ops::choose_path(ci, co, k, 1, 1, 0) == ops::ConvPath::Shift {
+        return ops::conv2d_shift_valid(x, w, b, [(0, 0), (0, 0)], valid);
+    }
+    let [n, c, h, wd] = x.dims();
+    let x = if [h, wd] == valid { x } else { x.slice([0..n, 0..c, 0..valid[0], 0..valid[1]]) };
     ops::conv2d(
         x,
         w,

@@ -87,6 +87,8 @@ pub enum ConvPath {
     Im2col,
     /// One GEMM of all taps' weights with the input, then the taps' shifted outputs summed.
     Shift,
+    /// Stride s: the input's s² phases stacked as channels, then a stride-1 conv.
+    Polyphase,
 }
 
 /// Picks the formulation for a `cin`→`cout`, `k`×`k` convolution with `out_px` output pixels.
@@ -98,6 +100,10 @@ pub fn choose_path(cin: usize, cout: usize, k: usize, stride: usize, dil: usize,
     } else if cin * k * k <= 256 && cin * k * k * out_px <= 4 << 20 {
         // Input-light (first layers, sub-pixel phases): a small column matrix, one big GEMM.
         ConvPath::Im2col
+    } else if stride > 1 && dil == 1 {
+        // Strided and input-heavy (GG-CNN's conv2): a stride-1 conv on s²·in channels avoids
+        // strided column copies, which are slow.
+        ConvPath::Polyphase
     } else {
         ConvPath::Backend
     }
@@ -119,6 +125,7 @@ pub fn conv2d_padded(
     match choose_path(ci, co, k, stride, dil, oh * ow) {
         ConvPath::Shift => conv2d_shift(x, w, b, pad),
         ConvPath::Im2col => conv2d_im2col(x, w, b, stride, pad, dil),
+        ConvPath::Polyphase => conv2d_polyphase(x, w, b, stride, pad),
         ConvPath::Backend => {
             let opts = ConvOptions::new_with_padding([stride; 2], pad, [dil; 2], 1);
             burn_conv2d(x, w, Some(b), opts)
@@ -126,14 +133,77 @@ pub fn conv2d_padded(
     }
 }
 
+/// Stride-`s` convolution as a stride-1 one: phase `(a, b)` of the padded input
+/// (`x[a::s, b::s]`) becomes channel block `a·s + b`, and the kernel tap `(u·s + a, v·s + b)`
+/// becomes tap `(u, v)` of that block (zero where it falls outside the `k`×`k` kernel).
+pub fn conv2d_polyphase(x: Tensor<4>, w: Tensor<4>, b: Tensor<1>, s: usize, pad: [(usize, usize); 2]) -> Tensor<4> {
+    let [n, c, h, wd] = x.dims();
+    let [co, _, k, _] = w.dims();
+    let t = k.div_ceil(s);
+    let oh = (h + pad[0].0 + pad[0].1 - k) / s + 1;
+    let ow = (wd + pad[1].0 + pad[1].1 - k) / s + 1;
+    // Phase images must hold oh + t - 1 rows: pad the bottom/right up to that.
+    let (ph, pw) = (oh + t - 1, ow + t - 1);
+    let extra_h = (ph * s).saturating_sub(h + pad[0].0 + pad[0].1);
+    let extra_w = (pw * s).saturating_sub(wd + pad[1].0 + pad[1].1);
+    let x = x.pad([(pad[0].0, pad[0].1 + extra_h), (pad[1].0, pad[1].1 + extra_w)], PadMode::Constant(0.0));
+    let mut phases = Vec::with_capacity(s * s);
+    for a in 0..s {
+        for bb in 0..s {
+            phases.push(x.clone().slice(s![.., .., a..a + s * (ph - 1) + 1;s, bb..bb + s * (pw - 1) + 1;s]));
+        }
+    }
+    let xp = Tensor::cat(phases, 1);
+    let device = w.device();
+    let zero = (co * c * k * k) as i64;
+    let mut idx = Vec::with_capacity(co * s * s * c * t * t);
+    for o in 0..co {
+        for a in 0..s {
+            for bb in 0..s {
+                for ci in 0..c {
+                    for u in 0..t {
+                        for v in 0..t {
+                            let (i, j) = (u * s + a, v * s + bb);
+                            idx.push(if i < k && j < k { (((o * c + ci) * k + i) * k + j) as i64 } else { zero });
+                        }
+                    }
+                }
+            }
+        }
+    }
+    let flat = Tensor::cat(vec![w.reshape([co * c * k * k]), Tensor::zeros([1], &device)], 0);
+    let idx = Tensor::<1, burn::tensor::Int>::from_data(TensorData::new(idx, [co * s * s * c * t * t]), &device);
+    let wp = flat.select(0, idx).reshape([co, s * s * c, t, t]);
+    let y = conv2d_padded(xp, wp, b, 1, [(0, 0), (0, 0)], 1);
+    let [_, _, yh, yw] = y.dims();
+    if (yh, yw) == (oh, ow) {
+        y
+    } else {
+        y.slice([0..n, 0..co, 0..oh, 0..ow])
+    }
+}
+
 /// Stride-1 convolution as `Y = W_taps · X` (`[k·k·out, in]` × `[in, hp·wp]`) followed by the
 /// sum over taps of `Y[tap]` shifted by the tap's offset.
 pub fn conv2d_shift(x: Tensor<4>, w: Tensor<4>, b: Tensor<1>, pad: [(usize, usize); 2]) -> Tensor<4> {
+    let [_, _, h, wd] = x.dims();
+    conv2d_shift_valid(x, w, b, pad, [h, wd])
+}
+
+/// [`conv2d_shift`] on the top-left `valid` part of `x` (the rest, if any, is ignored without
+/// being copied out: the taps' slices only read the valid window).
+pub fn conv2d_shift_valid(
+    x: Tensor<4>,
+    w: Tensor<4>,
+    b: Tensor<1>,
+    pad: [(usize, usize); 2],
+    valid: [usize; 2],
+) -> Tensor<4> {
     let [n, c, h, wd] = x.dims();
     let [co, _, kh, kw] = w.dims();
     let x = if pad == [(0, 0), (0, 0)] { x } else { x.pad([pad[0], pad[1]], PadMode::Constant(0.0)) };
     let (hp, wp) = (h + pad[0].0 + pad[0].1, wd + pad[1].0 + pad[1].1);
-    let (oh, ow) = (hp - kh + 1, wp - kw + 1);
+    let (oh, ow) = (valid[0] + pad[0].0 + pad[0].1 - kh + 1, valid[1] + pad[1].0 + pad[1].1 - kw + 1);
     // [co, c, kh, kw] -> [kh, kw, co, c] -> [kh·kw·co, c]
     let wt = w.permute([2, 3, 0, 1]).reshape([1, kh * kw * co, c]);
     let y = wt.matmul(x.reshape([n, c, hp * wp])).reshape([n, kh * kw * co, hp, wp]);
@@ -250,7 +320,35 @@ pub fn subpixel_index(cin: usize, cout: usize, k: usize, s: usize, t: usize) -> 
     idx
 }
 
-fn conv_transpose2d_subpixel(x: Tensor<4>, w: Tensor<4>, b: Tensor<1>, s: ConvTSpec) -> Tensor<4> {
+/// Transposed convolution whose result may carry extra rows/columns at the bottom/right: returns
+/// the tensor and its valid top-left size. With the fast path and a padding that is a multiple
+/// of the stride this skips the crop copy after the pixel shuffle (the next layer reads only the
+/// valid part, see [`conv2d_shift_valid`]). Activation included.
+pub fn conv_transpose2d_loose(x: Tensor<4>, w: Tensor<4>, b: Tensor<1>, s: ConvTSpec) -> (Tensor<4>, [usize; 2]) {
+    if !(fast() && s.stride > 1 && s.padding % s.stride == 0) {
+        let y = conv_transpose2d(x, w, b, s);
+        let [_, _, h, wd] = y.dims();
+        return (y, [h, wd]);
+    }
+    let (z, [oh, ow], [qh, qw]) = subpixel_phases(x, w, b, s);
+    let [n, _, zh, zw] = z.dims();
+    let st = s.stride;
+    let cout = z.dims()[1] / (st * st);
+    let q0 = s.padding / st;
+    let (lh, lw) = (oh.div_ceil(st), ow.div_ceil(st));
+    debug_assert!(q0 + lh <= zh && q0 + lw <= zw && lh <= qh && lw <= qw);
+    let z = if s.relu { relu(z) } else { z };
+    let y = z
+        .reshape([n, cout, st, st, zh, zw])
+        .slice([0..n, 0..cout, 0..st, 0..st, q0..q0 + lh, q0..q0 + lw])
+        .permute([0, 1, 4, 2, 5, 3])
+        .reshape([n, cout, lh * st, lw * st]);
+    (y, [oh, ow])
+}
+
+/// The sub-pixel convolution before the shuffle: `[n, out·s·s, zh, zw]`, the output size, and
+/// the number of phase rows/columns the output needs.
+fn subpixel_phases(x: Tensor<4>, w: Tensor<4>, b: Tensor<1>, s: ConvTSpec) -> (Tensor<4>, [usize; 2], [usize; 2]) {
     let [n, _cin_x, ih, iw] = x.dims();
     let [cin, cout, k, _] = w.dims();
     let st = s.stride;
@@ -272,7 +370,16 @@ fn conv_transpose2d_subpixel(x: Tensor<4>, w: Tensor<4>, b: Tensor<1>, s: ConvTS
     let bk = b.reshape([cout, 1]).expand([cout, st * st]).reshape([cout * st * st]);
 
     let z = conv2d_padded(x, wk, bk, 1, [(t - 1, pad_b), (t - 1, pad_r)], 1);
-    let [_, _, zh, zw] = z.dims();
+    let _ = n;
+    (z, [oh, ow], [qh, qw])
+}
+
+fn conv_transpose2d_subpixel(x: Tensor<4>, w: Tensor<4>, b: Tensor<1>, s: ConvTSpec) -> Tensor<4> {
+    let n = x.dims()[0];
+    let st = s.stride;
+    let (z, [oh, ow], _) = subpixel_phases(x, w, b, s);
+    let [_, c, zh, zw] = z.dims();
+    let cout = c / (st * st);
     // Pixel shuffle: [n, cout, st, st, zh, zw] -> [n, cout, zh, st, zw, st].
     let y = z
         .reshape([n, cout, st, st, zh, zw])

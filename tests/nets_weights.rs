@@ -3,7 +3,7 @@
 use std::path::PathBuf;
 
 use burn::tensor::{Device, Tensor, TensorData};
-use graspsim::nets::registry::{self, AnyNet};
+use graspsim::nets::registry;
 use graspsim::nets::{build, weights, NetError};
 
 fn tmp(name: &str) -> PathBuf {
@@ -88,9 +88,4 @@ fn missing_file_and_garbage_are_errors() {
     std::fs::write(&g, b"this is not a weight file at all").unwrap();
     let e = weights::load("ggcnn", &g, &d).err().unwrap();
     assert!(e.to_string().contains("garbage.bpk"), "{e}");
-}
-
-#[allow(dead_code)]
-fn _uses(m: &AnyNet) -> u64 {
-    m.macs(300, 300)
 }

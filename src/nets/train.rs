@@ -1,7 +1,6 @@
 //! One training step (forward, the four MSE losses, backward, Adam), shared by the overfit
 //! tests and the benchmark. The nets use the same fast convolution paths as in inference.
 
-use burn::module::Module;
 use burn::optim::{AdamConfig, GradientsParams, ModuleOptimizer};
 use burn::tensor::Tensor;
 
@@ -35,7 +34,3 @@ impl Trainer {
     }
 }
 
-#[allow(dead_code)]
-fn _assert_module(m: &AnyNet) -> usize {
-    m.num_params()
-}

@@ -2,7 +2,6 @@
 
 use std::path::{Path, PathBuf};
 
-use burn::module::Module;
 use burn::store::burn_pack::Reader;
 use burn::store::{ApplyError, ApplyResult, BurnpackStore, ModuleSnapshot};
 use burn::tensor::Device;
@@ -154,7 +153,3 @@ pub fn default_path(dir: &Path, name: &str) -> PathBuf {
     dir.join(format!("{name}.bpk"))
 }
 
-#[allow(dead_code)]
-fn _assert_module(m: &AnyNet) -> usize {
-    m.num_params()
-}

@@ -122,7 +122,14 @@ pub fn conv2d_padded(
     let [_, _, h, wd] = x.dims();
     let oh = (h + pad[0].0 + pad[0].1 - dil * (k - 1) - 1) / stride + 1;
     let ow = (wd + pad[1].0 + pad[1].1 - dil * (k - 1) - 1) / stride + 1;
-    match choose_path(ci, co, k, stride, dil, oh * ow) {
+    let mut path = choose_path(ci, co, k, stride, dil, oh * ow);
+    if x.device().is_autodiff() && matches!(path, ConvPath::Im2col | ConvPath::Polyphase) && k > 1 {
+        // In training (batch 8) these two lose to the backend: the backward of k² (or s²)
+        // slices of one tensor materialises that many input-sized gradients
+        // (examples/profile_bwd.rs). The sub-pixel and shift paths win in both.
+        path = if stride == 1 && cin_light_subpixel(ci, k) { ConvPath::Im2col } else { ConvPath::Backend };
+    }
+    match path {
         ConvPath::Shift => conv2d_shift(x, w, b, pad),
         ConvPath::Im2col => conv2d_im2col(x, w, b, stride, pad, dil),
         ConvPath::Polyphase => conv2d_polyphase(x, w, b, stride, pad),
@@ -131,6 +138,11 @@ pub fn conv2d_padded(
             burn_conv2d(x, w, Some(b), opts)
         }
     }
+}
+
+/// The sub-pixel phase convs (few taps on few channels) keep im2col in training too.
+fn cin_light_subpixel(cin: usize, k: usize) -> bool {
+    k <= 3 && cin * k * k <= 256
 }
 
 /// Stride-`s` convolution as a stride-1 one: phase `(a, b)` of the padded input

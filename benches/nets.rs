@@ -1,6 +1,6 @@
 //! Forward and training-step timings of every grasp net at 300×300 (median of N runs).
 //!
-//! `cargo bench --bench nets [-- [--nets a,b] [--threads 1,2] [--stock] [--train] [--train-nets a,b] [--runs N]]`
+//! `cargo bench --bench nets [-- [--backend cpu|wgpu] [--nets a,b] [--threads 1,2] [--stock] [--train] [--train-nets a,b] [--runs N]]`
 //! Plain std::time; no assertions. Thread counts run inside a dedicated rayon pool.
 
 use std::time::Instant;
@@ -8,7 +8,7 @@ use std::time::Instant;
 use burn::tensor::{Device, Tensor, TensorData};
 use graspsim::nets::registry::{self, AnyNet};
 use graspsim::nets::train::Trainer;
-use graspsim::nets::{ops, INPUT_SIZE};
+use graspsim::nets::{ops, Backend, INPUT_SIZE};
 
 fn median(mut v: Vec<f64>) -> f64 {
     v.sort_by(|a, b| a.total_cmp(b));
@@ -44,8 +44,8 @@ fn time_forward(model: &AnyNet, d: &Device, runs: usize) -> (f64, f64) {
     (median(ts), median(cs))
 }
 
-fn time_train(name: &str, runs: usize) -> f64 {
-    let d = Device::flex().autodiff();
+fn time_train(name: &str, d: &Device, runs: usize) -> f64 {
+    let d = d.clone().autodiff();
     let mut model = registry::build(name, &d, 0).unwrap().model;
     let x = input(8, &d);
     let t = Tensor::<4>::zeros([8, 4, INPUT_SIZE, INPUT_SIZE], &d);
@@ -77,7 +77,18 @@ fn main() {
     let runs: usize = arg(&args, "--runs").map(|s| s.parse().unwrap()).unwrap_or(15);
     let modes: Vec<bool> = if args.iter().any(|a| a == "--stock") { vec![false, true] } else { vec![true] };
     let train = args.iter().any(|a| a == "--train");
-    let d = Device::flex();
+    let backend: Backend = arg(&args, "--backend").unwrap_or("cpu".into()).parse().unwrap_or_else(|e| {
+        eprintln!("error: {e}");
+        std::process::exit(2)
+    });
+    let d = backend.device().unwrap_or_else(|e| {
+        eprintln!("error: {e}");
+        std::process::exit(2)
+    });
+    let bname = match backend {
+        Backend::Cpu => "cpu (flex)",
+        Backend::Wgpu => "wgpu",
+    };
 
     println!("| net | backend | path | threads | ms/forward (wall) | CPU ms/forward | GMAC | GFLOP/s (wall) |");
     println!("|---|---|---|---|---|---|---|---|");
@@ -90,7 +101,7 @@ fn main() {
                 let pool = rayon::ThreadPoolBuilder::new().num_threads(th).build().unwrap();
                 let (ms, cpu) = pool.install(|| time_forward(&net.model, &d, runs));
                 println!(
-                    "| {name} | cpu (flex) | {} | {th} | {ms:.1} | {cpu:.1} | {:.3} | {:.1} |",
+                    "| {name} | {bname} | {} | {th} | {ms:.1} | {cpu:.1} | {:.3} | {:.1} |",
                     if fast { "fast" } else { "stock" },
                     macs / 1e9,
                     2.0 * macs / (ms * 1e6)
@@ -111,7 +122,7 @@ fn main() {
                 ops::set_fast(fast);
                 for &th in &threads {
                     let pool = rayon::ThreadPoolBuilder::new().num_threads(th).build().unwrap();
-                    let ms = pool.install(|| time_train(name, 3));
+                    let ms = pool.install(|| time_train(name, &d, 3));
                     println!("| {name} | {} | {th} | {ms:.0} |", if fast { "fast" } else { "stock" });
                 }
             }

@@ -93,7 +93,7 @@ pub enum ConvPath {
 
 /// Picks the formulation for a `cin`→`cout`, `k`×`k` convolution with `out_px` output pixels.
 pub fn choose_path(cin: usize, cout: usize, k: usize, stride: usize, dil: usize, out_px: usize) -> ConvPath {
-    if stride == 1 && dil == 1 && k > 1 && k * k * cout <= 4 * cin {
+    if stride == 1 && dil == 1 && k > 1 && 2 * k * k * cout <= 9 * cin {
         // Output-light (the 2x2 heads, dense layers): the per-tap GEMM outputs are fewer than the
         // input copies im2col would make. Measured per layer with examples/micro.rs.
         ConvPath::Shift

@@ -1,13 +1,18 @@
 //! Convolution entry points used by every net, with two implementations:
 //!
 //! * `stock`: Burn's own `conv2d` / `conv_transpose2d`.
-//! * `fast` (default): transposed convolutions by sub-pixel decomposition. A stride-`s`
-//!   transposed conv with a `k`×`k` kernel equals `s²` ordinary convs with `ceil(k/s)`-tap kernels,
-//!   one per output phase, followed by a pixel shuffle. All phases run as a single convolution
-//!   with `s²·out` channels, so no zeros are inserted and the work goes to the backend's GEMM.
+//! * `fast` (default): per layer shape, the cheapest of
+//!   - sub-pixel transposed convolution: a stride-`s` `k`×`k` transposed conv is `s²` phase convs
+//!     with `ceil(k/s)`-tap kernels, run as one conv with `s²·out` channels and a pixel shuffle
+//!     (no zero insertion), optionally without the final crop ([`conv_transpose2d_loose`]);
+//!   - im2col + one GEMM (input-light layers), bias folded into the GEMM;
+//!   - polyphase (strided, input-heavy layers): phases as channels, then a stride-1 conv;
+//!   - shift GEMM (output-light layers, e.g. the heads): one GEMM for all taps, shifted sums;
+//!   - the backend's conv2d.
 //!
-//! Both are written with Burn tensor ops only, so autodiff (training) and every backend get the
-//! same fast path. `set_fast(false)` selects the stock path (equivalence tests, benchmarks).
+//! Everything is Burn tensor ops, so autodiff (training) and every backend get the same paths;
+//! [`choose_path`] holds the measured rules. `set_fast(false)` selects the stock path
+//! (equivalence tests, benchmarks).
 
 use std::sync::atomic::{AtomicBool, Ordering};
 

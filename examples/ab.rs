@@ -34,6 +34,11 @@ fn main() {
         ab("t3+heads loose(A) vs cropped(B)",
             || { let (y, v) = ops::conv_transpose2d_loose(x.clone(), w.clone(), b.clone(), spec); ops::conv2d_shift_valid(y, hw.clone(), hb.clone(), [(0, 0), (0, 0)], v) },
             || { let y = ops::conv_transpose2d(x.clone(), w.clone(), b.clone(), spec); ops::conv2d_shift(y, hw.clone(), hb.clone(), [(0, 0), (0, 0)]) });
+        let (x, w, b) = (r([1, 16, 300, 300]), r([16, 16, 5, 5]), r1(16));
+        let (x2, w2, b2) = (r([1, 64, 150, 150]), r([64, 64, 3, 3]), r1(64));
+        ab("g2.f2 backend 16ch 5x5 @300 (A) vs backend 64ch 3x3 @150 (B)",
+            || ops::conv2d_stock(x.clone(), w.clone(), b.clone(), ops::ConvSpec { stride: 1, padding: 2, dilation: 1, relu: false }),
+            || ops::conv2d_stock(x2.clone(), w2.clone(), b2.clone(), ops::ConvSpec { stride: 1, padding: 1, dilation: 1, relu: false }));
         let (x, w, b) = (r([1, 32, 150, 150]), r([16, 32, 3, 3]), r1(16));
         ab("g2.f15 shift(A) vs backend(B)",
             || ops::conv2d_shift(x.clone(), w.clone(), b.clone(), [(1, 1), (1, 1)]),

@@ -18,7 +18,8 @@ fn conv(d: &Device, name: &str, cin: usize, cout: usize, k: usize, s: usize, p: 
     let st = tm(|| conv2d_stock(x.clone(), w.clone(), b.clone(), spec));
     let im = tm(|| conv2d_im2col(x.clone(), w.clone(), b.clone(), s, [(p, p), (p, p)], dil));
     let sh = if s == 1 && dil == 1 { tm(|| conv2d_shift(x.clone(), w.clone(), b.clone(), [(p, p), (p, p)])) } else { f64::NAN };
-    println!("{name:<14} backend {st:7.2}  im2col {im:7.2}  shift {sh:7.2} ms");
+    let fa = tm(|| graspsim::nets::ops::conv2d_fast(x.clone(), w.clone(), b.clone(), spec));
+    println!("{name:<14} backend {st:7.2}  im2col {im:7.2}  shift {sh:7.2}  chosen {fa:7.2} ms");
 }
 
 fn convt(d: &Device, name: &str, cin: usize, cout: usize, k: usize, s: usize, p: usize, op: usize, h: usize) {

@@ -77,7 +77,9 @@ const CONV_CASES: &[(usize, usize, usize, usize, usize, usize, usize)] = &[
     (3, 5, 3, 1, 1, 2, 9),   // dilated im2col
     (16, 8, 5, 2, 2, 1, 12), // GG-CNN conv2: polyphase
     (12, 6, 5, 3, 1, 1, 13), // polyphase, odd sizes
-    (16, 16, 5, 1, 2, 1, 10), // GG-CNN2-like: backend
+    (16, 16, 5, 1, 2, 1, 10), // small side: backend
+    (12, 4, 5, 1, 2, 1, 100), // GG-CNN2 f2-like: space-to-depth
+    (8, 3, 7, 1, 3, 1, 100),  // space-to-depth, k=7
     (16, 4, 1, 1, 0, 1, 7),  // 1x1
 ];
 
@@ -94,7 +96,7 @@ fn fast_convolutions_match_stock() {
         let diff = max_abs_diff(conv2d_fast(x.clone(), w.clone(), b.clone(), spec), conv2d_stock(x, w, b, spec));
         assert!(diff < 1e-4, "conv case {i}: max abs diff {diff}");
     }
-    for p in [ConvPath::Im2col, ConvPath::Shift, ConvPath::Backend, ConvPath::Polyphase] {
+    for p in [ConvPath::Im2col, ConvPath::Shift, ConvPath::Backend, ConvPath::Polyphase, ConvPath::SpaceToDepth] {
         assert!(paths.contains(&p), "no case takes {p:?}");
     }
 }

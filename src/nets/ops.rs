@@ -94,6 +94,10 @@ pub enum ConvPath {
     Shift,
     /// Stride s: the input's s² phases stacked as channels, then a stride-1 conv.
     Polyphase,
+    /// Stride 1, "same" padding, large kernel on few channels: space-to-depth by 2, a 3×3-ish
+    /// conv on 4× the channels at half resolution (the backend's GEMM is far more efficient
+    /// there), then depth-to-space.
+    SpaceToDepth,
 }
 
 /// Picks the formulation for a `cin`→`cout`, `k`×`k` convolution with `out_px` output pixels.
@@ -105,6 +109,10 @@ pub fn choose_path(cin: usize, cout: usize, k: usize, stride: usize, dil: usize,
     } else if cin * k * k <= 256 && cin * k * k * out_px <= 4 << 20 {
         // Input-light (first layers, sub-pixel phases): a small column matrix, one big GEMM.
         ConvPath::Im2col
+    } else if stride == 1 && dil == 1 && k >= 5 && k % 2 == 1 && (4..=16).contains(&cin) && out_px >= 100 * 100 {
+        // GG-CNN2's 16-channel 5×5 convs at 150–300 px: f2 76 -> 32 ms, f5 16 -> 7.6 ms
+        // (examples/micro.rs). Not for 1-channel inputs (f0), where the backend is faster.
+        ConvPath::SpaceToDepth
     } else if stride > 1 && dil == 1 {
         // Strided and input-heavy (GG-CNN's conv2): a stride-1 conv on s²·in channels avoids
         // strided column copies, which are slow.
@@ -138,11 +146,66 @@ pub fn conv2d_padded(
         ConvPath::Shift => conv2d_shift(x, w, b, pad),
         ConvPath::Im2col => conv2d_im2col(x, w, b, stride, pad, dil),
         ConvPath::Polyphase => conv2d_polyphase(x, w, b, stride, pad),
+        ConvPath::SpaceToDepth if pad == [(k / 2, k / 2); 2] && h % 2 == 0 && wd % 2 == 0 => conv2d_s2d(x, w, b),
+        ConvPath::SpaceToDepth => {
+            let opts = ConvOptions::new_with_padding([stride; 2], pad, [dil; 2], 1);
+            burn_conv2d(x, w, Some(b), opts)
+        }
         ConvPath::Backend => {
             let opts = ConvOptions::new_with_padding([stride; 2], pad, [dil; 2], 1);
             burn_conv2d(x, w, Some(b), opts)
         }
     }
+}
+
+/// Stride-1 "same" convolution (odd `k`, even sides) at half resolution: input phase `(a, b)`
+/// of channel `c` becomes channel `4c + 2a + b`, output phase `(α, β)` of channel `o` channel
+/// `4o + 2α + β`, and kernel tap `(u, v)` lands at half-resolution offset
+/// `d = (α + u − p) div 2` (the part of the 2×2 block it reads is `(α + u − p) mod 2`).
+pub fn conv2d_s2d(x: Tensor<4>, w: Tensor<4>, b: Tensor<1>) -> Tensor<4> {
+    let [n, c, h, wd] = x.dims();
+    let [co, _, k, _] = w.dims();
+    let p = k / 2;
+    let (h2, w2) = (h / 2, wd / 2);
+    let d_lo = p.div_ceil(2); // -(min d)
+    let t = (1 + p) / 2 + d_lo + 1;
+    let xs = x.reshape([n, c, h2, 2, w2, 2]).permute([0, 1, 3, 5, 2, 4]).reshape([n, 4 * c, h2, w2]);
+    let zero = (co * c * k * k) as i64;
+    let mut idx = Vec::with_capacity(4 * co * 4 * c * t * t);
+    for o in 0..co {
+        for al in 0..2 {
+            for be in 0..2 {
+                for ci in 0..c {
+                    for a in 0..2 {
+                        for bb in 0..2 {
+                            for dh in 0..t {
+                                for dw in 0..t {
+                                    // u = 2(dh - d_lo) + a - al + p, likewise v.
+                                    let u = (2 * dh + a + p) as isize - (2 * d_lo + al) as isize;
+                                    let v = (2 * dw + bb + p) as isize - (2 * d_lo + be) as isize;
+                                    let inside = (0..k as isize).contains(&u) && (0..k as isize).contains(&v);
+                                    idx.push(if inside {
+                                        (((o * c + ci) * k + u as usize) * k + v as usize) as i64
+                                    } else {
+                                        zero
+                                    });
+                                }
+                            }
+                        }
+                    }
+                }
+            }
+        }
+    }
+    let device = w.device();
+    let flat = Tensor::cat(vec![w.reshape([co * c * k * k]), Tensor::zeros([1], &device)], 0);
+    let idx = Tensor::<1, burn::tensor::Int>::from_data(TensorData::new(idx, [4 * co * 4 * c * t * t]), &device);
+    let ws = flat.select(0, idx).reshape([4 * co, 4 * c, t, t]);
+    let bs = b.reshape([co, 1]).expand([co, 4]).reshape([4 * co]);
+    let pad_hi = t - 1 - d_lo;
+    let opts = ConvOptions::new_with_padding([1, 1], [(d_lo, pad_hi), (d_lo, pad_hi)], [1, 1], 1);
+    let y = burn_conv2d(xs, ws, Some(bs), opts);
+    y.reshape([n, co, 2, 2, h2, w2]).permute([0, 1, 4, 2, 5, 3]).reshape([n, co, h, wd])
 }
 
 /// The sub-pixel phase convs (few taps on few channels) keep im2col in training too.

@@ -8,9 +8,14 @@ pub mod images;
 pub mod kinematics;
 pub mod motion;
 pub mod mujoco;
+pub mod nets;
 pub mod robot;
 pub mod scene;
 pub mod scenes;
 pub mod setup;
 pub mod tools;
 pub mod trial;
+
+// Process-wide allocator (see Cargo.toml): applies to the `sim` binary, tests and benches.
+#[global_allocator]
+static GLOBAL: mimalloc::MiMalloc = mimalloc::MiMalloc;

@@ -26,6 +26,8 @@ enum Cmd {
     Run(cli::run::RunArgs),
     /// Measure physics and rendering speed.
     Bench(cli::bench::BenchArgs),
+    /// The grasp networks: parameters and MACs, a forward pass, PyTorch weight import.
+    Nets(graspsim::nets::cli::NetsArgs),
 }
 
 fn main() -> ExitCode {
@@ -34,6 +36,7 @@ fn main() -> ExitCode {
         Cmd::Info(args) => cli::info::run(&args),
         Cmd::Bench(args) => cli::bench::run(&args),
         Cmd::Run(args) => cli::run::run(&args),
+        Cmd::Nets(args) => graspsim::nets::cli::run(&args).map_err(Into::into),
         Cmd::Tools(args) => graspsim::tools::cli::run(&args).map_err(Into::into),
         Cmd::Scene(args) => graspsim::scenes::cli::run_scene(&args).map(|s| print!("{s}")).map_err(Into::into),
         Cmd::Views(args) => graspsim::scenes::cli::run_render(&args)

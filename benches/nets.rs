@@ -1,0 +1,132 @@
+//! Forward and training-step timings of every grasp net at 300×300 (median of N runs).
+//!
+//! `cargo bench --bench nets [-- [--backend cpu|wgpu] [--nets a,b] [--threads 1,2] [--stock] [--train] [--train-nets a,b] [--runs N]]`
+//! Plain std::time; no assertions. Thread counts run inside a dedicated rayon pool.
+
+use std::time::Instant;
+
+use burn::tensor::{Device, Tensor, TensorData};
+use graspsim::nets::registry::{self, AnyNet};
+use graspsim::nets::train::Trainer;
+use graspsim::nets::{ops, Backend, INPUT_SIZE};
+
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(|a, b| a.total_cmp(b));
+    v[v.len() / 2]
+}
+
+fn input(n: usize, d: &Device) -> Tensor<4> {
+    let s = INPUT_SIZE;
+    let v: Vec<f32> = (0..n * s * s).map(|i| ((i % 977) as f32 * 0.013).sin() * 0.2).collect();
+    Tensor::from_data(TensorData::new(v, [n, 1, s, s]), d)
+}
+
+/// CPU time of the whole process (all threads), ms.
+fn cpu_ms() -> f64 {
+    let mut ts = libc::timespec { tv_sec: 0, tv_nsec: 0 };
+    unsafe { libc::clock_gettime(libc::CLOCK_PROCESS_CPUTIME_ID, &mut ts) };
+    ts.tv_sec as f64 * 1e3 + ts.tv_nsec as f64 / 1e6
+}
+
+/// (median wall ms, median CPU ms) per forward.
+fn time_forward(model: &AnyNet, d: &Device, runs: usize) -> (f64, f64) {
+    for _ in 0..2 {
+        let _ = model.forward(input(1, d)).into_data();
+    }
+    let (mut ts, mut cs) = (Vec::new(), Vec::new());
+    for _ in 0..runs {
+        let x = input(1, d);
+        let (t, c) = (Instant::now(), cpu_ms());
+        let _ = model.forward(x).into_data();
+        cs.push(cpu_ms() - c);
+        ts.push(t.elapsed().as_secs_f64() * 1e3);
+    }
+    (median(ts), median(cs))
+}
+
+fn time_train(name: &str, d: &Device, runs: usize) -> f64 {
+    let d = d.clone().autodiff();
+    let mut model = registry::build(name, &d, 0).unwrap().model;
+    let x = input(8, &d);
+    let t = Tensor::<4>::zeros([8, 4, INPUT_SIZE, INPUT_SIZE], &d);
+    let mut tr = Trainer::adam(1e-3);
+    let mut ts = Vec::new();
+    for i in 0..runs + 1 {
+        let s = Instant::now();
+        let (m, _) = tr.step(model, x.clone(), t.clone());
+        model = m;
+        if i > 0 {
+            ts.push(s.elapsed().as_secs_f64() * 1e3);
+        }
+    }
+    median(ts)
+}
+
+fn arg(args: &[String], key: &str) -> Option<String> {
+    args.iter().position(|a| a == key).and_then(|i| args.get(i + 1).cloned())
+}
+
+fn main() {
+    let args: Vec<String> = std::env::args().collect();
+    let nets: Vec<String> = arg(&args, "--nets")
+        .map(|s| s.split(',').map(String::from).collect())
+        .unwrap_or_else(|| registry::names().into_iter().map(String::from).collect());
+    let threads: Vec<usize> = arg(&args, "--threads")
+        .map(|s| s.split(',').map(|t| t.parse().unwrap()).collect())
+        .unwrap_or(vec![1, 2]);
+    let runs: usize = arg(&args, "--runs").map(|s| s.parse().unwrap()).unwrap_or(15);
+    let modes: Vec<bool> = if args.iter().any(|a| a == "--stock") { vec![false, true] } else { vec![true] };
+    let train = args.iter().any(|a| a == "--train");
+    let backend: Backend = arg(&args, "--backend").unwrap_or("cpu".into()).parse().unwrap_or_else(|e| {
+        eprintln!("error: {e}");
+        std::process::exit(2)
+    });
+    let d = backend.device().unwrap_or_else(|e| {
+        eprintln!("error: {e}");
+        std::process::exit(2)
+    });
+    let bname = match backend {
+        Backend::Cpu => "cpu (flex)",
+        Backend::Wgpu => "wgpu",
+    };
+
+    println!("| net | backend | path | threads | ms/forward (wall) | CPU ms/forward | GMAC | GFLOP/s (wall) |");
+    println!("|---|---|---|---|---|---|---|---|");
+    for name in &nets {
+        let net = registry::build(name, &d, 0).unwrap();
+        let macs = net.model.macs(INPUT_SIZE, INPUT_SIZE) as f64;
+        for &fast in &modes {
+            ops::set_fast(fast);
+            for &th in &threads {
+                let pool = rayon::ThreadPoolBuilder::new().num_threads(th).build().unwrap();
+                let (ms, cpu) = pool.install(|| time_forward(&net.model, &d, runs));
+                println!(
+                    "| {name} | {bname} | {} | {th} | {ms:.1} | {cpu:.1} | {:.3} | {:.1} |",
+                    if fast { "fast" } else { "stock" },
+                    macs / 1e9,
+                    2.0 * macs / (ms * 1e6)
+                );
+            }
+        }
+    }
+    ops::set_fast(true);
+    if train {
+        println!();
+        println!("| net | path | threads | ms/train step (batch 8, 300x300, fwd+4 MSE+bwd+Adam) |");
+        println!("|---|---|---|---|");
+        let train_nets: Vec<String> = arg(&args, "--train-nets")
+            .map(|s| s.split(',').map(String::from).collect())
+            .unwrap_or_else(|| vec!["ggcnn".into(), "ggcnn2".into(), registry::SHIPPED_HGGCNN.into()]);
+        for name in &train_nets {
+            for &fast in &modes {
+                ops::set_fast(fast);
+                for &th in &threads {
+                    let pool = rayon::ThreadPoolBuilder::new().num_threads(th).build().unwrap();
+                    let ms = pool.install(|| time_train(name, &d, 3));
+                    println!("| {name} | {} | {th} | {ms:.0} |", if fast { "fast" } else { "stock" });
+                }
+            }
+        }
+        ops::set_fast(true);
+    }
+}

@@ -11,9 +11,16 @@ use crate::trial::{run_trial, AttemptConfig, TrialResult, TrialSpec, World};
 pub struct RunArgs {
     #[command(flatten)]
     pub src: crate::scenes::cli::SceneSource,
-    /// Grasp source: oracle, or a network name.
+    /// Grasp source: oracle, or a network name (see `sim nets`).
     #[arg(long, default_value = "oracle")]
     pub grasp: String,
+    /// Network weights (Burn record written by this project, or imported); without them a
+    /// network runs with seeded random weights.
+    #[arg(long)]
+    pub weights: Option<PathBuf>,
+    /// Backend for networks: cpu, or wgpu in builds with the `wgpu` feature.
+    #[arg(long, default_value = "cpu")]
+    pub backend: String,
     /// Predict once from the pre-grasp pose and execute without regenerating.
     #[arg(long)]
     pub open_loop: bool,
@@ -31,11 +38,18 @@ pub struct RunArgs {
     pub save: Option<PathBuf>,
 }
 
-pub fn make_source(name: &str) -> Result<Box<dyn GraspSource>, String> {
-    match name {
-        "oracle" => Ok(Box::new(Oracle)),
-        other => Err(format!("unknown --grasp '{other}' (known: oracle)")),
+/// The grasp source `--grasp` names: the oracle or a network.
+pub fn make_source(name: &str, weights: Option<&std::path::Path>, backend: &str) -> Result<Box<dyn GraspSource>, String> {
+    if name == "oracle" {
+        return Ok(Box::new(Oracle));
     }
+    let nets = crate::nets::registry::names();
+    if !nets.contains(&name) {
+        return Err(format!("unknown --grasp '{name}' (known: oracle, {})", nets.join(", ")));
+    }
+    let backend: crate::nets::Backend = backend.parse().map_err(|e: crate::nets::NetError| e.to_string())?;
+    let source = crate::nets::NetGraspSource::new(name, weights, backend).map_err(|e| e.to_string())?;
+    Ok(Box::new(source))
 }
 
 pub fn run(args: &RunArgs) -> CliResult {
@@ -53,7 +67,7 @@ pub fn run(args: &RunArgs) -> CliResult {
 
 /// Run the trial `args` describe and return its result.
 pub fn trial(args: &RunArgs) -> Result<TrialResult, Box<dyn std::error::Error>> {
-    let mut source = make_source(&args.grasp)?;
+    let mut source = make_source(&args.grasp, args.weights.as_deref(), &args.backend)?;
     if let Some(dir) = &args.frames {
         std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
     }
@@ -73,6 +87,8 @@ impl RunArgs {
         RunArgs {
             src: crate::scenes::cli::SceneSource { scene: scene.into(), seed, objects: None, tool: None, split: None, load: None },
             grasp: grasp.into(),
+            weights: None,
+            backend: "cpu".into(),
             open_loop: false,
             move_object: false,
             frames: None,

@@ -1,7 +1,6 @@
-//! Per-pixel grasp maps (quality, angle, width) as every grasp source produces them, GG-CNN's
-//! post-processing of raw network outputs, and grasp extraction from quality peaks.
-//! Angles follow GG-CNN: radians in [-π/2, π/2], counter-clockwise from the image's +x (column)
-//! axis with the image's y axis pointing up.
+//! Per-pixel grasp maps (quality, angle, width) as every grasp source produces them, and grasp
+//! extraction from quality peaks as GG-CNN does it. Angles follow GG-CNN: radians in
+//! [-π/2, π/2], counter-clockwise from the image's column axis with the row axis pointing up.
 
 use serde::Serialize;
 
@@ -64,68 +63,63 @@ impl Default for PeakParams {
 }
 
 /// Separable Gaussian blur with edge-clamped borders and a kernel truncated at 4σ
-/// (scikit-image's `gaussian` defaults).
+/// (scikit-image's `gaussian` defaults). Loops run tap-outer so the inner loop vectorises.
 pub fn gaussian_blur(img: &[f32], h: usize, w: usize, sigma: f32) -> Vec<f32> {
-    let r = (4.0 * sigma + 0.5) as isize;
-    let mut k: Vec<f32> = (-r..=r).map(|i| (-(i * i) as f32 / (2.0 * sigma * sigma)).exp()).collect();
+    let r = (4.0 * sigma + 0.5) as usize;
+    let mut k: Vec<f32> = (0..=2 * r).map(|i| {
+        let d = i as f32 - r as f32;
+        (-(d * d) / (2.0 * sigma * sigma)).exp()
+    }).collect();
     let s: f32 = k.iter().sum();
     k.iter_mut().for_each(|v| *v /= s);
     let mut tmp = vec![0.0f32; h * w];
+    let mut buf = vec![0.0f32; w + 2 * r];
     for y in 0..h {
-        for x in 0..w {
-            let mut acc = 0.0;
-            for (j, kv) in k.iter().enumerate() {
-                let xx = (x as isize + j as isize - r).clamp(0, w as isize - 1) as usize;
-                acc += kv * img[y * w + xx];
+        let row = &img[y * w..(y + 1) * w];
+        buf[..r].fill(row[0]);
+        buf[r..r + w].copy_from_slice(row);
+        buf[r + w..].fill(row[w - 1]);
+        let out = &mut tmp[y * w..(y + 1) * w];
+        for (j, &kv) in k.iter().enumerate() {
+            for (o, &b) in out.iter_mut().zip(&buf[j..j + w]) {
+                *o += kv * b;
             }
-            tmp[y * w + x] = acc;
         }
     }
     let mut out = vec![0.0f32; h * w];
     for y in 0..h {
-        for x in 0..w {
-            let mut acc = 0.0;
-            for (j, kv) in k.iter().enumerate() {
-                let yy = (y as isize + j as isize - r).clamp(0, h as isize - 1) as usize;
-                acc += kv * tmp[yy * w + x];
+        let o = &mut out[y * w..(y + 1) * w];
+        for (j, &kv) in k.iter().enumerate() {
+            let yy = (y + j).saturating_sub(r).min(h - 1);
+            for (a, &b) in o.iter_mut().zip(&tmp[yy * w..(yy + 1) * w]) {
+                *a += kv * b;
             }
-            out[y * w + x] = acc;
         }
     }
     out
 }
 
-/// Raw network maps (`[4, size, size]` row-major: quality, cos 2φ, sin 2φ, width/150) to
-/// blurred grasp maps.
-pub fn postprocess(raw: &[f32], size: usize) -> GraspMaps {
-    let n = size * size;
-    let (q, rest) = raw.split_at(n);
-    let (cos, rest) = rest.split_at(n);
-    let (sin, width) = rest.split_at(n);
-    let angle: Vec<f32> = cos.iter().zip(sin).map(|(&c, &s)| s.atan2(c) / 2.0).collect();
-    let width: Vec<f32> = width[..n].iter().map(|&v| v * WIDTH_SCALE).collect();
-    GraspMaps {
-        size,
-        quality: gaussian_blur(q, size, size, 2.0),
-        angle: gaussian_blur(&angle, size, size, 2.0),
-        width_px: gaussian_blur(&width, size, size, 1.0),
-    }
-}
 
 /// Sliding maximum over a (2r+1)-wide window along rows then columns (clamped borders).
 fn max_filter(img: &[f32], h: usize, w: usize, r: usize) -> Vec<f32> {
     let mut tmp = vec![f32::NEG_INFINITY; h * w];
+    let mut buf = vec![f32::NEG_INFINITY; w + 2 * r];
     for y in 0..h {
-        for x in 0..w {
-            let (a, b) = (x.saturating_sub(r), (x + r).min(w - 1));
-            tmp[y * w + x] = img[y * w + a..=y * w + b].iter().copied().fold(f32::NEG_INFINITY, f32::max);
+        buf[r..r + w].copy_from_slice(&img[y * w..(y + 1) * w]);
+        let out = &mut tmp[y * w..(y + 1) * w];
+        for j in 0..=2 * r {
+            for (o, &b) in out.iter_mut().zip(&buf[j..j + w]) {
+                *o = o.max(b);
+            }
         }
     }
     let mut out = vec![f32::NEG_INFINITY; h * w];
     for y in 0..h {
-        let (a, b) = (y.saturating_sub(r), (y + r).min(h - 1));
-        for x in 0..w {
-            out[y * w + x] = (a..=b).map(|yy| tmp[yy * w + x]).fold(f32::NEG_INFINITY, f32::max);
+        let o = &mut out[y * w..(y + 1) * w];
+        for yy in y.saturating_sub(r)..=(y + r).min(h - 1) {
+            for (a, &b) in o.iter_mut().zip(&tmp[yy * w..(yy + 1) * w]) {
+                *a = a.max(b);
+            }
         }
     }
     out

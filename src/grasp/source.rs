@@ -31,3 +31,16 @@ impl GraspSource for Oracle {
         Ok(Oracle::maps(self, obs.frame, truth))
     }
 }
+
+/// A grasp network (GG-CNN family) as a grasp source: depth in, GG-CNN post-processed maps out.
+impl GraspSource for crate::nets::NetGraspSource {
+    fn name(&self) -> &str {
+        &self.net.name
+    }
+    fn maps(&mut self, obs: &Observation) -> Result<GraspMaps, String> {
+        if obs.frame.width() != crate::nets::registry::INPUT_SIZE || obs.frame.height() != crate::nets::registry::INPUT_SIZE {
+            return Err(format!("the networks take {0}x{0} depth images", crate::nets::registry::INPUT_SIZE));
+        }
+        self.predict(&obs.frame.depth).map_err(|e| e.to_string())
+    }
+}

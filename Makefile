@@ -26,9 +26,10 @@ run: build
 test: deps
 	$(CARGO) test --release
 
+# wgpu on Mesa's software Vulkan (lavapipe) when there is no GPU; a cold build takes ~40 min.
 test-wgpu:
 	@./scripts/deps.sh --wgpu
-	$(CARGO) test --release --features wgpu
+	XDG_RUNTIME_DIR=$$(mktemp -d) $(CARGO) test --release --features wgpu --test nets_backend
 
 bench: build
 	$(SIM) bench

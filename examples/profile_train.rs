@@ -1,0 +1,36 @@
+//! Splits one training step (batch 8, 300×300) into forward, backward and Adam, in process CPU ms.
+//! `cargo run --release --example profile_train -- ggcnn [stock]`
+use burn::optim::{AdamConfig, GradientsParams};
+use burn::tensor::{Device, Distribution, Tensor};
+use graspsim::nets::{ops, registry, train};
+
+fn cpu_ms() -> f64 {
+    let mut ts = libc::timespec { tv_sec: 0, tv_nsec: 0 };
+    unsafe { libc::clock_gettime(libc::CLOCK_PROCESS_CPUTIME_ID, &mut ts) };
+    ts.tv_sec as f64 * 1e3 + ts.tv_nsec as f64 / 1e6
+}
+
+fn main() {
+    let name = std::env::args().nth(1).unwrap_or("ggcnn".into());
+    ops::set_fast(std::env::args().nth(2).as_deref() != Some("stock"));
+    let d = Device::flex().autodiff();
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap();
+    pool.install(|| {
+        let mut model = registry::build(&name, &d, 0).unwrap().model;
+        let x = Tensor::<4>::random([8, 1, 300, 300], Distribution::Default, &d);
+        let t = Tensor::<4>::random([8, 4, 300, 300], Distribution::Default, &d);
+        let mut opt = AdamConfig::new().init();
+        for it in 0..3 {
+            let c0 = cpu_ms();
+            let l = train::loss(model.forward(x.clone()), t.clone());
+            let v = l.clone().into_scalar::<f32>();
+            let c1 = cpu_ms();
+            let grads = GradientsParams::from_grads(l.backward(), &model);
+            let c2 = cpu_ms();
+            model = opt.step(1e-3, model, grads);
+            let _ = model.forward(x.clone().slice([0..1, 0..1, 0..8, 0..8])).into_data();
+            let c3 = cpu_ms();
+            println!("{name} step {it}: forward+loss {:.0} backward {:.0} adam {:.0} ms CPU (loss {v:.4})", c1 - c0, c2 - c1, c3 - c2);
+        }
+    });
+}

@@ -34,6 +34,9 @@ fn main() {
         ab("t3+heads loose(A) vs cropped(B)",
             || { let (y, v) = ops::conv_transpose2d_loose(x.clone(), w.clone(), b.clone(), spec); ops::conv2d_shift_valid(y, hw.clone(), hb.clone(), [(0, 0), (0, 0)], v) },
             || { let y = ops::conv_transpose2d(x.clone(), w.clone(), b.clone(), spec); ops::conv2d_shift(y, hw.clone(), hb.clone(), [(0, 0), (0, 0)]) });
+        ab("t3+heads phase-space(A) vs loose(B)",
+            || ops::conv_transpose2d_then_shift(x.clone(), w.clone(), b.clone(), spec, hw.clone(), hb.clone()).unwrap(),
+            || { let (y, v) = ops::conv_transpose2d_loose(x.clone(), w.clone(), b.clone(), spec); ops::conv2d_shift_valid(y, hw.clone(), hb.clone(), [(0, 0), (0, 0)], v) });
         let (x, w, b) = (r([1, 16, 300, 300]), r([16, 16, 5, 5]), r1(16));
         let (x2, w2, b2) = (r([1, 64, 150, 150]), r([64, 64, 3, 3]), r1(64));
         ab("g2.f2 backend 16ch 5x5 @300 (A) vs backend 64ch 3x3 @150 (B)",

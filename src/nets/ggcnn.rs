@@ -5,7 +5,7 @@ use burn::module::Module;
 use burn::tensor::Tensor;
 
 use super::init::Init;
-use super::layers::{fused_heads_valid, Conv, ConvT};
+use super::layers::{convt_then_heads, Conv, ConvT};
 
 #[derive(Module, Debug)]
 pub struct GgCnn {
@@ -44,8 +44,7 @@ impl GgCnn {
         let x = self.conv3.forward(x, true);
         let x = self.convt1.forward(x, true);
         let x = self.convt2.forward(x, true);
-        let (x, valid) = self.convt3.forward_loose(x, true);
-        fused_heads_valid(&[&self.pos_output, &self.cos_output, &self.sin_output, &self.width_output], x, valid)
+        convt_then_heads(&self.convt3, &[&self.pos_output, &self.cos_output, &self.sin_output, &self.width_output], x)
     }
 
     pub fn macs(&self, h: usize, w: usize) -> u64 {

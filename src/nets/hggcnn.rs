@@ -48,7 +48,7 @@ use burn::tensor::Tensor;
 use serde::{Deserialize, Serialize};
 
 use super::init::Init;
-use super::layers::{fused_heads_valid, Conv, ConvT};
+use super::layers::{convt_then_heads, Conv, ConvT};
 
 /// Configuration of HGG-CNN and its ablations (stored in weight files).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -262,8 +262,7 @@ impl HggCnn {
         let x = self.convt1.forward(x, true);
         let x = self.convt2.forward(x, true);
         let x = self.convt3.forward(x, true);
-        let (x, valid) = self.convt4.forward_loose(x, true);
-        fused_heads_valid(&[&self.pos_output, &self.cos_output, &self.sin_output, &self.width_output], x, valid)
+        convt_then_heads(&self.convt4, &[&self.pos_output, &self.cos_output, &self.sin_output, &self.width_output], x)
     }
 
     pub fn macs(&self, h: usize, w: usize) -> u64 {

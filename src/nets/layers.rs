@@ -143,6 +143,27 @@ pub fn fused_heads(heads: &[&Conv], x: Tensor<4>) -> Tensor<4> {
     fused_heads_valid(heads, x, [h, w])
 }
 
+/// `heads(relu(convt(x)))` with the heads fused into the transposed conv's phase space when
+/// the fast path allows it (see `ops::conv_transpose2d_then_shift`).
+pub fn convt_then_heads(convt: &ConvT, heads: &[&Conv], x: Tensor<4>) -> Tensor<4> {
+    let h0 = heads[0];
+    if h0.stride == 1 && h0.padding == 0 && h0.dilation == 1 {
+        let w = Tensor::cat(heads.iter().map(|h| h.weight.val()).collect(), 0);
+        let b = Tensor::cat(heads.iter().map(|h| h.bias.val()).collect(), 0);
+        let spec = ops::ConvTSpec {
+            stride: convt.stride,
+            padding: convt.padding,
+            output_padding: convt.output_padding,
+            relu: true,
+        };
+        if let Some(y) = ops::conv_transpose2d_then_shift(x.clone(), convt.weight.val(), convt.bias.val(), spec, w, b) {
+            return y;
+        }
+    }
+    let (x, valid) = convt.forward_loose(x, true);
+    fused_heads_valid(heads, x, valid)
+}
+
 /// [`fused_heads`] on the valid top-left `valid` part of `x` (see `ConvT::forward_loose`).
 pub fn fused_heads_valid(heads: &[&Conv], x: Tensor<4>, valid: [usize; 2]) -> Tensor<4> {
     let w = Tensor::cat(heads.iter().map(|h| h.weight.val()).collect(), 0);

@@ -426,6 +426,66 @@ pub fn conv_transpose2d_loose(x: Tensor<4>, w: Tensor<4>, b: Tensor<1>, s: ConvT
     (y, [oh, ow])
 }
 
+/// A transposed conv (+ReLU) followed by a small unpadded stride-1 conv (the heads), computed
+/// in the sub-pixel phase space: the heads' per-tap GEMM runs on the phase tensor directly and
+/// only the heads' few output channels are pixel-shuffled, instead of the transposed conv's
+/// many. `None` when the shapes don't allow it (the caller then runs the two layers apart).
+pub fn conv_transpose2d_then_shift(
+    x: Tensor<4>,
+    wt: Tensor<4>,
+    bt: Tensor<1>,
+    st: ConvTSpec,
+    wh: Tensor<4>,
+    bh: Tensor<1>,
+) -> Option<Tensor<4>> {
+    let s = st.stride;
+    // Inference only: in training, the backward of its s²·k² slices of one tensor would write
+    // that many tensor-sized gradients.
+    if !(fast() && s > 1 && st.padding % s == 0) || x.device().is_autodiff() {
+        return None;
+    }
+    let [co, ct, kh, kw] = wh.dims();
+    if wt.dims()[1] != ct || kh > s + 1 || kw > s + 1 {
+        return None;
+    }
+    let (z, [oh, ow], _) = subpixel_phases(x, wt, bt, st);
+    let [n, _, zh, zw] = z.dims();
+    let (hh, hw) = (oh - kh + 1, ow - kw + 1);
+    let (lq_h, lq_w) = (hh.div_ceil(s), hw.div_ceil(s));
+    let q0 = st.padding / s;
+    if q0 + (s - 1 + kh - 1) / s + lq_h > zh || q0 + (s - 1 + kw - 1) / s + lq_w > zw {
+        return None;
+    }
+    let z = if st.relu { relu(z) } else { z };
+    let taps = wh.permute([2, 3, 0, 1]).reshape([1, kh * kw * co, ct]);
+    let y = taps.matmul(z.reshape([n, ct, s * s * zh * zw])).reshape([n, kh * kw * co, s, s, zh, zw]);
+    let mut phases = Vec::with_capacity(s * s);
+    for rho_h in 0..s {
+        for rho_w in 0..s {
+            let mut acc: Option<Tensor<6>> = None;
+            for di in 0..kh {
+                for dj in 0..kw {
+                    let t = (di * kw + dj) * co;
+                    let (rh, rw) = ((rho_h + di) % s, (rho_w + dj) % s);
+                    let (qh, qw) = (q0 + (rho_h + di) / s, q0 + (rho_w + dj) / s);
+                    let part = y.clone().slice([0..n, t..t + co, rh..rh + 1, rw..rw + 1, qh..qh + lq_h, qw..qw + lq_w]);
+                    acc = Some(match acc {
+                        None => part,
+                        Some(a) => a + part,
+                    });
+                }
+            }
+            phases.push(acc.expect("at least one tap").reshape([n, co, 1, lq_h * lq_w]));
+        }
+    }
+    let out = Tensor::cat(phases, 2)
+        .reshape([n, co, s, s, lq_h, lq_w])
+        .permute([0, 1, 4, 2, 5, 3])
+        .reshape([n, co, lq_h * s, lq_w * s]);
+    let out = if (lq_h * s, lq_w * s) == (hh, hw) { out } else { out.slice([0..n, 0..co, 0..hh, 0..hw]) };
+    Some(out + bh.reshape([1, co, 1, 1]))
+}
+
 /// The sub-pixel convolution before the shuffle: `[n, out·s·s, zh, zw]`, the output size, and
 /// the number of phase rows/columns the output needs.
 fn subpixel_phases(x: Tensor<4>, w: Tensor<4>, b: Tensor<1>, s: ConvTSpec) -> (Tensor<4>, [usize; 2], [usize; 2]) {

@@ -8,9 +8,10 @@
 //! - the pixel lies in the central third of the chord (GG-CNN's label convention);
 //! - both contacts are antipodal: the object's outward boundary normal at each end lies within
 //!   the friction cone around the closing direction;
-//! - the pads, which come down to the highest surface under their sweep from fully open to
-//!   the contacts (the table, or a tool the grasped one lies on), still close on the part's
-//!   sides: it stands at least `MIN_PINCH` above that surface.
+//! - the pads' sweep, from fully open to the contacts, crosses no other part of the same tool
+//!   (ring handles, the other arm), and the pads, which come down to the highest surface under
+//!   it (the table, or a tool the grasped one lies on), still close on the part's sides: it
+//!   stands at least `MIN_PINCH` above that surface.
 //! Quality then falls off with distance from the object's centre of mass (in the world, from
 //! the simulator), because long steel tools held far from it twist out of the pads.
 use std::f32::consts::PI;
@@ -90,7 +91,7 @@ impl Oracle {
                 }
                 let opening_m = ((chord / px_per_m) as f64 + OPENING_MARGIN).min(MAX_OPENING);
                 let opening_px = opening_m as f32 * px_per_m;
-                if !ctx.pads_clear((c, r), (dx, dy), chord, opening_px, px_per_m, z) {
+                if !ctx.pads_clear((c, r), (dx, dy), chord, opening_px, px_per_m, z, label) {
                     continue;
                 }
                 let Some(p) = frame.deproject(col, row) else { continue };
@@ -184,7 +185,7 @@ impl Ctx<'_> {
     /// the highest surface under that sweep (the table, or a tool the grasped one lies on), and
     /// the grasped part must stand at least `MIN_PINCH` above it, so the pads close on its
     /// sides and not on its top. `z_object` is the object's depth at the grasp centre.
-    fn pads_clear(&self, centre: (f32, f32), dir: (f32, f32), chord: f32, opening_px: f32, px_per_m: f32, z_object: f32) -> bool {
+    fn pads_clear(&self, centre: (f32, f32), dir: (f32, f32), chord: f32, opening_px: f32, px_per_m: f32, z_object: f32, label: i32) -> bool {
         let across = (-dir.1, dir.0);
         let half_width = 0.5 * PAD_WIDTH as f32 * px_per_m;
         // Two pixels clear of the contact, so the object's own jagged edge does not count.
@@ -198,6 +199,9 @@ impl Ctx<'_> {
                     let s = -half_width + 2.0 * half_width * j as f32 / 4.0;
                     let x = centre.0 + side * dir.0 * t + across.0 * s;
                     let y = centre.1 + side * dir.1 * t + across.1 * s;
+                    if self.label_at(x, y) == label {
+                        return false; // the pads would land on another part of the same tool
+                    }
                     match self.depth_at(x, y) {
                         Some(z) => floor = floor.min(z),
                         None => return false,

@@ -4,7 +4,7 @@
 use nalgebra::{Point3, Vector3};
 
 use super::maps::{find_grasps, gaussian_blur, GraspCandidate, GraspMaps, PeakParams};
-use super::oracle::{OPENING_MARGIN, PAD_THICKNESS, PAD_WIDTH};
+use super::oracle::{MIN_PINCH, OPENING_MARGIN, PAD_THICKNESS, PAD_WIDTH};
 use crate::camera::Frame;
 use crate::control::nearest_gripper_yaw;
 use crate::robot::MAX_OPENING;
@@ -60,12 +60,14 @@ pub fn to_world(frame: &Frame, g: &GraspCandidate) -> Option<WorldGrasp> {
     let dir_world = frame.pose.rotation * Vector3::new(c, -s, 0.0);
     let yaw = dir_world.y.atan2(dir_world.x);
     let opening = (g.width_px as f64 / px_per_m).clamp(0.0, MAX_OPENING);
-    // Floor: the highest surface under the pads' footprint, from fully open to just outside
-    // the grasped part (the oracle applies the same rule).
+    // Floor: the highest surface under the pads' footprint (from fully open to just outside
+    // the grasped part) that still lies MIN_PINCH below the grasp's top, so the pads close on
+    // its sides; higher readings are the grasped tool's own raised parts, which the pads pass.
     let reach = 0.5 * opening + PAD_THICKNESS;
     let inner = 0.5 * (g.width_px as f64 / px_per_m - OPENING_MARGIN).max(0.0) + 2.0 / px_per_m;
     let half_width = 0.5 * PAD_WIDTH;
-    let mut floor_z = f64::NEG_INFINITY;
+    let pinch_top = centre.z - MIN_PINCH as f64;
+    let (mut floor_z, mut lowest) = (f64::NEG_INFINITY, f64::INFINITY);
     for side in [-1.0, 1.0] {
         for i in 0..5 {
             let t = inner + (reach - inner).max(0.0) * i as f64 / 4.0;
@@ -77,10 +79,16 @@ pub fn to_world(frame: &Frame, g: &GraspCandidate) -> Option<WorldGrasp> {
                     continue;
                 }
                 if let Some(p) = frame.deproject(u.round() as usize, v.round() as usize) {
-                    floor_z = floor_z.max(p.z);
+                    lowest = lowest.min(p.z);
+                    if p.z <= pinch_top {
+                        floor_z = floor_z.max(p.z);
+                    }
                 }
             }
         }
+    }
+    if !floor_z.is_finite() {
+        floor_z = lowest;
     }
     if !floor_z.is_finite() {
         return None;

@@ -336,12 +336,11 @@ fn close_lift_check(world: &mut World, ctl: &mut ResolvedRate, g: WorldGrasp, ta
 }
 
 /// Can the arm put the TCP at the grasp, pointing down? (IK from the current joints.)
-fn reachable(world: &World, g: &WorldGrasp) -> bool {
-    let robot = &world.robot;
-    let mut scratch = world.data.clone();
+fn reachable(world: &mut World, g: &WorldGrasp) -> bool {
     let goal = Point3::new(g.position[0], g.position[1], g.floor_z + GRASP_TCP_ABOVE_FLOOR);
-    let q = robot.arm_q(&world.data);
-    crate::kinematics::solve_ik(&mut scratch, robot, robot.tcp_site, &goal, &crate::robot::top_down_rotation(g.yaw), &q).is_ok()
+    let q = world.robot.arm_q(&world.data);
+    let rot = crate::robot::top_down_rotation(g.yaw);
+    crate::kinematics::solve_ik(&mut world.scratch, &world.robot, world.robot.tcp_site, &goal, &rot, &q).is_ok()
 }
 
 /// The object both pads touch, if any.

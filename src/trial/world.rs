@@ -26,6 +26,8 @@ pub struct World {
     pub geom_object: Vec<i32>,
     /// Where picked objects are dropped (above the bin, or beside the work area).
     pub drop_xy: [f64; 2],
+    /// Scratch state for kinematics queries (IK), made once: an mjData is megabytes.
+    pub scratch: Data,
 }
 
 impl World {
@@ -50,7 +52,8 @@ impl World {
         robot.set_arm_q(&mut data, &HOME_Q);
         robot.set_opening(&mut data, MAX_OPENING);
         data.forward()?;
-        Ok(World { model, data, robot, objects, geom_object, drop_xy })
+        let scratch = Data::new(model.clone())?;
+        Ok(World { model, data, robot, objects, geom_object, drop_xy, scratch })
     }
 
     pub fn object_com(&self, i: usize) -> Point3<f64> {

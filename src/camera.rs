@@ -6,10 +6,9 @@ use serde::Serialize;
 
 use crate::mujoco::{Data, GlRenderer, MjError, Model, ObjKind};
 
-/// The wrist camera modelled on a RealSense-class depth sensor: what the model file sets
-/// (fovy) and what the sensor model applies on top of exact rendering (minimum range).
+/// The wrist camera, modelled on a RealSense-class depth sensor. Its field of view (45°) is set
+/// in models/ur5_2f85.xml; the minimum range is applied here, on top of exact rendering.
 pub const WRIST_CAMERA: &str = "wrist_cam";
-pub const WRIST_FOVY_DEG: f64 = 45.0;
 pub const WRIST_MIN_RANGE_M: f32 = 0.15;
 pub const DEFAULT_SIZE: usize = 300;
 

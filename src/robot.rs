@@ -32,6 +32,7 @@ pub struct Robot {
     pub tcp_site: usize,
     pub flange_site: usize,
     pub pad_geoms: [usize; 2],
+    pub finger_bodies: [usize; 2],
     pub robot_bodies: Vec<usize>,
 }
 
@@ -66,6 +67,7 @@ impl Robot {
             tcp_site: model.id(ObjKind::Site, "tcp")?,
             flange_site: model.id(ObjKind::Site, "flange")?,
             pad_geoms: [model.id(ObjKind::Geom, "left_pad")?, model.id(ObjKind::Geom, "right_pad")?],
+            finger_bodies: [model.id(ObjKind::Body, "left_finger")?, model.id(ObjKind::Body, "right_finger")?],
             robot_bodies,
         })
     }

@@ -142,10 +142,7 @@ pub fn run_render(args: &RenderArgs) -> Result<Vec<PathBuf>, ScenesError> {
         let tag = format!("{}_seed{}", s.spec.scene, s.spec.seed);
         (s.model.clone(), s.data, tag)
     } else {
-        let m = crate::scene::load_scene(&args.src.scene).map_err(|e| match e {
-            crate::scene::SceneError::Unknown(n, k) => ScenesError::UnknownScene(n, format!("single, clutter, {k}")),
-            crate::scene::SceneError::Mujoco(e) => ScenesError::Mujoco(e),
-        })?;
+        let m = crate::scene::load_scene(&args.src.scene)?;
         let m = Arc::new(m);
         let mut d = Data::new(m.clone())?;
         d.forward()?;

@@ -145,6 +145,15 @@ pub enum ScenesError {
     Mujoco(#[from] MjError),
 }
 
+impl From<crate::scene::SceneError> for ScenesError {
+    fn from(e: crate::scene::SceneError) -> Self {
+        match e {
+            crate::scene::SceneError::Unknown(n, k) => ScenesError::UnknownScene(n, format!("single, clutter, {k}")),
+            crate::scene::SceneError::Mujoco(e) => ScenesError::Mujoco(e),
+        }
+    }
+}
+
 fn file_err(path: &Path, why: impl std::fmt::Display) -> ScenesError {
     ScenesError::File { path: path.display().to_string(), why: why.to_string().replace('\n', " ") }
 }

@@ -294,17 +294,10 @@ fn close_lift_check(world: &mut World, ctl: &mut ResolvedRate, g: WorldGrasp, ta
         clock.steps += 1;
         ctl.step(&mut world.data, &robot, &hold, |_| {})?;
     }
-    if std::env::var_os("GRASPSIM_DEBUG").is_some() {
-        eprintln!("before close: tcp {:?} rot {:?}", robot.tcp_position(&world.data), robot.tcp_rotation(&world.data));
-    }
     robot.command_close(&mut world.data);
     for _ in 0..steps(0.6) {
         clock.steps += 1;
         ctl.step(&mut world.data, &robot, &hold, |_| {})?;
-    }
-    if std::env::var_os("GRASPSIM_DEBUG").is_some() {
-        eprintln!("close: tcp {:?} opening {:.4} grasp {:?}", robot.tcp_position(&world.data), robot.opening(&world.data), g.position);
-        for c in world.data.contacts() { eprintln!("  {} - {} f {:.2}", world.model.name(crate::mujoco::ObjKind::Geom, c.geom1), world.model.name(crate::mujoco::ObjKind::Geom, c.geom2), c.force[0]); }
     }
     let grasped = held_object(world).or(target_object);
     let tool = name_of(world, grasped);
@@ -360,10 +353,7 @@ pub fn held_object(world: &World) -> Option<usize> {
 }
 
 fn robot_collides(world: &World) -> bool {
-    let fingers: Vec<usize> = ["left_finger", "right_finger"]
-        .iter()
-        .filter_map(|n| world.model.id(crate::mujoco::ObjKind::Body, n).ok())
-        .collect();
+    let fingers = &world.robot.finger_bodies;
     world.data.contacts().iter().any(|c| {
         let b1 = world.model.geom_body(c.geom1);
         let b2 = world.model.geom_body(c.geom2);

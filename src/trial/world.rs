@@ -93,22 +93,17 @@ impl World {
                 .map(|o| WorldObject { name: o.instance.clone(), kind: o.tool.clone(), body: o.body, qpos_adr: o.qpos_adr, dof_adr: o.dof_adr })
                 .collect();
             let model = scene.model.clone();
+            let mut data = scene.data;
             let drop_xy = match model.id(ObjKind::Site, "bin_drop") {
                 Ok(site) => {
-                    let mut d = scene.data;
-                    d.kinematics();
-                    let p = &d.site_xpos()[3 * site..3 * site + 3];
-                    let xy = [p[0], p[1]];
-                    return Ok(World::new(model, d, objects, xy)?);
+                    data.kinematics();
+                    [data.site_xpos()[3 * site], data.site_xpos()[3 * site + 1]]
                 }
                 Err(_) => [0.1, 0.45],
             };
-            return Ok(World::new(model, scene.data, objects, drop_xy)?);
+            return Ok(World::new(model, data, objects, drop_xy)?);
         }
-        let model = Arc::new(crate::scene::load_scene(&src.scene).map_err(|e| match e {
-            crate::scene::SceneError::Unknown(n, k) => crate::scenes::ScenesError::UnknownScene(n, format!("single, clutter, {k}")),
-            crate::scene::SceneError::Mujoco(e) => crate::scenes::ScenesError::Mujoco(e),
-        })?);
+        let model = Arc::new(crate::scene::load_scene(&src.scene)?);
         let data = Data::new(model.clone())?;
         Ok(World::discover(model, data)?)
     }

@@ -3,6 +3,7 @@ pub mod bench;
 pub mod camera;
 pub mod cli;
 pub mod control;
+pub mod dataset;
 pub mod grasp;
 pub mod images;
 pub mod kinematics;
@@ -14,6 +15,7 @@ pub mod scene;
 pub mod scenes;
 pub mod setup;
 pub mod tools;
+pub mod training;
 pub mod trial;
 
 // Process-wide allocator (see Cargo.toml): applies to the `sim` binary, tests and benches.

@@ -28,6 +28,12 @@ enum Cmd {
     Bench(cli::bench::BenchArgs),
     /// The grasp networks: parameters and MACs, a forward pass, PyTorch weight import.
     Nets(graspsim::nets::cli::NetsArgs),
+    /// Render a labelled grasp dataset (Cornell layout) from generated scenes.
+    Dataset(cli::dataset::DatasetArgs),
+    /// Train a grasp network on grasp datasets (checkpointed, resumable).
+    Train(cli::train::TrainArgs),
+    /// Rectangle-metric (IoU) accuracy of a network's weights on a dataset.
+    Eval(cli::eval::EvalArgs),
 }
 
 fn main() -> ExitCode {
@@ -36,6 +42,9 @@ fn main() -> ExitCode {
         Cmd::Info(args) => cli::info::run(&args),
         Cmd::Bench(args) => cli::bench::run(&args),
         Cmd::Run(args) => cli::run::run(&args),
+        Cmd::Dataset(args) => cli::dataset::run(&args),
+        Cmd::Train(args) => cli::train::run(&args),
+        Cmd::Eval(args) => cli::eval::run(&args),
         Cmd::Nets(args) => graspsim::nets::cli::run(&args).map_err(Into::into),
         Cmd::Tools(args) => graspsim::tools::cli::run(&args).map_err(Into::into),
         Cmd::Scene(args) => graspsim::scenes::cli::run_scene(&args).map(|s| print!("{s}")).map_err(Into::into),

@@ -1,8 +1,12 @@
 //! The `sim` command's subcommands, as library functions so tests can call them too.
 pub mod bench;
+pub mod dataset;
+pub mod eval;
 pub mod info;
+pub mod progress;
 pub mod render;
 pub mod run;
+pub mod train;
 
 /// Errors reported to the user as one line.
 pub type CliResult = Result<(), Box<dyn std::error::Error>>;

@@ -39,9 +39,17 @@ impl GgCnn {
 
     /// `[n, 1, h, w]` -> `[n, 4, h, w]` (quality, cos 2φ, sin 2φ, width).
     pub fn forward(&self, x: Tensor<4>) -> Tensor<4> {
+        self.decode(self.encode(x))
+    }
+
+    /// The encoder's output (the bottleneck), `[n, 8, h/12, w/12]`.
+    pub fn encode(&self, x: Tensor<4>) -> Tensor<4> {
         let x = self.conv1.forward(x, true);
         let x = self.conv2.forward(x, true);
-        let x = self.conv3.forward(x, true);
+        self.conv3.forward(x, true)
+    }
+
+    pub fn decode(&self, x: Tensor<4>) -> Tensor<4> {
         let x = self.convt1.forward(x, true);
         let x = self.convt2.forward(x, true);
         convt_then_heads(&self.convt3, &[&self.pos_output, &self.cos_output, &self.sin_output, &self.width_output], x)

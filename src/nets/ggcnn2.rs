@@ -79,12 +79,20 @@ impl GgCnn2 {
     }
 
     pub fn forward(&self, x: Tensor<4>) -> Tensor<4> {
+        self.decode(self.encode(x))
+    }
+
+    /// The dilated encoder's output (the bottleneck), at a quarter of the input size.
+    pub fn encode(&self, x: Tensor<4>) -> Tensor<4> {
         let x = self.f0.forward(x, true);
         let x = pool2(self.f2.forward(x, true));
         let x = self.f5.forward(x, true);
         let x = pool2(self.f7.forward(x, true));
         let x = self.f10.forward(x, true);
-        let x = self.f12.forward(x, true);
+        self.f12.forward(x, true)
+    }
+
+    pub fn decode(&self, x: Tensor<4>) -> Tensor<4> {
         let x = self.f15.forward(upsample2_align_corners(x), true);
         let x = self.f18.forward(upsample2_align_corners(x), true);
         fused_heads(&[&self.pos_output, &self.cos_output, &self.sin_output, &self.width_output], x)

@@ -242,6 +242,11 @@ impl HggCnn {
     }
 
     pub fn forward(&self, x: Tensor<4>) -> Tensor<4> {
+        self.decode(self.encode(x))
+    }
+
+    /// Everything before the transposed convolutions (the bottleneck, a quarter of the input size).
+    pub fn encode(&self, x: Tensor<4>) -> Tensor<4> {
         let x = self.norm0.forward(x);
         let x = match (&self.inception, &self.stem) {
             (Some(inc), _) => inc.forward(x),
@@ -259,6 +264,10 @@ impl HggCnn {
         if let (Some(se), Some(norm3)) = (&self.se, &self.norm3) {
             x = norm3.forward(se.forward(x));
         }
+        x
+    }
+
+    pub fn decode(&self, x: Tensor<4>) -> Tensor<4> {
         let x = self.convt1.forward(x, true);
         let x = self.convt2.forward(x, true);
         let x = self.convt3.forward(x, true);

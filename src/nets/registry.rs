@@ -84,6 +84,24 @@ impl AnyNet {
         }
     }
 
+    /// The encoder's output: the bottleneck the training penalties act on.
+    pub fn encode(&self, x: Tensor<4>) -> Tensor<4> {
+        match self {
+            AnyNet::Ggcnn(m) => m.encode(x),
+            AnyNet::Ggcnn2(m) => m.encode(x),
+            AnyNet::Hggcnn(m) => m.encode(x),
+        }
+    }
+
+    /// The decoder and heads, from a bottleneck `encode` made.
+    pub fn decode(&self, code: Tensor<4>) -> Tensor<4> {
+        match self {
+            AnyNet::Ggcnn(m) => m.decode(code),
+            AnyNet::Ggcnn2(m) => m.decode(code),
+            AnyNet::Hggcnn(m) => m.decode(code),
+        }
+    }
+
     pub fn macs(&self, h: usize, w: usize) -> u64 {
         match self {
             AnyNet::Ggcnn(m) => m.macs(h, w),

@@ -1,0 +1,52 @@
+//! `sim eval`: the rectangle (IoU) metric of a net's weights on a dataset's test split.
+use std::path::PathBuf;
+
+use clap::Args;
+
+use super::CliResult;
+use crate::dataset::loader::Dataset;
+use crate::dataset::split::{select, SplitKind};
+use crate::training::eval::evaluate;
+
+#[derive(Args, Debug)]
+pub struct EvalArgs {
+    #[arg(long)]
+    pub net: String,
+    #[arg(long)]
+    pub weights: PathBuf,
+    #[arg(long)]
+    pub data: PathBuf,
+    /// Test part: every fifth image (image), or images of held-out tools (object; a dataset of
+    /// unseen tools is all test).
+    #[arg(long, value_enum, default_value_t = SplitKind::Object)]
+    pub split: SplitKind,
+    #[arg(long, default_value = "cpu")]
+    pub backend: String,
+    #[arg(long)]
+    pub json: bool,
+}
+
+pub fn run(a: &EvalArgs) -> CliResult {
+    let backend: crate::nets::Backend = a.backend.parse().map_err(|e: crate::nets::NetError| e.to_string())?;
+    let device = backend.device()?;
+    let net = crate::nets::weights::load(&a.net, &a.weights, &device)?;
+    let data = Dataset::load(&a.data)?;
+    let test = select(&data, a.split, true)?;
+    if test.is_empty() {
+        return Err(format!("{}: no test images in the {:?} split", a.data.display(), a.split).into());
+    }
+    let pb = super::progress::bar(test.len(), "eval");
+    let report = evaluate(&net.model, &device, &data, &test, &|n| pb.set_position(n as u64));
+    pb.finish_and_clear();
+    if a.json {
+        println!("{}", serde_json::to_string(&report)?);
+        return Ok(());
+    }
+    println!("{} on {} ({:?}-wise test split), IoU > 0.25 and angle within 30°:", a.net, a.data.display(), a.split);
+    println!("{:<16} {:>7} {:>9}", "tool type", "images", "accuracy");
+    for (kind, s) in &report.per_kind {
+        println!("{:<16} {:>7} {:>8.2}%", kind, s.images, 100.0 * s.accuracy);
+    }
+    println!("{:<16} {:>7} {:>8.2}%", "overall", report.overall.images, 100.0 * report.overall.accuracy);
+    Ok(())
+}

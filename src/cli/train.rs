@@ -1,0 +1,134 @@
+//! `sim train`: train a grasp net on one or more grasp datasets.
+use std::path::PathBuf;
+
+use clap::Args;
+
+use super::CliResult;
+use crate::dataset::split::SplitKind;
+use crate::training::checkpoint::EpochLog;
+use crate::training::objective::Penalties;
+use crate::training::run::Progress;
+use crate::training::{train, TrainSpec};
+
+#[derive(Args, Debug)]
+pub struct TrainArgs {
+    /// Net to train (see `sim nets`).
+    #[arg(long)]
+    pub net: String,
+    /// Dataset directory (Cornell layout); repeat for several.
+    #[arg(long, required = true)]
+    pub data: Vec<PathBuf>,
+    #[arg(long, default_value_t = 10)]
+    pub epochs: usize,
+    #[arg(long, default_value_t = 8)]
+    pub batch: usize,
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+    #[arg(long, default_value_t = 1e-3)]
+    pub lr: f64,
+    /// Side of the random training crops; the nets still run on 300×300.
+    #[arg(long, default_value_t = 192)]
+    pub crop: usize,
+    /// Which images train and which validate.
+    #[arg(long, value_enum, default_value_t = SplitKind::Image)]
+    pub split: SplitKind,
+    #[arg(long, default_value = "cpu")]
+    pub backend: String,
+    /// Stop each epoch after this many steps.
+    #[arg(long)]
+    pub steps_per_epoch: Option<usize>,
+    /// Validation images per epoch, at most.
+    #[arg(long, default_value_t = 200)]
+    pub max_val: usize,
+    /// Denoising: Gaussian noise of this standard deviation on the (normalised) input.
+    #[arg(long, default_value_t = 0.0)]
+    pub denoise: f32,
+    /// Contractive penalty weight on the encoder's Jacobian.
+    #[arg(long, default_value_t = 0.0)]
+    pub contractive: f32,
+    /// Sparse (L1) activation penalty weight on the bottleneck.
+    #[arg(long, default_value_t = 0.0)]
+    pub sparse: f32,
+    /// VAE bottleneck with this KL weight (fixed posterior variance).
+    #[arg(long, default_value_t = 0.0)]
+    pub vae: f32,
+    /// Ignore an existing checkpoint (`<out>.ckpt/`) and start over.
+    #[arg(long)]
+    pub fresh: bool,
+    /// Weights to write (Burn record); checkpoints go to `<out>.ckpt/`.
+    #[arg(long)]
+    pub out: PathBuf,
+}
+
+struct Bars {
+    pb: Option<indicatif::ProgressBar>,
+    last_val: Option<f64>,
+    epoch: usize,
+    epochs: usize,
+}
+
+impl Progress for Bars {
+    fn epoch_start(&mut self, epoch: usize, epochs: usize, steps: usize) {
+        self.epoch = epoch + 1;
+        self.epochs = epochs;
+        self.pb = Some(super::progress::bar(steps, &format!("epoch {}/{epochs}", epoch + 1)));
+    }
+    fn step(&mut self, step: usize, loss: f64) {
+        if let Some(pb) = &self.pb {
+            pb.set_position(step as u64);
+            let val = self.last_val.map_or(String::new(), |v| format!(", val IoU acc {:.1}%", 100.0 * v));
+            pb.set_message(format!("loss {loss:.4}{val}"));
+        }
+    }
+    fn epoch_end(&mut self, log: &EpochLog) {
+        if let Some(pb) = self.pb.take() {
+            pb.finish_and_clear();
+        }
+        self.last_val = log.val_accuracy;
+        eprintln!(
+            "epoch {}/{}: loss {:.4}, val IoU accuracy {}, {:.0} s, {:.1} samples/s",
+            log.epoch,
+            self.epochs,
+            log.loss,
+            log.val_accuracy.map_or("-".into(), |v| format!("{:.1}%", 100.0 * v)),
+            log.seconds,
+            log.samples_per_s
+        );
+    }
+}
+
+pub fn run(a: &TrainArgs) -> CliResult {
+    let spec = TrainSpec {
+        net: a.net.clone(),
+        data: a.data.clone(),
+        epochs: a.epochs,
+        batch: a.batch,
+        seed: a.seed,
+        lr: a.lr,
+        crop: a.crop,
+        split: a.split,
+        backend: a.backend.parse().map_err(|e: crate::nets::NetError| e.to_string())?,
+        out: a.out.clone(),
+        penalties: Penalties { denoise: a.denoise, contractive: a.contractive, sparse: a.sparse, vae: a.vae },
+        steps_per_epoch: a.steps_per_epoch,
+        max_val: a.max_val,
+        fresh: a.fresh,
+    };
+    let t = std::time::Instant::now();
+    let mut bars = Bars { pb: None, last_val: None, epoch: 0, epochs: a.epochs };
+    let out = train(&spec, &mut bars)?;
+    if let Some(e) = out.resumed_from {
+        eprintln!("(resumed after epoch {e})");
+    }
+    println!(
+        "trained {} on {} images ({} validating) for {} epochs, {} steps; wrote {} in {:.0} s",
+        a.net,
+        out.train_images,
+        out.val_images,
+        out.state.epochs_done,
+        out.state.steps,
+        a.out.display(),
+        t.elapsed().as_secs_f64()
+    );
+    Ok(())
+}

@@ -1,0 +1,106 @@
+//! Training-time augmentation: a random rotation, zoom and crop (one affine map, bilinear,
+//! edge-clamped) applied to the depth image and its rectangles alike, then sensor noise.
+use rand::Rng;
+
+use super::rect::{wrap_half_turn, GraspRect};
+
+#[derive(Clone, Copy, Debug)]
+pub struct AugmentConfig {
+    /// Output side (a crop smaller than the image trains the fully convolutional nets faster).
+    pub crop: usize,
+    /// Random rotation in ±this, radians.
+    pub max_rotation: f32,
+    /// Zoom factor range: a window of `zoom × crop` pixels is resampled to `crop`.
+    pub zoom: (f32, f32),
+    /// Per-pixel Gaussian depth noise, standard deviation drawn in [0, this), metres.
+    pub noise_m: f32,
+    /// Share of pixels dropped (set invalid, later in-painted), drawn in [0, this).
+    pub dropout: f32,
+}
+
+impl AugmentConfig {
+    pub fn new(crop: usize) -> Self {
+        Self { crop, max_rotation: std::f32::consts::PI, zoom: (0.8, 1.0), noise_m: 0.002, dropout: 0.01 }
+    }
+
+    /// No augmentation: the image as it is (for validation).
+    pub fn none(side: usize) -> Self {
+        Self { crop: side, max_rotation: 0.0, zoom: (1.0, 1.0), noise_m: 0.0, dropout: 0.0 }
+    }
+}
+
+/// Augments a `side`×`side` depth image (metres, no invalid pixels) and its rectangles.
+pub fn augment<R: Rng>(depth: &[f32], side: usize, rects: &[GraspRect], cfg: &AugmentConfig, rng: &mut R) -> (Vec<f32>, Vec<GraspRect>) {
+    let c = cfg.crop;
+    let theta: f32 = if cfg.max_rotation > 0.0 { rng.gen_range(-cfg.max_rotation..cfg.max_rotation) } else { 0.0 };
+    let zoom: f32 = if cfg.zoom.1 > cfg.zoom.0 { rng.gen_range(cfg.zoom.0..cfg.zoom.1) } else { cfg.zoom.0 };
+    // Centre of the sampled window in the input: near a random rectangle, else the image centre.
+    let mid = side as f32 / 2.0 - 0.5;
+    let (mut cr, mut cc) = (mid, mid);
+    if c < side {
+        if let Some(r) = (!rects.is_empty()).then(|| rects[rng.gen_range(0..rects.len())]) {
+            let j = c as f32 * 0.3;
+            cr = r.row + rng.gen_range(-j..j);
+            cc = r.col + rng.gen_range(-j..j);
+        }
+        let half = c as f32 * zoom / 2.0;
+        cr = cr.clamp(half, side as f32 - half);
+        cc = cc.clamp(half, side as f32 - half);
+    }
+    let (s, co) = theta.sin_cos();
+    let out_mid = c as f32 / 2.0 - 0.5;
+    let mut out = vec![0.0f32; c * c];
+    for r in 0..c {
+        for k in 0..c {
+            // Output offset in (x right, y up), scaled to input pixels, rotated back by -θ.
+            let (x, y) = ((k as f32 - out_mid) * zoom, -(r as f32 - out_mid) * zoom);
+            let (xi, yi) = (co * x + s * y, -s * x + co * y);
+            out[r * c + k] = bilinear(depth, side, cr - yi, cc + xi);
+        }
+    }
+    if cfg.noise_m > 0.0 || cfg.dropout > 0.0 {
+        let sigma = if cfg.noise_m > 0.0 { rng.gen_range(0.0..cfg.noise_m) } else { 0.0 };
+        let drop = if cfg.dropout > 0.0 { rng.gen_range(0.0..cfg.dropout) } else { 0.0 };
+        for v in &mut out {
+            if drop > 0.0 && rng.gen::<f32>() < drop {
+                *v = 0.0;
+            } else if sigma > 0.0 {
+                *v += sigma * gaussian(rng);
+            }
+        }
+    }
+    let moved = rects
+        .iter()
+        .map(|g| {
+            let (x, y) = (g.col - cc, -(g.row - cr));
+            let (xo, yo) = ((co * x - s * y) / zoom, (s * x + co * y) / zoom);
+            GraspRect {
+                row: out_mid - yo,
+                col: out_mid + xo,
+                angle: wrap_half_turn(g.angle + theta),
+                length: g.length / zoom,
+                breadth: g.breadth / zoom,
+            }
+        })
+        .filter(|g| g.row >= 0.0 && g.col >= 0.0 && g.row < c as f32 && g.col < c as f32)
+        .collect();
+    (out, moved)
+}
+
+fn bilinear(img: &[f32], side: usize, r: f32, c: f32) -> f32 {
+    let max = (side - 1) as f32;
+    let (r, c) = (r.clamp(0.0, max), c.clamp(0.0, max));
+    let (r0, c0) = (r.floor() as usize, c.floor() as usize);
+    let (r1, c1) = ((r0 + 1).min(side - 1), (c0 + 1).min(side - 1));
+    let (fr, fc) = (r - r0 as f32, c - c0 as f32);
+    let top = img[r0 * side + c0] * (1.0 - fc) + img[r0 * side + c1] * fc;
+    let bottom = img[r1 * side + c0] * (1.0 - fc) + img[r1 * side + c1] * fc;
+    top * (1.0 - fr) + bottom * fr
+}
+
+/// A standard normal draw (Box–Muller).
+pub fn gaussian<R: Rng>(rng: &mut R) -> f32 {
+    let u1: f32 = rng.gen_range(f32::EPSILON..1.0);
+    let u2: f32 = rng.gen();
+    (-2.0 * u1.ln()).sqrt() * (std::f32::consts::TAU * u2).cos()
+}

@@ -1,0 +1,267 @@
+//! `sim dataset`: labelled grasp images rendered from settled scenes, labelled by the oracle.
+//!
+//! Each scene is generated and settled from its own seed, then seen by the wrist camera from
+//! `views` arm poses: the home pose the trials start from, and poses the approach passes
+//! through (the camera 0.18–0.46 m above the table, over a tool, at a random yaw), reached by
+//! inverse kinematics on the real arm. Every view's oracle maps are sampled into positive
+//! rectangles. In one scene of every `check_every`, the home view's best rectangle is executed
+//! by the robot (open loop: approach, close, lift, hold); a label that fails is removed.
+use std::path::{Path, PathBuf};
+
+use nalgebra::Point3;
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use rayon::prelude::*;
+
+use super::cornell::{write_sample, Sample};
+use super::error::{file_err, DataError};
+use super::index::{CheckStats, ImageEntry, Index, ToolEntry, INDEX_FORMAT};
+use super::rect::GraspRect;
+use crate::camera::{Renderer, WRIST_CAMERA, WRIST_MIN_RANGE_M};
+use crate::grasp::maps::{GraspCandidate, GraspMaps};
+use crate::grasp::oracle::{GroundTruth, Oracle};
+use crate::grasp::source::{GraspSource, Observation};
+use crate::kinematics::solve_ik;
+use crate::robot::{top_down_rotation, MAX_OPENING};
+use crate::scenes::cli::SceneSource;
+use crate::tools::Split;
+use crate::trial::{run_attempt, AttemptConfig, World};
+
+/// Side of the rendered images.
+pub const SIDE: usize = 300;
+/// At most this many rectangles per image, at least this far apart (pixels).
+pub const MAX_RECTS: usize = 40;
+pub const RECT_SPACING: f32 = 4.0;
+/// Oracle quality a pixel needs to become a rectangle.
+pub const MIN_QUALITY: f32 = 0.1;
+/// Camera heights above the table of the extra views, metres.
+pub const VIEW_HEIGHTS: (f64, f64) = (0.18, 0.46);
+
+#[derive(Clone, Debug)]
+pub struct GenSpec {
+    pub scene: String,
+    pub count: usize,
+    pub seed: u64,
+    pub split: Split,
+    pub objects: Option<usize>,
+    pub rgb: bool,
+    pub views: usize,
+    pub check_every: usize,
+}
+
+/// One rendered, labelled view.
+struct View {
+    sample: Sample,
+    entry: ImageEntry,
+}
+
+/// Generates `spec.count` images into `out` (created; must be empty or absent).
+pub fn generate(spec: &GenSpec, out: &Path, progress: &(dyn Fn(usize) + Sync)) -> Result<Index, DataError> {
+    if spec.views == 0 || spec.count == 0 {
+        return Err(DataError::Other("--count and --views must be at least 1".into()));
+    }
+    if out.exists() && std::fs::read_dir(out).map_err(|e| file_err(out, e))?.next().is_some() {
+        return Err(file_err(out, "exists and is not empty (choose a new --out)"));
+    }
+    std::fs::create_dir_all(out).map_err(|e| file_err(out, e))?;
+    let scenes = spec.count.div_ceil(spec.views);
+    let done = std::sync::atomic::AtomicUsize::new(0);
+    let per_scene: Vec<Result<Vec<View>, DataError>> = (0..scenes)
+        .into_par_iter()
+        .map(|k| {
+            let views = scene_views(spec, k)?;
+            for v in &views {
+                write_sample(out, &v.sample)?;
+            }
+            progress(done.fetch_add(views.len(), std::sync::atomic::Ordering::Relaxed) + views.len());
+            Ok(views)
+        })
+        .collect();
+    let mut images = Vec::new();
+    for r in per_scene {
+        images.extend(r?.into_iter().map(|v| v.entry));
+    }
+    // Surplus views of the last scene are dropped so the count is exact.
+    for e in images.drain(spec.count.min(images.len())..) {
+        for p in [super::cornell::depth_path(out, &e.id), super::cornell::rgb_path(out, &e.id), super::cornell::cpos_path(out, &e.id)] {
+            let _ = std::fs::remove_file(p);
+        }
+    }
+    let check = CheckStats {
+        every: spec.check_every,
+        checked: images.iter().filter(|e| e.checked).count(),
+        rejected: images.iter().map(|e| e.rejected).sum(),
+    };
+    let index = Index {
+        format: INDEX_FORMAT,
+        scene: spec.scene.clone(),
+        seed: spec.seed,
+        split: spec.split.to_string(),
+        views_per_scene: spec.views,
+        check,
+        images,
+    };
+    index.save(out)?;
+    Ok(index)
+}
+
+/// The seed of scene `k` of a dataset.
+pub fn scene_seed(seed: u64, k: usize) -> u64 {
+    seed.wrapping_add(k as u64)
+}
+
+fn scene_views(spec: &GenSpec, k: usize) -> Result<Vec<View>, DataError> {
+    let seed = scene_seed(spec.seed, k);
+    let src = SceneSource { scene: spec.scene.clone(), seed, objects: spec.objects, tool: None, split: Some(spec.split), load: None };
+    let mut world = World::open(&src).map_err(|e| DataError::Other(format!("scene {} seed {seed}: {e}", spec.scene)))?;
+    let sim_err = |e: crate::mujoco::MjError| DataError::Other(format!("scene {} seed {seed}: {e}", spec.scene));
+    let mut renderer = Renderer::new(&world.model, SIDE, SIDE).map_err(sim_err)?;
+    let tools: Vec<ToolEntry> = world
+        .objects
+        .iter()
+        .map(|o| ToolEntry {
+            instance: o.name.clone(),
+            tool: o.kind.clone(),
+            kind: crate::tools::find(&o.kind).map(|t| t.kind.to_string()).unwrap_or_default(),
+        })
+        .collect();
+    let home_q = world.data.qpos().to_vec();
+    let home_v = world.data.qvel().to_vec();
+    let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 0x5eed_da7a);
+    let mut views = Vec::new();
+    let mut home_best: Option<GraspCandidate> = None;
+    for v in 0..spec.views {
+        if v > 0 && !place_camera(&mut world, &mut rng) {
+            continue;
+        }
+        world.data.forward().map_err(sim_err)?;
+        let mut frame = renderer.render(&mut world.data, WRIST_CAMERA).map_err(sim_err)?;
+        frame.apply_min_range(WRIST_MIN_RANGE_M);
+        let ids = renderer.render_geom_ids(&mut world.data, WRIST_CAMERA).map_err(sim_err)?;
+        let labels = world.labels(&ids);
+        let coms = world.coms();
+        let maps = Oracle.maps(&frame, &GroundTruth { labels: &labels, com: &coms });
+        let (rects, cands) = sample_rects(&maps);
+        if v == 0 {
+            home_best = cands.first().copied();
+        }
+        let rect_tools = cands.iter().map(|g| labels[g.row * SIDE + g.col].max(0) as usize).collect();
+        let id = format!("s{seed:08}v{v}");
+        views.push(View {
+            sample: Sample { id: id.clone(), depth: frame.depth.clone(), rgb: spec.rgb.then(|| frame.rgb.clone()), rects },
+            entry: ImageEntry {
+                id,
+                scene_seed: seed,
+                view: v,
+                camera_height: frame.pose.translation.vector.z,
+                split: spec.split.to_string(),
+                tools: tools.clone(),
+                rect_tools,
+                checked: false,
+                check: None,
+                rejected: 0,
+            },
+        });
+    }
+    // Back to the settled state the trials start from.
+    world.data.qpos_mut().copy_from_slice(&home_q);
+    world.data.qvel_mut().copy_from_slice(&home_v);
+    world.data.forward().map_err(sim_err)?;
+    if spec.check_every > 0 && k % spec.check_every == 0 {
+        if let (Some(best), Some(home)) = (home_best, views.iter_mut().find(|v| v.entry.view == 0)) {
+            home.entry.checked = true;
+            let outcome = physics_check(&mut world, &mut renderer, best);
+            let failed = outcome.is_some();
+            home.entry.check = Some(outcome.unwrap_or_else(|| "success".into()));
+            if failed {
+                home.sample.rects.remove(0);
+                home.entry.rect_tools.remove(0);
+                home.entry.rejected = 1;
+            }
+        }
+    }
+    Ok(views)
+}
+
+/// Moves the arm (kinematically) so the wrist camera looks down from a random height over a
+/// tool, at a random yaw. False when inverse kinematics finds no pose.
+fn place_camera(world: &mut World, rng: &mut ChaCha8Rng) -> bool {
+    let robot = world.robot.clone();
+    world.data.kinematics();
+    let cam = world.model.id(crate::mujoco::ObjKind::Camera, WRIST_CAMERA).expect("robot has a wrist camera");
+    let cam_above_tcp = world.data.cam_xpos()[3 * cam + 2] - robot.tcp_position(&world.data).z;
+    let on_table: Vec<usize> = (0..world.objects.len()).filter(|&i| world.on_table(i)).collect();
+    for _ in 0..8 {
+        let centre = match on_table.len() {
+            0 => Point3::new(crate::robot::WORK_CENTER[0], crate::robot::WORK_CENTER[1], 0.0),
+            n => world.object_com(on_table[rng.gen_range(0..n)]),
+        };
+        let h = rng.gen_range(VIEW_HEIGHTS.0..VIEW_HEIGHTS.1);
+        let target = Point3::new(centre.x + rng.gen_range(-0.06..0.06), centre.y + rng.gen_range(-0.06..0.06), h - cam_above_tcp);
+        let yaw = rng.gen_range(-std::f64::consts::PI..std::f64::consts::PI);
+        let seed_q = robot.arm_q(&world.data);
+        if let Ok(q) = solve_ik(&mut world.scratch, &robot, robot.tcp_site, &target, &top_down_rotation(yaw), &seed_q) {
+            robot.set_arm_q(&mut world.data, &q);
+            robot.set_opening(&mut world.data, MAX_OPENING);
+            return true;
+        }
+    }
+    false
+}
+
+/// Positive rectangles from the oracle's maps: the best pixels first, at least `RECT_SPACING`
+/// apart. Returns the rectangles and the pixel grasps they came from.
+pub fn sample_rects(maps: &GraspMaps) -> (Vec<GraspRect>, Vec<GraspCandidate>) {
+    let s = maps.size;
+    let mut order: Vec<usize> = (0..s * s).filter(|&i| maps.quality[i] >= MIN_QUALITY && maps.width_px[i] > 0.0).collect();
+    order.sort_by(|&a, &b| maps.quality[b].total_cmp(&maps.quality[a]).then(a.cmp(&b)));
+    let mut cands: Vec<GraspCandidate> = Vec::new();
+    for i in order {
+        if cands.len() >= MAX_RECTS {
+            break;
+        }
+        let (r, c) = (i / s, i % s);
+        let far = cands.iter().all(|g| ((g.row as f32 - r as f32).powi(2) + (g.col as f32 - c as f32).powi(2)).sqrt() >= RECT_SPACING);
+        if far {
+            cands.push(GraspCandidate { row: r, col: c, angle: maps.angle[i], width_px: maps.width_px[i], quality: maps.quality[i] });
+        }
+    }
+    (cands.iter().map(GraspRect::from_candidate).collect(), cands)
+}
+
+/// A grasp source that always proposes one fixed pixel grasp.
+struct FixedGrasp(GraspCandidate);
+
+impl GraspSource for FixedGrasp {
+    fn name(&self) -> &str {
+        "label"
+    }
+    fn maps(&mut self, obs: &Observation) -> Result<GraspMaps, String> {
+        let s = obs.frame.width();
+        let mut m = GraspMaps { size: s, quality: vec![0.0; s * s], angle: vec![0.0; s * s], width_px: vec![0.0; s * s] };
+        // A 7×7 patch, so the peak survives the selector's blur.
+        for r in self.0.row.saturating_sub(3)..(self.0.row + 4).min(s) {
+            for c in self.0.col.saturating_sub(3)..(self.0.col + 4).min(s) {
+                let i = r * s + c;
+                m.quality[i] = 1.0;
+                m.angle[i] = self.0.angle;
+                m.width_px[i] = self.0.width_px;
+            }
+        }
+        Ok(m)
+    }
+}
+
+/// Executes a label from the home pose with the real robot: None when the tool is lifted and
+/// held, else why not.
+fn physics_check(world: &mut World, renderer: &mut Renderer, g: GraspCandidate) -> Option<String> {
+    let cfg = AttemptConfig { open_loop: true, ..Default::default() };
+    let mut frames = 0;
+    let a = run_attempt(world, renderer, &mut FixedGrasp(g), &cfg, &mut frames);
+    a.reason.map(|r| format!("{}: {}", r.as_str(), a.detail))
+}
+
+/// Where `sim dataset` writes by default.
+pub fn default_out(scene: &str) -> PathBuf {
+    PathBuf::from(format!("data/{scene}"))
+}

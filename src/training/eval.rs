@@ -1,0 +1,86 @@
+//! The rectangle (IoU) metric over a dataset: the net's best grasp per image succeeds when it
+//! overlaps some ground-truth rectangle with IoU > 0.25 within 30° (GG-CNN's evaluation).
+use std::collections::BTreeMap;
+
+use burn::tensor::{Device, Tensor, TensorData};
+use serde::Serialize;
+
+use crate::dataset::cornell::SIDE;
+use crate::dataset::loader::Dataset;
+use crate::dataset::rect::GraspRect;
+use crate::grasp::maps::{find_grasps, PeakParams};
+use crate::nets::postprocess::postprocess;
+use crate::nets::preprocess::prepare;
+use crate::nets::registry::AnyNet;
+
+/// GG-CNN's evaluation takes the single best peak (min distance 20 px, threshold 0.2).
+pub fn eval_peaks() -> PeakParams {
+    PeakParams { min_distance: 20, threshold: 0.2, max_peaks: 1, exclude_border: true }
+}
+
+#[derive(Clone, Debug, Default, Serialize, PartialEq)]
+pub struct Score {
+    pub images: usize,
+    pub correct: usize,
+    pub accuracy: f64,
+}
+
+impl Score {
+    fn add(&mut self, ok: bool) {
+        self.images += 1;
+        self.correct += ok as usize;
+        self.accuracy = self.correct as f64 / self.images as f64;
+    }
+}
+
+#[derive(Clone, Debug, Default, Serialize)]
+pub struct EvalReport {
+    pub overall: Score,
+    /// By the type of the tool the prediction was nearest to.
+    pub per_kind: BTreeMap<String, Score>,
+}
+
+/// Whether the best grasp of the raw output `[4, side, side]` matches one of `truth`; also the
+/// index of the ground-truth rectangle nearest to it.
+pub fn judge(raw: &[f32], truth: &[GraspRect]) -> (bool, Option<usize>) {
+    let maps = postprocess(raw, SIDE);
+    let Some(g) = find_grasps(&maps, &eval_peaks()).into_iter().next() else {
+        return (false, None);
+    };
+    let pred = GraspRect::from_candidate(&g);
+    let ok = truth.iter().any(|t| pred.matches(t));
+    let nearest = (0..truth.len()).min_by(|&a, &b| {
+        let d = |t: &GraspRect| (t.row - pred.row).powi(2) + (t.col - pred.col).powi(2);
+        d(&truth[a]).total_cmp(&d(&truth[b]))
+    });
+    (ok, nearest)
+}
+
+/// Scores `net` (in inference mode) on the images `indices` of `data` that have rectangles.
+pub fn evaluate(net: &AnyNet, device: &Device, data: &Dataset, indices: &[usize], progress: &dyn Fn(usize)) -> EvalReport {
+    let mut report = EvalReport::default();
+    let usable: Vec<usize> = indices.iter().copied().filter(|&i| !data.samples[i].rects.is_empty()).collect();
+    const BATCH: usize = 4;
+    let n = SIDE * SIDE;
+    for (done, chunk) in usable.chunks(BATCH).enumerate() {
+        let mut x = Vec::with_capacity(chunk.len() * n);
+        for &i in chunk {
+            x.extend(prepare(&data.samples[i].depth, SIDE));
+        }
+        let x = Tensor::<4>::from_data(TensorData::new(x, [chunk.len(), 1, SIDE, SIDE]), device);
+        let y: Vec<f32> = net.forward(x).into_data().try_into_vec::<f32>().expect("f32 output");
+        for (k, &i) in chunk.iter().enumerate() {
+            let s = &data.samples[i];
+            let (ok, nearest) = judge(&y[k * 4 * n..(k + 1) * 4 * n], &s.rects);
+            report.overall.add(ok);
+            let kind = data
+                .entry(i)
+                .and_then(|e| nearest.and_then(|r| e.rect_tools.get(r)).and_then(|&t| e.tools.get(t)))
+                .map(|t| t.kind.clone())
+                .unwrap_or_else(|| "all".into());
+            report.per_kind.entry(kind).or_default().add(ok);
+        }
+        progress((done * BATCH + chunk.len()).min(usable.len()));
+    }
+    report
+}

@@ -1,0 +1,177 @@
+//! `sim train`: Adam on the sum of the four MSE losses (plus the chosen penalties) over
+//! augmented random crops, validated with the rectangle metric after every epoch, checkpointed
+//! after every epoch and resumed from the last checkpoint when rerun.
+use std::path::PathBuf;
+use std::time::Instant;
+
+use burn::module::Module;
+use burn::optim::{AdamConfig, GradientsParams};
+use rand::seq::SliceRandom;
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+
+use super::batch::{make_batch, sample_seed};
+use super::checkpoint::{Checkpoint, EpochLog, State};
+use super::eval::evaluate;
+use super::objective::{objective, Penalties};
+use super::TrainError;
+use crate::dataset::augment::AugmentConfig;
+use crate::dataset::loader::Dataset;
+use crate::dataset::split::{check_trainable, select, SplitKind};
+use crate::nets::{registry, weights, Backend, Net};
+
+#[derive(Clone, Debug)]
+pub struct TrainSpec {
+    pub net: String,
+    pub data: Vec<PathBuf>,
+    pub epochs: usize,
+    pub batch: usize,
+    pub seed: u64,
+    pub lr: f64,
+    /// Side of the random training crops (the nets still run at 300×300).
+    pub crop: usize,
+    pub split: SplitKind,
+    pub backend: Backend,
+    pub out: PathBuf,
+    pub penalties: Penalties,
+    /// Stop each epoch after this many steps (None: one pass over the training images).
+    pub steps_per_epoch: Option<usize>,
+    /// Validation images per epoch, at most.
+    pub max_val: usize,
+    /// Ignore an existing checkpoint and start over.
+    pub fresh: bool,
+}
+
+/// What a run reports as it goes.
+pub trait Progress {
+    fn epoch_start(&mut self, _epoch: usize, _epochs: usize, _steps: usize) {}
+    fn step(&mut self, _step: usize, _loss: f64) {}
+    fn epoch_end(&mut self, _log: &EpochLog) {}
+}
+
+/// Reports nothing.
+pub struct Quiet;
+impl Progress for Quiet {}
+
+pub struct Outcome {
+    pub resumed_from: Option<usize>,
+    pub state: State,
+    pub train_images: usize,
+    pub val_images: usize,
+}
+
+impl TrainSpec {
+    fn fingerprint(&self) -> serde_json::Value {
+        serde_json::json!({
+            "net": self.net,
+            "data": self.data.iter().map(|p| p.display().to_string()).collect::<Vec<_>>(),
+            "batch": self.batch,
+            "seed": self.seed,
+            "lr": self.lr,
+            "crop": self.crop,
+            "split": self.split,
+            "penalties": self.penalties,
+            "steps_per_epoch": self.steps_per_epoch,
+        })
+    }
+}
+
+pub fn train(spec: &TrainSpec, progress: &mut dyn Progress) -> Result<Outcome, TrainError> {
+    if spec.batch == 0 || spec.crop < 32 || spec.crop > crate::dataset::cornell::SIDE {
+        return Err(TrainError::Invalid(format!("--batch must be ≥ 1 and --crop in 32..=300 (got {} and {})", spec.batch, spec.crop)));
+    }
+    registry::config(&spec.net)?;
+    let sets: Vec<Dataset> = spec.data.iter().map(|d| Dataset::load(d)).collect::<Result<_, _>>()?;
+    let mut train_ids: Vec<(usize, usize)> = Vec::new();
+    let mut val_ids: Vec<(usize, usize)> = Vec::new();
+    for (k, d) in sets.iter().enumerate() {
+        let tr = select(d, spec.split, false)?;
+        check_trainable(d, &tr)?;
+        train_ids.extend(tr.into_iter().map(|i| (k, i)));
+        val_ids.extend(select(d, spec.split, true)?.into_iter().map(|i| (k, i)));
+    }
+    val_ids.truncate(spec.max_val);
+    if train_ids.len() < spec.batch {
+        return Err(TrainError::Invalid(format!("{} training images, fewer than one batch of {}", train_ids.len(), spec.batch)));
+    }
+
+    let device = spec.backend.device()?;
+    let ad = device.clone().autodiff();
+    ad.seed(spec.seed);
+    let mut net = registry::build(&spec.net, &ad, spec.seed)?;
+    let mut optim = AdamConfig::new().init();
+    let ck = Checkpoint::for_output(&spec.out);
+    let fingerprint = spec.fingerprint();
+    let mut state = State { fingerprint: fingerprint.clone(), epochs_done: 0, steps: 0, history: Vec::new() };
+    let mut resumed_from = None;
+    if ck.exists() && !spec.fresh {
+        let saved = ck.load_state()?;
+        if saved.fingerprint != fingerprint {
+            return Err(TrainError::file(
+                &ck.dir,
+                format!("checkpoint of a different run ({}); pass --fresh to start over, or another --out", saved.fingerprint),
+            ));
+        }
+        net = weights::load(&spec.net, &ck.model_path(), &ad)?;
+        optim = ck.load_optimizer(optim)?;
+        resumed_from = Some(saved.epochs_done);
+        state = saved;
+    }
+
+    let aug = AugmentConfig::new(spec.crop);
+    for epoch in state.epochs_done..spec.epochs {
+        let t0 = Instant::now();
+        let mut order = train_ids.clone();
+        order.shuffle(&mut ChaCha8Rng::seed_from_u64(spec.seed ^ (epoch as u64).wrapping_mul(0x51_7CC1_B727_220A)));
+        let mut steps = order.len() / spec.batch;
+        if let Some(s) = spec.steps_per_epoch {
+            steps = steps.min(s);
+        }
+        progress.epoch_start(epoch, spec.epochs, steps);
+        let mut sum = 0.0;
+        for step in 0..steps {
+            let part = &order[step * spec.batch..(step + 1) * spec.batch];
+            let samples: Vec<_> = part.iter().map(|&(k, i)| &sets[k].samples[i]).collect();
+            let seeds: Vec<u64> = (0..part.len()).map(|j| sample_seed(spec.seed, epoch, step * spec.batch + j)).collect();
+            let (x, t) = make_batch(&samples, &seeds, &aug, &ad);
+            let l = objective(&net.model, x, t, &spec.penalties);
+            let value = l.clone().into_scalar::<f32>() as f64;
+            if !value.is_finite() {
+                return Err(TrainError::Invalid(format!("loss became {value} at epoch {} step {step}; try a lower --lr", epoch + 1)));
+            }
+            let grads = GradientsParams::from_grads(l.backward(), &net.model);
+            net.model = optim.step(spec.lr, net.model, grads);
+            sum += value;
+            state.steps += 1;
+            progress.step(step + 1, sum / (step + 1) as f64);
+        }
+        let train_s = t0.elapsed().as_secs_f64();
+        let val_accuracy = (!val_ids.is_empty()).then(|| validate(&net, &device, &sets, &val_ids));
+        let log = EpochLog {
+            epoch: epoch + 1,
+            loss: sum / steps.max(1) as f64,
+            val_accuracy,
+            seconds: t0.elapsed().as_secs_f64(),
+            samples_per_s: (steps * spec.batch) as f64 / train_s.max(1e-9),
+        };
+        progress.epoch_end(&log);
+        state.history.push(log);
+        state.epochs_done = epoch + 1;
+        ck.save(&net, &optim, &state)?;
+    }
+    weights::save(&net, &spec.out)?;
+    Ok(Outcome { resumed_from, state, train_images: train_ids.len(), val_images: val_ids.len() })
+}
+
+/// Rectangle-metric accuracy of the current weights on the validation images.
+fn validate(net: &Net, device: &burn::tensor::Device, sets: &[Dataset], ids: &[(usize, usize)]) -> f64 {
+    let model = net.model.valid();
+    let (mut n, mut ok) = (0usize, 0usize);
+    for (k, d) in sets.iter().enumerate() {
+        let idx: Vec<usize> = ids.iter().filter(|x| x.0 == k).map(|x| x.1).collect();
+        let r = evaluate(&model, device, d, &idx, &|_| {});
+        n += r.overall.images;
+        ok += r.overall.correct;
+    }
+    ok as f64 / n.max(1) as f64
+}

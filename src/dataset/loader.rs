@@ -8,6 +8,7 @@ use super::error::{file_err, DataError};
 use super::index::{ImageEntry, Index};
 use crate::nets::preprocess::inpaint;
 
+#[derive(Debug)]
 pub struct Dataset {
     pub root: PathBuf,
     pub index: Option<Index>,

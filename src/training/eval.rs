@@ -76,8 +76,9 @@ pub fn evaluate(net: &AnyNet, device: &Device, data: &Dataset, indices: &[usize]
             let kind = data
                 .entry(i)
                 .and_then(|e| nearest.and_then(|r| e.rect_tools.get(r)).and_then(|&t| e.tools.get(t)))
+                .or_else(|| data.entry(i).filter(|e| e.tools.len() == 1).map(|e| &e.tools[0]))
                 .map(|t| t.kind.clone())
-                .unwrap_or_else(|| "all".into());
+                .unwrap_or_else(|| if data.index.is_some() { "(no grasp)".into() } else { "all".into() });
             report.per_kind.entry(kind).or_default().add(ok);
         }
         progress((done * BATCH + chunk.len()).min(usable.len()));

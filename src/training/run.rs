@@ -96,6 +96,7 @@ pub fn train(spec: &TrainSpec, progress: &mut dyn Progress) -> Result<Outcome, T
     }
 
     let device = spec.backend.device()?;
+    check_crop(&spec.net, spec.crop, &device)?;
     let ad = device.clone().autodiff();
     ad.seed(spec.seed);
     let mut net = registry::build(&spec.net, &ad, spec.seed)?;
@@ -174,4 +175,21 @@ fn validate(net: &Net, device: &burn::tensor::Device, sets: &[Dataset], ids: &[(
         ok += r.overall.correct;
     }
     ok as f64 / n.max(1) as f64
+}
+
+/// The nets are fully convolutional but their strides fix which sizes map onto themselves.
+fn check_crop(name: &str, crop: usize, device: &burn::tensor::Device) -> Result<(), TrainError> {
+    let net = registry::build(name, device, 0)?;
+    let fits = |c: usize| {
+        let y = net.model.forward(burn::tensor::Tensor::zeros([1, 1, c, c], device));
+        y.dims()[2] == c && y.dims()[3] == c
+    };
+    if fits(crop) {
+        return Ok(());
+    }
+    let near = (32..=crate::dataset::cornell::SIDE).filter(|&c| c % 12 == 0 && fits(c)).min_by_key(|&c| c.abs_diff(crop));
+    Err(TrainError::Invalid(format!(
+        "--crop {crop}: {name} does not map a {crop}x{crop} input onto itself{}",
+        near.map_or(String::new(), |c| format!("; try --crop {c}"))
+    )))
 }

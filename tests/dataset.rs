@@ -1,0 +1,218 @@
+//! Grasp datasets: the Cornell layout written and read back, GG-CNN targets, the rectangle
+//! metric on hand-computed cases, and bad data reported with file and line.
+use std::f32::consts::PI;
+use std::path::Path;
+
+use graspsim::dataset::cornell::{read_sample, write_sample, Sample, SIDE};
+use graspsim::dataset::generate::{generate, GenSpec};
+use graspsim::dataset::loader::Dataset;
+use graspsim::dataset::rect::GraspRect;
+use graspsim::dataset::targets::targets;
+use graspsim::tools::Split;
+
+fn tmp(name: &str) -> std::path::PathBuf {
+    let d = std::env::temp_dir().join(format!("graspsim-dataset-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
+fn rect(row: f32, col: f32, angle_deg: f32, length: f32, breadth: f32) -> GraspRect {
+    GraspRect { row, col, angle: angle_deg.to_radians(), length, breadth }
+}
+
+#[test]
+fn generated_dataset_round_trips() {
+    let out = tmp("roundtrip");
+    let spec = GenSpec { scene: "single".into(), count: 6, seed: 77, split: Split::Seen, objects: None, rgb: true, views: 3, check_every: 1 };
+    let index = generate(&spec, &out, &|_| {}).unwrap();
+    assert_eq!(index.images.len(), 6);
+    assert_eq!(index.check.checked, 2, "one check per scene");
+    let with_rects = index.images.iter().filter(|e| !e.rect_tools.is_empty()).count();
+    assert!(with_rects >= 4, "most views see a graspable tool ({with_rects}/6)");
+    for e in &index.images {
+        assert_eq!(e.split, "seen");
+        assert_eq!(e.tools.len(), 1);
+        assert!(!e.tools[0].kind.is_empty());
+    }
+    // Reading back gives the same images and, to the 3 decimals cpos.txt keeps, the same rectangles.
+    let back = Dataset::load(&out).unwrap();
+    assert_eq!(back.len(), 6);
+    assert_eq!(back.index.as_ref().unwrap(), &index);
+    let again = tmp("roundtrip2");
+    std::fs::create_dir_all(&again).unwrap();
+    for s in &back.samples {
+        let raw = read_sample(&out, &s.id).unwrap();
+        assert_eq!(raw.depth.len(), SIDE * SIDE);
+        assert_eq!(raw.rgb.as_ref().map(|v| v.len()), Some(3 * SIDE * SIDE));
+        assert_eq!(raw.rects.len(), index.entry(&s.id).unwrap().rect_tools.len());
+        write_sample(&again, &raw).unwrap();
+        let twice = read_sample(&again, &s.id).unwrap();
+        assert_eq!(twice.depth, raw.depth, "depth is stored losslessly");
+        assert_eq!(twice.rgb, raw.rgb);
+        for (a, b) in raw.rects.iter().zip(&twice.rects) {
+            assert!((a.row - b.row).abs() < 2e-3 && (a.col - b.col).abs() < 2e-3, "{a:?} vs {b:?}");
+            assert!((a.length - b.length).abs() < 3e-3 && (a.breadth - b.breadth).abs() < 3e-3);
+            assert!(graspsim::dataset::rect::angle_diff(a.angle, b.angle) < 1e-3);
+        }
+    }
+    // Generation is deterministic.
+    let out2 = tmp("roundtrip3");
+    let index2 = generate(&spec, &out2, &|_| {}).unwrap();
+    assert_eq!(index2, index);
+    let (a, b) = (Dataset::load(&out).unwrap(), Dataset::load(&out2).unwrap());
+    assert_eq!(a.samples, b.samples);
+}
+
+#[test]
+fn unseen_datasets_cannot_train() {
+    let out = tmp("unseen");
+    let spec = GenSpec { scene: "single".into(), count: 2, seed: 5, split: Split::Unseen, objects: None, rgb: false, views: 2, check_every: 0 };
+    generate(&spec, &out, &|_| {}).unwrap();
+    let d = Dataset::load(&out).unwrap();
+    let all: Vec<usize> = (0..d.len()).collect();
+    let e = graspsim::dataset::split::check_trainable(&d, &all).unwrap_err().to_string();
+    assert!(e.contains("index.json") && e.contains("unseen"), "{e}");
+    // Object-wise, every image of unseen tools is test.
+    let test = graspsim::dataset::split::select(&d, graspsim::dataset::split::SplitKind::Object, true).unwrap();
+    assert_eq!(test, all);
+}
+
+#[test]
+fn corners_follow_cornells_convention() {
+    // A horizontal grasp: the first edge runs along the closing axis (columns).
+    let r = rect(100.0, 120.0, 0.0, 40.0, 20.0);
+    let c = r.corners();
+    assert!((c[1].1 - c[0].1 - 40.0).abs() < 1e-4 && (c[1].0 - c[0].0).abs() < 1e-4);
+    assert!((c[2].0 - c[1].0).abs() - 20.0 < 1e-4);
+    let back = GraspRect::from_corners(&c);
+    assert!((back.angle - r.angle).abs() < 1e-5 && (back.length - 40.0).abs() < 1e-4 && (back.breadth - 20.0).abs() < 1e-4);
+    // 90°: closing along the rows; angles count counter-clockwise with rows pointing up.
+    let v = rect(100.0, 120.0, 60.0, 30.0, 10.0);
+    let back = GraspRect::from_corners(&v.corners());
+    assert!((back.angle - v.angle).abs() < 1e-5, "{} vs {}", back.angle, v.angle);
+    let c = v.corners();
+    // Going along +60° means up (smaller row) and right.
+    assert!(c[1].0 < c[0].0 && c[1].1 > c[0].1);
+}
+
+#[test]
+fn targets_fill_the_central_third() {
+    let (h, w) = (60, 80);
+    // Horizontal rectangle 30 px long (closing axis) and 12 px across, centred at (30, 40).
+    let r = rect(30.0, 40.0, 0.0, 30.0, 12.0);
+    let t = targets(&[r], h, w);
+    let n = h * w;
+    let px = |m: usize, row: usize, col: usize| t[m * n + row * w + col];
+    // Centre third along the axis: columns 35..=45; full breadth: rows 24..=36.
+    assert_eq!(px(0, 30, 40), 1.0);
+    assert_eq!(px(0, 30, 35), 1.0);
+    assert_eq!(px(0, 30, 45), 1.0);
+    assert_eq!(px(0, 30, 46), 0.0, "beyond the central third");
+    assert_eq!(px(0, 30, 33), 0.0);
+    assert_eq!(px(0, 24, 40), 1.0);
+    assert_eq!(px(0, 23, 40), 0.0, "beyond the breadth");
+    assert_eq!(px(3, 30, 40), 30.0 / 150.0);
+    assert_eq!(px(1, 30, 40), 1.0);
+    assert_eq!(px(2, 30, 40), 0.0);
+    // A 45° grasp: cos 2φ = 0, sin 2φ = 1; a 200 px opening clips to 1.
+    let t = targets(&[rect(30.0, 40.0, 45.0, 200.0, 10.0)], h, w);
+    assert!(px_of(&t, n, w, 1, 30, 40).abs() < 1e-6);
+    assert!((px_of(&t, n, w, 2, 30, 40) - 1.0).abs() < 1e-6);
+    assert_eq!(px_of(&t, n, w, 3, 30, 40), 1.0);
+    // Outside every rectangle: quality, width 0; angle 0 (cos 1, sin 0), as GG-CNN trains.
+    assert_eq!(px_of(&t, n, w, 0, 2, 2), 0.0);
+    assert_eq!(px_of(&t, n, w, 1, 2, 2), 1.0);
+    assert_eq!(px_of(&t, n, w, 3, 2, 2), 0.0);
+}
+
+fn px_of(t: &[f32], n: usize, w: usize, m: usize, row: usize, col: usize) -> f32 {
+    t[m * n + row * w + col]
+}
+
+#[test]
+fn rectangle_metric_hand_cases() {
+    let a = rect(100.0, 100.0, 10.0, 40.0, 20.0);
+    assert!((a.iou(&a) - 1.0).abs() < 1e-5);
+    assert!(a.matches(&a));
+    // Turned 31° about its centre: fails on the angle whatever the overlap.
+    let turned = GraspRect { angle: a.angle + 31f32.to_radians(), ..a };
+    assert!(turned.iou(&a) > 0.25);
+    assert!(!turned.matches(&a));
+    // 29° passes.
+    assert!(GraspRect { angle: a.angle + 29f32.to_radians(), ..a }.matches(&a));
+    // Angles wrap by half a turn: 170° is 10° from 0°.
+    assert!(rect(0.0, 0.0, 175.0, 40.0, 20.0).matches(&rect(0.0, 0.0, -5.0, 40.0, 20.0)));
+    // Shifted along the length by s: IoU = (L - s) / (L + s). For L = 100: s = 61.29 gives 0.24,
+    // s = 58.73 gives 0.26.
+    let base = rect(50.0, 100.0, 0.0, 100.0, 20.0);
+    let low = GraspRect { col: 100.0 + 61.290_32, ..base };
+    let high = GraspRect { col: 100.0 + 58.730_16, ..base };
+    assert!((low.iou(&base) - 0.24).abs() < 1e-4, "{}", low.iou(&base));
+    assert!((high.iou(&base) - 0.26).abs() < 1e-4, "{}", high.iou(&base));
+    assert!(!low.matches(&base));
+    assert!(high.matches(&base));
+    // Rotated rectangles: a square and the same square turned 45° (a regular octagon overlap).
+    let sq = rect(0.0, 0.0, 0.0, 2.0, 2.0);
+    let diamond = rect(0.0, 0.0, 45.0, 2.0, 2.0);
+    let octagon = 8.0 * (2f32.sqrt() - 1.0);
+    let expected = octagon / (8.0 - octagon);
+    assert!((sq.iou(&diamond) - expected).abs() < 1e-4, "{} vs {expected}", sq.iou(&diamond));
+    assert!((PI / 4.0 - diamond.angle).abs() < 1e-6);
+}
+
+fn write(dir: &Path, name: &str, text: &str) {
+    std::fs::write(dir.join(name), text).unwrap();
+}
+
+fn good_depth(dir: &Path, id: &str) {
+    graspsim::dataset::cornell::write_depth_tiff(&dir.join(format!("{id}d.tiff")), &vec![0.5; SIDE * SIDE], SIDE, SIDE).unwrap();
+}
+
+#[test]
+fn bad_data_names_file_and_line() {
+    let d = tmp("bad");
+    std::fs::create_dir_all(&d).unwrap();
+    // Missing cpos.txt.
+    good_depth(&d, "pcd0001");
+    let e = Dataset::load(&d).unwrap_err().to_string();
+    assert!(e.contains("pcd0001cpos.txt") && e.contains("missing"), "{e}");
+    // A rectangle with three corners.
+    write(&d, "pcd0001cpos.txt", "10 10\n20 10\n20 20\n10 20\n1 1\n2 2\n3 3\n");
+    let e = Dataset::load(&d).unwrap_err().to_string();
+    assert!(e.contains("pcd0001cpos.txt:7") && e.contains("3 corner"), "{e}");
+    // A non-numeric line.
+    write(&d, "pcd0001cpos.txt", "10 10\n20 10\n20 x\n10 20\n");
+    let e = Dataset::load(&d).unwrap_err().to_string();
+    assert!(e.contains("pcd0001cpos.txt:3") && e.contains("not numeric"), "{e}");
+    write(&d, "pcd0001cpos.txt", "10 10\n20 10\n20 20\n10 20\n");
+    assert_eq!(Dataset::load(&d).unwrap().len(), 1);
+    // An image of the wrong size.
+    graspsim::dataset::cornell::write_depth_tiff(&d.join("pcd0002d.tiff"), &vec![0.5; 200 * 100], 200, 100).unwrap();
+    write(&d, "pcd0002cpos.txt", "10 10\n20 10\n20 20\n10 20\n");
+    let e = Dataset::load(&d).unwrap_err().to_string();
+    assert!(e.contains("pcd0002d.tiff") && e.contains("200x100"), "{e}");
+}
+
+#[test]
+fn cornell_point_clouds_load_cropped() {
+    // A Cornell-style sample: a 640×480 point cloud (mm) and a rectangle far from the centre.
+    let d = tmp("pcd");
+    std::fs::create_dir_all(&d).unwrap();
+    let mut pcd = String::from("# .PCD v.7 - Point Cloud Data file format\nFIELDS x y z rgb index\nSIZE 4 4 4 4 4\nPOINTS 3\nDATA ascii\n");
+    for (row, col, z) in [(300usize, 500usize, 600.0f32), (301, 500, 610.0), (10, 10, 700.0)] {
+        pcd.push_str(&format!("0 0 {z} 4.2e+06 {}\n", row * 640 + col));
+    }
+    write(&d, "pcd0100.txt", &pcd);
+    // Rectangle centred at column 500, row 300 (cpos lists x y).
+    write(&d, "pcd0100cpos.txt", "490 295\n510 295\n510 305\n490 305\n");
+    let s: Sample = read_sample(&d, "pcd0100").unwrap();
+    // Window centred on the rectangle: rows 150..450, columns 340..640 clamps to 340.
+    assert_eq!(s.rects.len(), 1);
+    assert!((s.rects[0].row - 150.0).abs() < 1e-4 && (s.rects[0].col - 160.0).abs() < 1e-4, "{:?}", s.rects[0]);
+    assert!((s.depth[150 * SIDE + 160] - 0.6).abs() < 1e-6);
+    assert!((s.depth[151 * SIDE + 160] - 0.61).abs() < 1e-6);
+    let bad = "# header\nDATA ascii\n0 0 abc 1 5\n";
+    write(&d, "pcd0100.txt", bad);
+    let e = read_sample(&d, "pcd0100").unwrap_err().to_string();
+    assert!(e.contains("pcd0100.txt:3") && e.contains("abc"), "{e}");
+}

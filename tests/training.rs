@@ -1,0 +1,83 @@
+//! Training on a tiny generated set lowers the loss, checkpoints every epoch, and a resumed run
+//! ends with exactly the weights of an uninterrupted one.
+use std::path::PathBuf;
+
+use burn::tensor::{Device, Tensor, TensorData};
+use graspsim::dataset::generate::{generate, GenSpec};
+use graspsim::dataset::split::SplitKind;
+use graspsim::nets::{weights, Backend};
+use graspsim::tools::Split;
+use graspsim::training::checkpoint::Checkpoint;
+use graspsim::training::objective::Penalties;
+use graspsim::training::run::Quiet;
+use graspsim::training::{train, TrainSpec};
+
+fn tmp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("graspsim-training-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn spec(data: PathBuf, out: PathBuf, epochs: usize) -> TrainSpec {
+    TrainSpec {
+        net: "ggcnn".into(),
+        data: vec![data],
+        epochs,
+        batch: 4,
+        seed: 3,
+        lr: 3e-3,
+        crop: 96,
+        split: SplitKind::Image,
+        backend: Backend::Cpu,
+        out,
+        penalties: Penalties::default(),
+        steps_per_epoch: Some(10),
+        max_val: 4,
+        fresh: false,
+    }
+}
+
+fn output(path: &std::path::Path) -> Vec<f32> {
+    let d = Device::flex();
+    let net = weights::load("ggcnn", path, &d).unwrap();
+    let x: Vec<f32> = (0..96 * 96).map(|i| ((i % 97) as f32 * 0.01).sin() * 0.05).collect();
+    net.model.forward(Tensor::from_data(TensorData::new(x, [1, 1, 96, 96]), &d)).into_data().try_into_vec::<f32>().unwrap()
+}
+
+#[test]
+fn training_lowers_the_loss_and_resumes_exactly() {
+    let root = tmp("run");
+    let data = root.join("data");
+    let g = GenSpec { scene: "single".into(), count: 10, seed: 900, split: Split::Seen, objects: None, rgb: false, views: 5, check_every: 0 };
+    generate(&g, &data, &|_| {}).unwrap();
+
+    // Uninterrupted: 3 epochs.
+    let full = root.join("full.bpk");
+    let out = train(&spec(data.clone(), full.clone(), 3), &mut Quiet).unwrap();
+    let losses: Vec<f64> = out.state.history.iter().map(|e| e.loss).collect();
+    eprintln!("losses {losses:?}");
+    assert_eq!(losses.len(), 3);
+    assert!(losses[2] < 0.85 * losses[0], "loss did not fall: {losses:?}");
+    assert!(out.state.history.iter().all(|e| e.val_accuracy.is_some()));
+
+    // Interrupted after 2 epochs, then resumed to 3.
+    let part = root.join("part.bpk");
+    train(&spec(data.clone(), part.clone(), 2), &mut Quiet).unwrap();
+    let ck = Checkpoint::for_output(&part);
+    assert!(ck.model_path().exists());
+    assert_eq!(ck.load_state().unwrap().epochs_done, 2);
+    let resumed = train(&spec(data.clone(), part.clone(), 3), &mut Quiet).unwrap();
+    assert_eq!(resumed.resumed_from, Some(2));
+    assert_eq!(resumed.state.steps, out.state.steps);
+    for (a, b) in resumed.state.history.iter().zip(&out.state.history) {
+        assert_eq!(a.loss, b.loss, "epoch {} loss differs after resume", a.epoch);
+    }
+    assert_eq!(output(&part), output(&full), "resumed weights differ from uninterrupted ones");
+
+    // A checkpoint of a different run is refused.
+    let mut other = spec(data, part, 4);
+    other.seed = 4;
+    let e = train(&other, &mut Quiet).err().expect("refuses a foreign checkpoint").to_string();
+    assert!(e.contains(".ckpt") && e.contains("--fresh"), "{e}");
+}

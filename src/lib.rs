@@ -1,4 +1,5 @@
 //! graspsim: a MuJoCo-native closed-loop robotic grasp simulator.
+pub mod batch;
 pub mod bench;
 pub mod camera;
 pub mod cli;

@@ -24,6 +24,12 @@ enum Cmd {
     Views(graspsim::scenes::cli::RenderArgs),
     /// Run one closed-loop grasp trial.
     Run(cli::run::RunArgs),
+    /// Headless batch trials in parallel, appended to a resumable JSONL file, with a summary.
+    Batch(cli::batch::BatchArgs),
+    /// Summarise batch results: success with Wilson 95% intervals, CSV, markdown, PNG chart.
+    Report(cli::batch::ReportArgs),
+    /// Combine the shards of a batch sweep into one results file.
+    Merge(cli::batch::MergeArgs),
     /// Measure physics and rendering speed.
     Bench(cli::bench::BenchArgs),
     /// The grasp networks: parameters and MACs, a forward pass, PyTorch weight import.
@@ -36,6 +42,9 @@ fn main() -> ExitCode {
         Cmd::Info(args) => cli::info::run(&args),
         Cmd::Bench(args) => cli::bench::run(&args),
         Cmd::Run(args) => cli::run::run(&args),
+        Cmd::Batch(args) => cli::batch::run_batch(&args),
+        Cmd::Report(args) => cli::batch::run_report(&args),
+        Cmd::Merge(args) => cli::batch::run_merge(&args),
         Cmd::Nets(args) => graspsim::nets::cli::run(&args).map_err(Into::into),
         Cmd::Tools(args) => graspsim::tools::cli::run(&args).map_err(Into::into),
         Cmd::Scene(args) => graspsim::scenes::cli::run_scene(&args).map(|s| print!("{s}")).map_err(Into::into),

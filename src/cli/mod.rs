@@ -1,4 +1,5 @@
 //! The `sim` command's subcommands, as library functions so tests can call them too.
+pub mod batch;
 pub mod bench;
 pub mod info;
 pub mod render;

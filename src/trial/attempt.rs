@@ -99,7 +99,12 @@ pub fn run_attempt(
             (String::new(), false, Some(Reason::Unstable), None, e.to_string())
         }
     };
-    Attempt { tool, success, reason, sim_time_s: world.data.time() - t_start, control_steps: clock.steps, step_times: clock.mean(), grasp, detail }
+    let tool_type = match world.objects.iter().find(|o| o.name == tool) {
+        Some(o) => o.tool_type.clone(),
+        None if world.objects.len() == 1 => world.objects[0].tool_type.clone(),
+        None => String::new(),
+    };
+    Attempt { tool, tool_type, success, reason, sim_time_s: world.data.time() - t_start, control_steps: clock.steps, step_times: clock.mean(), grasp, detail }
 }
 
 struct Outcome {

@@ -1,9 +1,9 @@
 //! What a trial reports: per attempt, success or the reason it failed, and where time went.
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use crate::grasp::select::WorldGrasp;
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Reason {
     NoGrasp,
@@ -30,7 +30,7 @@ impl Reason {
 }
 
 /// Mean wall-clock milliseconds per control step.
-#[derive(Debug, Clone, Copy, Default, Serialize)]
+#[derive(Debug, Clone, Copy, Default, Serialize, Deserialize)]
 pub struct StepTimes {
     pub render_ms: f64,
     pub grasp_source_ms: f64,
@@ -42,6 +42,9 @@ pub struct StepTimes {
 pub struct Attempt {
     /// Instance name of the tool grasped (or aimed at).
     pub tool: String,
+    /// Type of that tool (`scalpel`, `hemostat`, ...); with no target but a single object in
+    /// the scene, that object's type; empty when unknown.
+    pub tool_type: String,
     pub success: bool,
     pub reason: Option<Reason>,
     pub sim_time_s: f64,
@@ -56,6 +59,9 @@ pub struct TrialResult {
     pub scene: String,
     pub seed: u64,
     pub grasp: String,
+    /// The tool split of a generated scene.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub split: Option<crate::tools::Split>,
     pub open_loop: bool,
     pub move_object: bool,
     pub objects: usize,

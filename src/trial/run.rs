@@ -67,6 +67,7 @@ pub fn run_trial(world: &mut World, source: &mut dyn GraspSource, spec: &TrialSp
         scene: spec.scene.into(),
         seed: spec.seed,
         grasp: source.name().into(),
+        split: world.split,
         open_loop: spec.attempt.open_loop,
         move_object: spec.attempt.move_object.is_some(),
         objects: on_table_at_start,

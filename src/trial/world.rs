@@ -12,6 +12,9 @@ pub struct WorldObject {
     pub name: String,
     /// Which tool (or primitive) it is.
     pub kind: String,
+    /// The tool's type (`scalpel`, `hemostat`, ...; see `tools::ToolKind`); for objects that
+    /// are not catalogue tools, `kind` again.
+    pub tool_type: String,
     pub body: usize,
     pub qpos_adr: usize,
     pub dof_adr: usize,
@@ -28,6 +31,8 @@ pub struct World {
     pub drop_xy: [f64; 2],
     /// Scratch state for kinematics queries (IK), made once: an mjData is megabytes.
     pub scratch: Data,
+    /// The tool split a generated scene drew from (None for file scenes).
+    pub split: Option<crate::tools::Split>,
 }
 
 impl World {
@@ -38,7 +43,7 @@ impl World {
             .map(|j| {
                 let body = model.jnt_body(j);
                 let name = model.name(ObjKind::Body, body).to_string();
-                WorldObject { kind: name.clone(), name, body, qpos_adr: model.jnt_qposadr(j), dof_adr: model.jnt_dofadr(j) }
+                WorldObject { kind: name.clone(), tool_type: name.clone(), name, body, qpos_adr: model.jnt_qposadr(j), dof_adr: model.jnt_dofadr(j) }
             })
             .collect();
         World::new(model, data, objects, [0.1, 0.45])
@@ -53,7 +58,7 @@ impl World {
         robot.set_opening(&mut data, MAX_OPENING);
         data.forward()?;
         let scratch = Data::new(model.clone())?;
-        Ok(World { model, data, robot, objects, geom_object, drop_xy, scratch })
+        Ok(World { model, data, robot, objects, geom_object, drop_xy, scratch, split: None })
     }
 
     pub fn object_com(&self, i: usize) -> Point3<f64> {
@@ -87,11 +92,21 @@ impl World {
         use crate::scenes::cli::{is_generated, open};
         if src.load.is_some() || is_generated(&src.scene) {
             let scene = open(src)?;
+            let catalog = crate::tools::catalog();
+            let type_of = |tool: &str| catalog.iter().find(|t| t.name == tool).map_or(tool.to_string(), |t| t.kind.as_str().to_string());
             let objects = scene
                 .objects
                 .iter()
-                .map(|o| WorldObject { name: o.instance.clone(), kind: o.tool.clone(), body: o.body, qpos_adr: o.qpos_adr, dof_adr: o.dof_adr })
+                .map(|o| WorldObject {
+                    name: o.instance.clone(),
+                    kind: o.tool.clone(),
+                    tool_type: type_of(&o.tool),
+                    body: o.body,
+                    qpos_adr: o.qpos_adr,
+                    dof_adr: o.dof_adr,
+                })
                 .collect();
+            let split = scene.spec.split;
             let model = scene.model.clone();
             let mut data = scene.data;
             let drop_xy = match model.id(ObjKind::Site, "bin_drop") {
@@ -101,7 +116,9 @@ impl World {
                 }
                 Err(_) => [0.1, 0.45],
             };
-            return Ok(World::new(model, data, objects, drop_xy)?);
+            let mut world = World::new(model, data, objects, drop_xy)?;
+            world.split = Some(split);
+            return Ok(world);
         }
         let model = Arc::new(crate::scene::load_scene(&src.scene)?);
         let data = Data::new(model.clone())?;

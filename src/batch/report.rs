@@ -1,0 +1,283 @@
+//! The summary as files: CSV tables, a markdown report and a PNG chart of success per tool
+//! type per net (with Wilson 95% whiskers), drawn with the `image` crate.
+use std::fmt::Write;
+use std::path::{Path, PathBuf};
+
+use image::{Rgb, RgbImage};
+
+use super::font::{draw_text, text_width};
+use super::summary::{Key, Summary};
+
+/// Where the report files of `prefix` go: PREFIX.csv (success), PREFIX_clutter.csv,
+/// PREFIX_failures.csv, PREFIX_timing.csv, PREFIX.md, PREFIX.png.
+pub struct ReportPaths {
+    pub success_csv: PathBuf,
+    pub clutter_csv: PathBuf,
+    pub failures_csv: PathBuf,
+    pub timing_csv: PathBuf,
+    pub markdown: PathBuf,
+    pub chart: PathBuf,
+}
+
+impl ReportPaths {
+    /// Next to a results file: `results.jsonl` → `results.csv`, `results.md`, ...
+    pub fn beside(results: &Path) -> ReportPaths {
+        let stem = results.file_stem().map_or("results".into(), |s| s.to_string_lossy().into_owned());
+        let dir = results.parent().unwrap_or(Path::new(""));
+        ReportPaths::with_prefix(&dir.join(stem))
+    }
+
+    pub fn with_prefix(prefix: &Path) -> ReportPaths {
+        let p = |suffix: &str| {
+            let mut s = prefix.as_os_str().to_owned();
+            s.push(suffix);
+            PathBuf::from(s)
+        };
+        ReportPaths {
+            success_csv: p(".csv"),
+            clutter_csv: p("_clutter.csv"),
+            failures_csv: p("_failures.csv"),
+            timing_csv: p("_timing.csv"),
+            markdown: p(".md"),
+            chart: p(".png"),
+        }
+    }
+
+    pub fn all(&self) -> [&Path; 6] {
+        [&self.success_csv, &self.clutter_csv, &self.failures_csv, &self.timing_csv, &self.markdown, &self.chart]
+    }
+}
+
+fn csv_field(s: &str) -> String {
+    if s.contains([',', '"', '\n']) {
+        format!("\"{}\"", s.replace('"', "\"\""))
+    } else {
+        s.to_string()
+    }
+}
+
+pub fn success_csv(s: &Summary) -> String {
+    let mut o = String::from("net,scene,split,tool_type,successes,attempts,rate,ci95_lo,ci95_hi\n");
+    for r in &s.success {
+        let (net, scene, split) = &r.key;
+        writeln!(
+            o,
+            "{},{},{},{},{},{},{:.6},{:.6},{:.6}",
+            csv_field(net),
+            csv_field(scene),
+            csv_field(split),
+            csv_field(&r.tool_type),
+            r.rate.k,
+            r.rate.n,
+            r.rate.rate,
+            r.rate.lo,
+            r.rate.hi
+        )
+        .unwrap();
+    }
+    o
+}
+
+pub fn clutter_csv(s: &Summary) -> String {
+    let mut o = String::from("net,scene,split,trials,objects,cleared,clearance,ci95_lo,ci95_hi,attempts,attempts_per_object\n");
+    for c in &s.clutter {
+        let (net, scene, split) = &c.key;
+        writeln!(
+            o,
+            "{},{},{},{},{},{},{:.6},{:.6},{:.6},{},{:.6}",
+            csv_field(net),
+            csv_field(scene),
+            csv_field(split),
+            c.trials,
+            c.clearance.n,
+            c.clearance.k,
+            c.clearance.rate,
+            c.clearance.lo,
+            c.clearance.hi,
+            c.attempts,
+            c.attempts_per_object
+        )
+        .unwrap();
+    }
+    o
+}
+
+pub fn failures_csv(s: &Summary) -> String {
+    let mut o = String::from("net,scene,split,reason,count\n");
+    for ((net, scene, split), reasons) in &s.failures {
+        for (reason, n) in reasons {
+            writeln!(o, "{},{},{},{},{n}", csv_field(net), csv_field(scene), csv_field(split), csv_field(reason)).unwrap();
+        }
+    }
+    o
+}
+
+pub fn timing_csv(s: &Summary) -> String {
+    let mut o = String::from("net,scene,split,control_steps,step_ms,render_ms,grasp_source_ms,control_ms,physics_ms\n");
+    for t in &s.timing {
+        let (net, scene, split) = &t.key;
+        writeln!(
+            o,
+            "{},{},{},{},{:.4},{:.4},{:.4},{:.4},{:.4}",
+            csv_field(net),
+            csv_field(scene),
+            csv_field(split),
+            t.control_steps,
+            t.total_ms(),
+            t.render_ms,
+            t.grasp_source_ms,
+            t.control_ms,
+            t.physics_ms
+        )
+        .unwrap();
+    }
+    o
+}
+
+pub fn markdown(s: &Summary, sources: &[String], chart_name: &str) -> String {
+    let mut o = String::from("# Batch trial report\n\n");
+    writeln!(o, "Results: {}. {} trials, {} could not run.\n", sources.join(", "), s.trials, s.errors).unwrap();
+    writeln!(o, "![success per tool type per net]({chart_name})\n").unwrap();
+    o.push_str("## Success per attempt (Wilson 95% interval)\n\n| net | scene | split | tool type | successes / attempts | rate | 95% CI |\n|---|---|---|---|---|---|---|\n");
+    for r in &s.success {
+        let (net, scene, split) = &r.key;
+        let ty = if r.tool_type == "all" { "**all**".to_string() } else { r.tool_type.clone() };
+        writeln!(o, "| {net} | {scene} | {split} | {ty} | {}/{} | {:.3} | [{:.3}, {:.3}] |", r.rate.k, r.rate.n, r.rate.rate, r.rate.lo, r.rate.hi)
+            .unwrap();
+    }
+    if !s.clutter.is_empty() {
+        o.push_str("\n## Clutter\n\n| net | split | trials | cleared / tools | clearance | 95% CI | attempts | attempts per object |\n|---|---|---|---|---|---|---|---|\n");
+        for c in &s.clutter {
+            let (net, _, split) = &c.key;
+            writeln!(
+                o,
+                "| {net} | {split} | {} | {}/{} | {:.3} | [{:.3}, {:.3}] | {} | {:.2} |",
+                c.trials, c.clearance.k, c.clearance.n, c.clearance.rate, c.clearance.lo, c.clearance.hi, c.attempts, c.attempts_per_object
+            )
+            .unwrap();
+        }
+    }
+    o.push_str("\n## Failure reasons\n\n| net | scene | split | reason | count |\n|---|---|---|---|---|\n");
+    for ((net, scene, split), reasons) in &s.failures {
+        if reasons.is_empty() {
+            writeln!(o, "| {net} | {scene} | {split} | none | 0 |").unwrap();
+        }
+        for (reason, n) in reasons {
+            writeln!(o, "| {net} | {scene} | {split} | {reason} | {n} |").unwrap();
+        }
+    }
+    o.push_str("\n## Mean control step (wall clock, ms)\n\n| net | scene | split | steps | total | render | grasp source | control | physics |\n|---|---|---|---|---|---|---|---|---|\n");
+    for t in &s.timing {
+        let (net, scene, split) = &t.key;
+        writeln!(
+            o,
+            "| {net} | {scene} | {split} | {} | {:.2} | {:.2} | {:.2} | {:.3} | {:.2} |",
+            t.control_steps,
+            t.total_ms(),
+            t.render_ms,
+            t.grasp_source_ms,
+            t.control_ms,
+            t.physics_ms
+        )
+        .unwrap();
+    }
+    o
+}
+
+const PALETTE: [[u8; 3]; 8] =
+    [[31, 119, 180], [255, 127, 14], [44, 160, 44], [214, 39, 40], [148, 103, 189], [140, 86, 75], [227, 119, 194], [127, 127, 127]];
+
+fn fill(img: &mut RgbImage, x0: i64, y0: i64, x1: i64, y1: i64, c: [u8; 3]) {
+    let (w, h) = (img.width() as i64, img.height() as i64);
+    for y in y0.max(0)..y1.min(h) {
+        for x in x0.max(0)..x1.min(w) {
+            img.put_pixel(x as u32, y as u32, Rgb(c));
+        }
+    }
+}
+
+/// Bars of success per tool type, one colour per series (net, or net scene/split when the
+/// results hold several scenes or splits), with Wilson 95% whiskers.
+pub fn chart(s: &Summary) -> RgbImage {
+    let mut series: Vec<Key> = Vec::new();
+    let mut types: Vec<String> = vec!["all".into()];
+    for r in &s.success {
+        if !series.contains(&r.key) {
+            series.push(r.key.clone());
+        }
+        if !types.contains(&r.tool_type) {
+            types.push(r.tool_type.clone());
+        }
+    }
+    let multi = series.iter().any(|k| (&k.1, &k.2) != (&series[0].1, &series[0].2));
+    let label = |k: &Key| if multi { format!("{} {}/{}", k.0, k.1, k.2) } else { k.0.clone() };
+    let n_series = series.len().max(1) as i64;
+    let bar_w = 14i64;
+    let group_w = (n_series * bar_w + 16).max(128);
+    let (left, right, top, plot_h) = (56i64, 20i64, 40 + 14 * n_series, 300i64);
+    let bottom = 40i64;
+    let title = if multi {
+        "success per tool type".to_string()
+    } else {
+        format!("success per tool type, {} {}", series.first().map_or("", |k| &k.1), series.first().map_or("", |k| &k.2))
+    };
+    let width = (left + group_w * types.len() as i64 + right).max(left + text_width(&title, 2) as i64 + right);
+    let height = top + plot_h + bottom;
+    let mut img = RgbImage::from_pixel(width as u32, height as u32, Rgb([255, 255, 255]));
+    draw_text(&mut img, left, 8, &title, 2, [0, 0, 0]);
+    for (i, k) in series.iter().enumerate() {
+        let y = 30 + 14 * i as i64;
+        fill(&mut img, left, y, left + 10, y + 10, PALETTE[i % PALETTE.len()]);
+        draw_text(&mut img, left + 16, y + 2, &label(k), 1, [0, 0, 0]);
+    }
+    let y_of = |v: f64| top + plot_h - (v.clamp(0.0, 1.0) * plot_h as f64).round() as i64;
+    for tick in 0..=4 {
+        let v = tick as f64 / 4.0;
+        let y = y_of(v);
+        fill(&mut img, left, y, width - right, y + 1, if tick == 0 { [0, 0, 0] } else { [220, 220, 220] });
+        let t = format!("{v:.2}");
+        draw_text(&mut img, left - 6 - text_width(&t, 1) as i64, y - 3, &t, 1, [0, 0, 0]);
+    }
+    fill(&mut img, left, top, left + 1, top + plot_h + 1, [0, 0, 0]);
+    for (g, ty) in types.iter().enumerate() {
+        let gx = left + group_w * g as i64;
+        let x0 = gx + (group_w - n_series * bar_w) / 2;
+        for (i, k) in series.iter().enumerate() {
+            let Some(r) = s.success.iter().find(|r| &r.key == k && &r.tool_type == ty) else { continue };
+            let x = x0 + bar_w * i as i64;
+            fill(&mut img, x + 1, y_of(r.rate.rate), x + bar_w - 1, y_of(0.0), PALETTE[i % PALETTE.len()]);
+            let cx = x + bar_w / 2;
+            let (ylo, yhi) = (y_of(r.rate.lo), y_of(r.rate.hi));
+            fill(&mut img, cx, yhi, cx + 1, ylo + 1, [0, 0, 0]);
+            fill(&mut img, cx - 3, yhi, cx + 4, yhi + 1, [0, 0, 0]);
+            fill(&mut img, cx - 3, ylo, cx + 4, ylo + 1, [0, 0, 0]);
+        }
+        // Tool type under its group, split at '_' over two lines if long.
+        let lines: Vec<String> = if text_width(ty, 1) as i64 > group_w - 4 {
+            match ty.split_once('_') {
+                Some((a, b)) => vec![a.into(), b.into()],
+                None => vec![ty.clone()],
+            }
+        } else {
+            vec![ty.clone()]
+        };
+        for (l, t) in lines.iter().enumerate() {
+            let tx = gx + (group_w - text_width(t, 1) as i64) / 2;
+            draw_text(&mut img, tx, top + plot_h + 8 + 10 * l as i64, t, 1, [0, 0, 0]);
+        }
+    }
+    img
+}
+
+/// Write the CSV tables, the markdown report and the chart; returns the files written.
+pub fn write_all(s: &Summary, sources: &[String], paths: &ReportPaths) -> Result<Vec<PathBuf>, String> {
+    let chart_name = paths.chart.file_name().map_or("chart.png".into(), |n| n.to_string_lossy().into_owned());
+    let write = |p: &Path, text: String| std::fs::write(p, text).map_err(|e| format!("{}: {e}", p.display()));
+    write(&paths.success_csv, success_csv(s))?;
+    write(&paths.clutter_csv, clutter_csv(s))?;
+    write(&paths.failures_csv, failures_csv(s))?;
+    write(&paths.timing_csv, timing_csv(s))?;
+    write(&paths.markdown, markdown(s, sources, &chart_name))?;
+    chart(s).save(&paths.chart).map_err(|e| format!("{}: {e}", paths.chart.display()))?;
+    Ok(paths.all().iter().map(|p| p.to_path_buf()).collect())
+}

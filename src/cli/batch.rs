@@ -1,0 +1,156 @@
+//! `sim batch`, `sim report` and `sim merge`: arguments and dispatch; the work is in
+//! `crate::batch`.
+use std::path::PathBuf;
+
+use clap::Args;
+
+use super::CliResult;
+use crate::batch::{self, report::ReportPaths, BatchConfig, Shard};
+use crate::tools::Split;
+
+#[derive(Args, Debug)]
+pub struct BatchArgs {
+    /// Scene: single or clutter.
+    #[arg(long, default_value = "single")]
+    pub scene: String,
+    /// Trials per grasp source.
+    #[arg(long)]
+    pub trials: usize,
+    /// Base seed: trial k of each source uses seed S + k.
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+    /// Grasp sources, comma-separated: oracle and/or network names (see `sim nets`).
+    #[arg(long, value_delimiter = ',', required = true)]
+    pub grasp: Vec<String>,
+    /// Tool split to draw from.
+    #[arg(long, value_enum, default_value_t = Split::Seen)]
+    pub split: Split,
+    /// Number of tools in clutter (default 6).
+    #[arg(long)]
+    pub objects: Option<usize>,
+    /// Trials run in parallel (each trial is single-threaded).
+    #[arg(long, default_value_t = 1)]
+    pub jobs: usize,
+    /// Predict once from the pre-grasp pose and execute without regenerating.
+    #[arg(long)]
+    pub open_loop: bool,
+    /// Push the target tool by a seeded 3-8 cm and up to ±30° during the approach.
+    #[arg(long)]
+    pub move_object: bool,
+    /// Network NET uses DIR/NET.bpk; a missing file is an error unless --random-weights.
+    #[arg(long, default_value = "weights")]
+    pub weights_dir: PathBuf,
+    /// Run every network with seeded random weights (weight files are ignored).
+    #[arg(long)]
+    pub random_weights: bool,
+    /// Run only share I of N of the trials (1 <= I <= N), e.g. a job array's task.
+    #[arg(long, value_name = "I/N")]
+    pub shard: Option<String>,
+    /// Results file (JSONL), appended to; trials already in it are skipped.
+    #[arg(long)]
+    pub out: PathBuf,
+    /// No progress bar.
+    #[arg(long)]
+    pub quiet: bool,
+}
+
+#[derive(Args, Debug)]
+pub struct ReportArgs {
+    /// Results files (JSONL) of one or more sweeps.
+    #[arg(required = true)]
+    pub results: Vec<PathBuf>,
+    /// Prefix of the report files (default: beside the first results file, e.g.
+    /// results.csv, results.md, results.png).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+}
+
+#[derive(Args, Debug)]
+pub struct MergeArgs {
+    /// Shards' results files.
+    #[arg(required = true)]
+    pub inputs: Vec<PathBuf>,
+    /// Merged results file.
+    #[arg(long)]
+    pub out: PathBuf,
+}
+
+impl BatchArgs {
+    pub fn config(&self) -> Result<BatchConfig, String> {
+        let shard = match &self.shard {
+            Some(s) => s.parse::<Shard>()?,
+            None => Shard::ALL,
+        };
+        Ok(BatchConfig {
+            scene: self.scene.clone(),
+            trials: self.trials,
+            seed: self.seed,
+            grasp: self.grasp.iter().map(|g| g.trim().to_string()).collect(),
+            split: self.split,
+            objects: self.objects,
+            jobs: self.jobs,
+            open_loop: self.open_loop,
+            move_object: self.move_object,
+            weights_dir: self.weights_dir.clone(),
+            random_weights: self.random_weights,
+            shard,
+            out: self.out.clone(),
+            progress: !self.quiet,
+        })
+    }
+}
+
+pub fn run_batch(args: &BatchArgs) -> CliResult {
+    let cfg = args.config()?;
+    let outcome = batch::run_batch(&cfg)?;
+    println!(
+        "{}: ran {} trial(s), skipped {} already there ({:.1} s){}",
+        cfg.out.display(),
+        outcome.ran,
+        outcome.skipped,
+        outcome.wall_s,
+        if cfg.shard == Shard::ALL { String::new() } else { format!(", shard {}", cfg.shard) }
+    );
+    print!("{}", outcome.summary.to_text());
+    let written = batch::report::write_all(&outcome.summary, &[cfg.out.display().to_string()], &ReportPaths::beside(&cfg.out))?;
+    print_written(&written);
+    Ok(())
+}
+
+pub fn run_report(args: &ReportArgs) -> CliResult {
+    let mut records = Vec::new();
+    for path in &args.results {
+        let contents = batch::jsonl::read(path, None)?;
+        if let Some(n) = contents.half_written {
+            eprintln!("note: {}:{n}: half-written last line skipped", path.display());
+        }
+        records.extend(contents.lines.into_iter().map(|l| l.record));
+    }
+    let summary = batch::summarize(&records);
+    print!("{}", summary.to_text());
+    let paths = match &args.out {
+        Some(prefix) => ReportPaths::with_prefix(prefix),
+        None => ReportPaths::beside(&args.results[0]),
+    };
+    let sources: Vec<String> = args.results.iter().map(|p| p.display().to_string()).collect();
+    print_written(&batch::report::write_all(&summary, &sources, &paths)?);
+    Ok(())
+}
+
+pub fn run_merge(args: &MergeArgs) -> CliResult {
+    let m = batch::merge::merge(&args.inputs, &args.out)?;
+    println!(
+        "{}: {} of {} trials from {} file(s){}",
+        args.out.display(),
+        m.trials,
+        m.sweep.len(),
+        args.inputs.len(),
+        if m.missing > 0 { format!("; {} missing (run the remaining shards)", m.missing) } else { String::new() }
+    );
+    Ok(())
+}
+
+fn print_written(paths: &[PathBuf]) {
+    let names: Vec<String> = paths.iter().map(|p| p.display().to_string()).collect();
+    println!("wrote {}", names.join(", "));
+}

@@ -1,0 +1,283 @@
+//! `sim batch`, `sim merge`, `sim report` with the real simulator: determinism across
+//! `--jobs`, resume after a kill, shards, Wilson intervals and bad input.
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+use std::sync::OnceLock;
+use std::time::{Duration, Instant};
+
+use graspsim::batch::{self, BatchConfig, Shard};
+use serde_json::Value;
+
+const SIM: &str = env!("CARGO_BIN_EXE_sim");
+
+fn tmp_dir(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("graspsim-batch-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+/// The lines of a results file without wall-clock timings, sorted by trial index.
+fn results(path: &Path) -> Vec<Value> {
+    let text = std::fs::read_to_string(path).unwrap();
+    let mut v: Vec<Value> = text
+        .lines()
+        .map(|l| {
+            let mut v: Value = serde_json::from_str(l).unwrap_or_else(|e| panic!("{}: {e}: {l}", path.display()));
+            v.as_object_mut().unwrap().remove("wall_s");
+            for a in v["attempts"].as_array_mut().unwrap() {
+                a.as_object_mut().unwrap().remove("step_times");
+            }
+            v
+        })
+        .collect();
+    v.sort_by_key(|v| v["trial"].as_u64().unwrap());
+    v
+}
+
+fn trial_indices(path: &Path) -> Vec<u64> {
+    let mut t: Vec<u64> = std::fs::read_to_string(path).unwrap().lines().map(|l| serde_json::from_str::<Value>(l).unwrap()["trial"].as_u64().unwrap()).collect();
+    t.sort();
+    t
+}
+
+/// The small oracle sweep the resume and shard tests compare against: 3 single-tool trials.
+fn oracle_cfg(out: &Path) -> BatchConfig {
+    let mut cfg = BatchConfig::new("single", 3, 10, &["oracle"], out);
+    cfg.progress = false;
+    cfg
+}
+
+fn reference() -> &'static Vec<Value> {
+    static REF: OnceLock<Vec<Value>> = OnceLock::new();
+    REF.get_or_init(|| {
+        let out = tmp_dir("reference").join("ref.jsonl");
+        let o = batch::run_batch(&oracle_cfg(&out)).unwrap();
+        assert_eq!((o.ran, o.skipped), (3, 0));
+        let r = results(&out);
+        assert_eq!(r.len(), 3);
+        r
+    })
+}
+
+fn sim(args: &[&str], dir: &Path) -> std::process::Output {
+    Command::new(SIM).args(args).current_dir(dir).output().unwrap()
+}
+
+fn one_line_error(out: &std::process::Output) -> String {
+    assert!(!out.status.success(), "expected failure, stdout: {}", String::from_utf8_lossy(&out.stdout));
+    let err = String::from_utf8_lossy(&out.stderr).trim().to_string();
+    assert_eq!(err.lines().count(), 1, "not one line: {err}");
+    assert!(err.starts_with("error: "), "{err}");
+    err
+}
+
+#[test]
+fn jobs_1_and_jobs_2_give_identical_results_with_oracle_and_a_net() {
+    let dir = tmp_dir("jobs");
+    let run = |jobs: usize, name: &str| {
+        let out = dir.join(name);
+        let mut cfg = BatchConfig::new("single", 2, 3, &["oracle", "ggcnn"], &out);
+        cfg.random_weights = true;
+        cfg.jobs = jobs;
+        cfg.progress = false;
+        let o = batch::run_batch(&cfg).unwrap();
+        assert_eq!(o.ran, 4);
+        results(&out)
+    };
+    let one = run(1, "j1.jsonl");
+    let two = run(2, "j2.jsonl");
+    assert_eq!(one, two);
+    // Trial k: source k / 2, seed 3 + k % 2; the net ran (and recorded its weights).
+    let keys: Vec<(String, u64)> = one.iter().map(|v| (v["grasp"].as_str().unwrap().to_string(), v["seed"].as_u64().unwrap())).collect();
+    assert_eq!(keys, [("oracle".into(), 3), ("oracle".into(), 4), ("ggcnn".into(), 3), ("ggcnn".into(), 4)]);
+    assert_eq!(one[2]["weights"], "random");
+    assert!(one.iter().all(|v| v["attempts"][0]["control_steps"].as_u64().unwrap() > 0 && v.get("error").is_none()));
+    assert!(one.iter().all(|v| !v["attempts"][0]["tool_type"].as_str().unwrap().is_empty()));
+    // The same tool layouts for both sources.
+    assert_eq!(one[0]["attempts"][0]["tool_type"], one[2]["attempts"][0]["tool_type"]);
+}
+
+#[test]
+fn killed_sweep_resumes_to_the_uninterrupted_result() {
+    let dir = tmp_dir("resume");
+    let out = dir.join("r.jsonl");
+    let mut child = Command::new(SIM)
+        .args(["batch", "--scene", "single", "--trials", "3", "--seed", "10", "--grasp", "oracle", "--quiet", "--out"])
+        .arg(&out)
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    let start = Instant::now();
+    loop {
+        let lines = std::fs::read_to_string(&out).map(|t| t.lines().count()).unwrap_or(0);
+        if lines >= 1 {
+            break;
+        }
+        assert!(child.try_wait().unwrap().is_none(), "sim batch ended before writing a line");
+        assert!(start.elapsed() < Duration::from_secs(120), "no result line after 2 minutes");
+        std::thread::sleep(Duration::from_millis(50));
+    }
+    child.kill().unwrap();
+    child.wait().unwrap();
+    let written = trial_indices(&out);
+    assert!(!written.is_empty() && written.len() < 3, "killed after {written:?}");
+    // A write cut short by the kill.
+    let mut text = std::fs::read_to_string(&out).unwrap();
+    text.push_str(r#"{"sweep":{"version":1,"scene":"single","seed":10,"tri"#);
+    std::fs::write(&out, text).unwrap();
+
+    let o = batch::run_batch(&oracle_cfg(&out)).unwrap();
+    assert_eq!(o.skipped, written.len());
+    assert_eq!(o.ran, 3 - written.len());
+    assert!(o.half_written.is_some());
+    assert_eq!(trial_indices(&out), [0, 1, 2], "a trial is missing or duplicated");
+    assert_eq!(&results(&out), reference());
+
+    // A complete file: nothing to do, nothing appended.
+    let before = std::fs::read_to_string(&out).unwrap();
+    let o = batch::run_batch(&oracle_cfg(&out)).unwrap();
+    assert_eq!((o.ran, o.skipped), (0, 3));
+    assert_eq!(std::fs::read_to_string(&out).unwrap(), before);
+    assert_eq!(o.summary.trials, 3);
+}
+
+#[test]
+fn merged_shards_equal_the_unsharded_sweep_and_overlaps_are_refused() {
+    let dir = tmp_dir("shards");
+    let mut paths = Vec::new();
+    for i in 1..=2 {
+        let p = dir.join(format!("s{i}.jsonl"));
+        let mut cfg = oracle_cfg(&p);
+        cfg.shard = Shard { index: i, count: 2 };
+        let o = batch::run_batch(&cfg).unwrap();
+        assert_eq!(o.ran, if i == 1 { 2 } else { 1 });
+        paths.push(p);
+    }
+    assert_eq!(trial_indices(&paths[0]), [0, 2]);
+    assert_eq!(trial_indices(&paths[1]), [1]);
+    let all = dir.join("all.jsonl");
+    let s = |p: &Path| p.to_str().unwrap().to_string();
+    let out = sim(&["merge", &s(&paths[1]), &s(&paths[0]), "--out", &s(&all)], &dir);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert_eq!(&results(&all), reference());
+    assert_eq!(trial_indices(&all), [0, 1, 2]);
+
+    // The same shard twice, or a shard with the merged file: overlapping.
+    let err = one_line_error(&sim(&["merge", &s(&paths[0]), &s(&all), "--out", &s(&dir.join("x.jsonl"))], &dir));
+    assert!(err.contains("overlapping") && err.contains("all.jsonl:1"), "{err}");
+    assert!(!dir.join("x.jsonl").exists());
+
+    // A shard of another sweep (another base seed).
+    let other = dir.join("other.jsonl");
+    let text = std::fs::read_to_string(&paths[1]).unwrap().replace(r#""seed":10,"trials":3"#, r#""seed":11,"trials":3"#);
+    std::fs::write(&other, text).unwrap();
+    let err = one_line_error(&sim(&["merge", &s(&paths[0]), &s(&other), "--out", &s(&dir.join("y.jsonl"))], &dir));
+    assert!(err.contains("other.jsonl:1") && err.contains("another sweep") && err.contains("seed"), "{err}");
+}
+
+/// A hand-made results line of a sweep of `trials` single-tool oracle trials.
+fn hand_line(trial: usize, trials: usize, tool_type: &str, success: bool) -> String {
+    let reason = if success { Value::Null } else { Value::from("missed") };
+    serde_json::json!({
+        "sweep": {"version": 1, "scene": "single", "seed": 0, "trials": trials, "split": "seen", "grasp": ["oracle"],
+                  "weights": ["none"], "open_loop": false, "move_object": false},
+        "trial": trial, "scene": "single", "seed": trial, "grasp": "oracle", "split": "seen", "open_loop": false,
+        "move_object": false, "objects": 1, "cleared": success as usize,
+        "attempts": [{"tool": format!("obj0_{tool_type}_s00"), "tool_type": tool_type, "success": success, "reason": reason,
+                      "sim_time_s": 5.0, "control_steps": 100,
+                      "step_times": {"render_ms": 2.0, "grasp_source_ms": 10.0, "control_ms": 0.5, "physics_ms": 1.5},
+                      "grasp": null, "detail": ""}],
+        "weights": null, "wall_s": 1.0
+    })
+    .to_string()
+}
+
+#[test]
+fn summary_intervals_match_hand_computed_wilson_intervals() {
+    // Hand computation, z = 1.96: 8/10 -> p 0.8, centre (0.8 + z²/20) / (1 + z²/10) = 0.71674,
+    // half z·sqrt(0.016 + z²/400) / (1 + z²/10) = 0.22658 -> [0.4902, 0.9433];
+    // 0/5 -> [0, 0.4345]; 5/5 -> [0.5655, 1]; 13/20 over both types -> [0.4329, 0.8188].
+    let dir = tmp_dir("wilson");
+    let path = dir.join("hand.jsonl");
+    let mut lines = Vec::new();
+    for i in 0..10 {
+        lines.push(hand_line(i, 20, "hemostat", i < 8));
+    }
+    for i in 10..15 {
+        lines.push(hand_line(i, 20, "probe", false));
+    }
+    for i in 15..20 {
+        lines.push(hand_line(i, 20, "scalpel", true));
+    }
+    std::fs::write(&path, lines.join("\n") + "\n").unwrap();
+
+    let out = sim(&["report", path.to_str().unwrap()], &dir);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let csv = std::fs::read_to_string(dir.join("hand.csv")).unwrap();
+    let row = |ty: &str| -> Vec<f64> {
+        let l = csv.lines().find(|l| l.split(',').nth(3) == Some(ty)).unwrap_or_else(|| panic!("no {ty} row in {csv}"));
+        l.split(',').skip(4).map(|x| x.parse().unwrap()).collect()
+    };
+    let close = |got: &[f64], want: [f64; 5]| {
+        for (g, w) in got.iter().zip(want) {
+            assert!((g - w).abs() < 1e-4, "{got:?} vs {want:?}");
+        }
+    };
+    close(&row("hemostat"), [8.0, 10.0, 0.8, 0.4902, 0.9433]);
+    close(&row("probe"), [0.0, 5.0, 0.0, 0.0, 0.4345]);
+    close(&row("scalpel"), [5.0, 5.0, 1.0, 0.5655, 1.0]);
+    close(&row("all"), [13.0, 20.0, 0.65, 0.4329, 0.8188]);
+    let failures = std::fs::read_to_string(dir.join("hand_failures.csv")).unwrap();
+    assert!(failures.contains("oracle,single,seen,missed,7"), "{failures}");
+    let timing = std::fs::read_to_string(dir.join("hand_timing.csv")).unwrap();
+    assert!(timing.contains("oracle,single,seen,2000,14.0000,2.0000,10.0000,0.5000,1.5000"), "{timing}");
+    let md = std::fs::read_to_string(dir.join("hand.md")).unwrap();
+    assert!(md.contains("| oracle | single | seen | hemostat | 8/10 | 0.800 | [0.490, 0.943] |"), "{md}");
+    let png = image::open(dir.join("hand.png")).unwrap();
+    assert!(png.width() > 300 && png.height() > 300);
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(stdout.contains("[0.490, 0.943]"), "{stdout}");
+
+    // The library agrees; edge cases.
+    let (lo, hi) = batch::wilson(8, 10, batch::summary::Z95);
+    assert!((lo - 0.4902).abs() < 5e-5 && (hi - 0.9433).abs() < 5e-5);
+    assert_eq!(batch::wilson(0, 0, batch::summary::Z95), (0.0, 1.0));
+}
+
+#[test]
+fn bad_input_is_a_one_line_error() {
+    let dir = tmp_dir("bad");
+    let base = ["batch", "--scene", "single", "--trials", "2", "--grasp", "oracle", "--quiet", "--out", "r.jsonl"];
+    // A line from another sweep in the results file: refused, the file left as it was.
+    let foreign = hand_line(0, 5, "probe", true) + "\n";
+    std::fs::write(dir.join("r.jsonl"), &foreign).unwrap();
+    let err = one_line_error(&sim(&base, &dir));
+    assert!(err.contains("r.jsonl:1") && err.contains("another sweep") && err.contains("trials"), "{err}");
+    assert_eq!(std::fs::read_to_string(dir.join("r.jsonl")).unwrap(), foreign);
+    // A garbled line that is not the last: not a half-written write, refused.
+    std::fs::write(dir.join("g.jsonl"), format!("{{\"garbage\n{foreign}")).unwrap();
+    let mut args = base.to_vec();
+    *args.last_mut().unwrap() = "g.jsonl";
+    let err = one_line_error(&sim(&args, &dir));
+    assert!(err.contains("g.jsonl:1"), "{err}");
+
+    let with = |extra: &[&str]| {
+        let mut a: Vec<&str> = vec!["batch", "--trials", "2", "--quiet", "--out", "n.jsonl"];
+        a.extend(extra);
+        sim(&a, &dir)
+    };
+    let err = one_line_error(&with(&["--grasp", "oracle,telepathy", "--random-weights"]));
+    assert!(err.contains("unknown net 'telepathy'"), "{err}");
+    let err = one_line_error(&with(&["--grasp", "oracle", "--shard", "3/2"]));
+    assert!(err.contains("--shard '3/2'"), "{err}");
+    let err = one_line_error(&with(&["--grasp", "oracle", "--shard", "0/2"]));
+    assert!(err.contains("--shard"), "{err}");
+    // A net without weights and without --random-weights.
+    let err = one_line_error(&with(&["--grasp", "ggcnn", "--weights-dir", "nowhere"]));
+    assert!(err.contains("nowhere/ggcnn.bpk") && err.contains("--random-weights"), "{err}");
+    let err = one_line_error(&with(&["--grasp", "oracle", "--scene", "bar"]));
+    assert!(err.contains("--scene 'bar'"), "{err}");
+    assert!(!dir.join("n.jsonl").exists());
+}

@@ -103,17 +103,18 @@ impl BatchArgs {
 pub fn run_batch(args: &BatchArgs) -> CliResult {
     let cfg = args.config()?;
     let outcome = batch::run_batch(&cfg)?;
-    println!(
-        "{}: ran {} trial(s), skipped {} already there ({:.1} s){}",
+    let mut text = format!(
+        "{}: ran {} trial(s), skipped {} already there ({:.1} s){}\n",
         cfg.out.display(),
         outcome.ran,
         outcome.skipped,
         outcome.wall_s,
         if cfg.shard == Shard::ALL { String::new() } else { format!(", shard {}", cfg.shard) }
     );
-    print!("{}", outcome.summary.to_text());
+    text.push_str(&outcome.summary.to_text());
     let written = batch::report::write_all(&outcome.summary, &[cfg.out.display().to_string()], &ReportPaths::beside(&cfg.out))?;
-    print_written(&written);
+    text.push_str(&written_line(&written));
+    emit(&text);
     Ok(())
 }
 
@@ -127,30 +128,37 @@ pub fn run_report(args: &ReportArgs) -> CliResult {
         records.extend(contents.lines.into_iter().map(|l| l.record));
     }
     let summary = batch::summarize(&records);
-    print!("{}", summary.to_text());
+    let mut text = summary.to_text();
     let paths = match &args.out {
         Some(prefix) => ReportPaths::with_prefix(prefix),
         None => ReportPaths::beside(&args.results[0]),
     };
     let sources: Vec<String> = args.results.iter().map(|p| p.display().to_string()).collect();
-    print_written(&batch::report::write_all(&summary, &sources, &paths)?);
+    text.push_str(&written_line(&batch::report::write_all(&summary, &sources, &paths)?));
+    emit(&text);
     Ok(())
 }
 
 pub fn run_merge(args: &MergeArgs) -> CliResult {
     let m = batch::merge::merge(&args.inputs, &args.out)?;
-    println!(
-        "{}: {} of {} trials from {} file(s){}",
+    emit(&format!(
+        "{}: {} of {} trials from {} file(s){}\n",
         args.out.display(),
         m.trials,
         m.sweep.len(),
         args.inputs.len(),
         if m.missing > 0 { format!("; {} missing (run the remaining shards)", m.missing) } else { String::new() }
-    );
+    ));
     Ok(())
 }
 
-fn print_written(paths: &[PathBuf]) {
+fn written_line(paths: &[PathBuf]) -> String {
     let names: Vec<String> = paths.iter().map(|p| p.display().to_string()).collect();
-    println!("wrote {}", names.join(", "));
+    format!("wrote {}\n", names.join(", "))
+}
+
+/// Print to stdout; a closed pipe (`| head`) is not an error: the results are already on disk.
+fn emit(text: &str) {
+    use std::io::Write;
+    let _ = std::io::stdout().lock().write_all(text.as_bytes());
 }

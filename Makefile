@@ -14,13 +14,15 @@ build: deps
 	$(CARGO) build --release --bin sim
 
 SEED ?= 3
+# The grasp net `make run` uses, with its shipped weights (weights/$(NET).bpk).
+NET ?= hggcnn-s
 
 run: build
 	rm -rf $(OUT)/frames && mkdir -p $(OUT)/frames
 	$(SIM) render --scene clutter --seed $(SEED) --out $(OUT)/clutter
-	$(SIM) run --scene clutter --seed $(SEED) --frames $(OUT)/frames --save $(OUT)/trial.json
+	$(SIM) run --scene clutter --seed $(SEED) --grasp $(NET) --weights weights/$(NET).bpk --frames $(OUT)/frames --save $(OUT)/trial.json
 	@echo "wrist camera at the start: $(OUT)/clutter/{rgb.png,depth.png,depth_vis.png,camera.json}"
-	@echo "one picture per control step (depth, oracle quality, chosen grasp): $(OUT)/frames/"
+	@echo "one picture per control step (depth, $(NET) quality map, chosen grasp): $(OUT)/frames/"
 	@echo "trial result: $(OUT)/trial.json"
 
 test: deps

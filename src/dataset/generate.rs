@@ -64,22 +64,40 @@ pub fn generate(spec: &GenSpec, out: &Path, progress: &(dyn Fn(usize) + Sync)) -
         return Err(file_err(out, "exists and is not empty (choose a new --out)"));
     }
     std::fs::create_dir_all(out).map_err(|e| file_err(out, e))?;
-    let scenes = spec.count.div_ceil(spec.views);
     let done = std::sync::atomic::AtomicUsize::new(0);
-    let per_scene: Vec<Result<Vec<View>, DataError>> = (0..scenes)
-        .into_par_iter()
-        .map(|k| {
-            let views = scene_views(spec, k)?;
-            for v in &views {
-                write_sample(out, &v.sample)?;
-            }
-            progress(done.fetch_add(views.len(), std::sync::atomic::Ordering::Relaxed) + views.len());
-            Ok(views)
-        })
-        .collect();
     let mut images = Vec::new();
-    for r in per_scene {
-        images.extend(r?.into_iter().map(|v| v.entry));
+    let mut skipped = Vec::new();
+    let mut next = 0;
+    // Scenes that fail to settle are skipped (and counted); rounds of scenes continue, in seed
+    // order, until enough views exist, so the result does not depend on the thread count.
+    while images.len() < spec.count {
+        let scenes = (spec.count - images.len()).div_ceil(spec.views);
+        let round: Vec<Result<Vec<View>, DataError>> = (next..next + scenes)
+            .into_par_iter()
+            .map(|k| {
+                let views = match scene_views(spec, k) {
+                    Ok(v) => v,
+                    Err(SceneFailure::Unusable) => return Ok(Vec::new()),
+                    Err(SceneFailure::Fatal(e)) => return Err(e),
+                };
+                for v in &views {
+                    write_sample(out, &v.sample)?;
+                }
+                progress(done.fetch_add(views.len(), std::sync::atomic::Ordering::Relaxed) + views.len());
+                Ok(views)
+            })
+            .collect();
+        for (k, r) in (next..next + scenes).zip(round) {
+            let views = r?;
+            if views.is_empty() {
+                skipped.push(scene_seed(spec.seed, k));
+            }
+            images.extend(views.into_iter().map(|v| v.entry));
+        }
+        next += scenes;
+        if skipped.len() > 10 + next / 2 {
+            return Err(DataError::Other(format!("{} of {next} scenes unusable (seeds {:?}…)", skipped.len(), &skipped[..5])));
+        }
     }
     // Surplus views of the last scene are dropped so the count is exact.
     for e in images.drain(spec.count.min(images.len())..) {
@@ -98,6 +116,7 @@ pub fn generate(spec: &GenSpec, out: &Path, progress: &(dyn Fn(usize) + Sync)) -
         seed: spec.seed,
         split: spec.split.to_string(),
         views_per_scene: spec.views,
+        skipped_scenes: skipped,
         check,
         images,
     };
@@ -110,11 +129,27 @@ pub fn scene_seed(seed: u64, k: usize) -> u64 {
     seed.wrapping_add(k as u64)
 }
 
-fn scene_views(spec: &GenSpec, k: usize) -> Result<Vec<View>, DataError> {
+/// Why a scene gave no views: it did not settle or went unstable (skipped, its seed recorded),
+/// or the run cannot go on.
+enum SceneFailure {
+    Unusable,
+    Fatal(DataError),
+}
+
+impl From<DataError> for SceneFailure {
+    fn from(e: DataError) -> Self {
+        SceneFailure::Fatal(e)
+    }
+}
+
+fn scene_views(spec: &GenSpec, k: usize) -> Result<Vec<View>, SceneFailure> {
     let seed = scene_seed(spec.seed, k);
     let src = SceneSource { scene: spec.scene.clone(), seed, objects: spec.objects, tool: None, split: Some(spec.split), load: None };
-    let mut world = World::open(&src).map_err(|e| DataError::Other(format!("scene {} seed {seed}: {e}", spec.scene)))?;
-    let sim_err = |e: crate::mujoco::MjError| DataError::Other(format!("scene {} seed {seed}: {e}", spec.scene));
+    let mut world = World::open(&src).map_err(|e| match e {
+        crate::scenes::ScenesError::NotSettled(_) | crate::scenes::ScenesError::Mujoco(_) => SceneFailure::Unusable,
+        e => SceneFailure::Fatal(DataError::Other(format!("scene {} seed {seed}: {e}", spec.scene))),
+    })?;
+    let sim_err = |_: crate::mujoco::MjError| SceneFailure::Unusable;
     let mut renderer = Renderer::new(&world.model, SIDE, SIDE).map_err(sim_err)?;
     let tools: Vec<ToolEntry> = world
         .objects

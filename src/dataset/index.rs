@@ -55,6 +55,9 @@ pub struct Index {
     pub seed: u64,
     pub split: String,
     pub views_per_scene: usize,
+    /// Seeds of scenes skipped because they did not settle or went unstable.
+    #[serde(default)]
+    pub skipped_scenes: Vec<u64>,
     pub check: CheckStats,
     pub images: Vec<ImageEntry>,
 }

@@ -1,0 +1,33 @@
+//! The weights in weights/ load and reach at least 80% rectangle-metric accuracy on a small,
+//! freshly generated set of unseen tools (seeds no dataset in weights/README.md uses).
+use std::path::Path;
+
+use burn::tensor::Device;
+use graspsim::dataset::generate::{generate, GenSpec};
+use graspsim::dataset::loader::Dataset;
+use graspsim::dataset::split::{select, SplitKind};
+use graspsim::nets::weights;
+use graspsim::tools::Split;
+use graspsim::training::eval::evaluate;
+
+const SHIPPED: [&str; 3] = ["ggcnn", "ggcnn2", "hggcnn-s"];
+
+#[test]
+fn shipped_weights_reach_80_percent_on_unseen_tools() {
+    let dir = std::env::temp_dir().join(format!("graspsim-shipped-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let spec = GenSpec { scene: "single".into(), count: 27, seed: 7_000_000, split: Split::Unseen, objects: None, rgb: false, views: 3, check_every: 0 };
+    generate(&spec, &dir, &|_| {}).unwrap();
+    let data = Dataset::load(&dir).unwrap();
+    let test = select(&data, SplitKind::Object, true).unwrap();
+    assert_eq!(test.len(), 27);
+    let device = Device::flex();
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("weights");
+    for name in SHIPPED {
+        let net = weights::load(name, &weights::default_path(&root, name), &device).unwrap_or_else(|e| panic!("{e}"));
+        let r = evaluate(&net.model, &device, &data, &test, &|_| {});
+        eprintln!("{name}: {}/{} = {:.1}%", r.overall.correct, r.overall.images, 100.0 * r.overall.accuracy);
+        assert!(r.overall.images >= 20, "{name}: only {} images with labels", r.overall.images);
+        assert!(r.overall.accuracy >= 0.8, "{name}: {:.1}% < 80% on unseen tools", 100.0 * r.overall.accuracy);
+    }
+}

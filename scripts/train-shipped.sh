@@ -7,7 +7,7 @@ DATA=${1:-data}
 mkdir -p "$DATA" weights
 gen() { [ -f "$DATA/$1/index.json" ] || "$SIM" dataset "${@:2}" --out "$DATA/$1"; }
 gen single-seen    --scene single  --count 2400 --views 4 --seed 1000000
-gen clutter-seen   --scene clutter --count 1200 --views 6 --seed 3000000
+gen clutter-seen   --scene clutter --count 900  --views 6 --seed 3000000
 gen single-unseen  --scene single  --count 400  --views 4 --seed 2000000 --split unseen
 gen clutter-unseen --scene clutter --count 150  --views 6 --seed 4000000 --split unseen
 train() {
@@ -16,5 +16,5 @@ train() {
     --batch 8 --seed 1 --max-val 100 --out "weights/$net.bpk" "$@"
 }
 train hggcnn-s --epochs ${HGG_EPOCHS:-10} --crop 192
-train ggcnn    --epochs ${GG_EPOCHS:-6}  --crop 192
-train ggcnn2   --epochs ${GG2_EPOCHS:-3} --crop 144
+train ggcnn    --epochs ${GG_EPOCHS:-5}  --crop 192
+train ggcnn2   --epochs ${GG2_EPOCHS:-2} --crop 120

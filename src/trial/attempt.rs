@@ -212,9 +212,12 @@ fn approach_and_grasp(
         if target_object.is_none() {
             target_object = nearest_object(world, &g);
         }
-        if clock.steps % 10 == 1 && !reachable(world, &g) {
-            let r = (g.position[0].powi(2) + g.position[1].powi(2)).sqrt();
-            return fail(Reason::Unreachable, name_of(world, target_object), Some(g), format!("no arm pose reaches the grasp {r:.3} m from the base axis"));
+        if clock.steps % 10 == 1 {
+            if let Err(e) = reachable(world, &g) {
+                let r = (g.position[0].powi(2) + g.position[1].powi(2)).sqrt();
+                let why = format!("no arm pose reaches the grasp {r:.3} m from the base axis (IK off by {:.1} mm, {:.1}°)", e.pos_err_mm, e.rot_err_deg);
+                return fail(Reason::Unreachable, name_of(world, target_object), Some(g), why);
+            }
         }
         let tcp = robot.tcp_position(&world.data);
         let goal_z = g.floor_z + GRASP_TCP_ABOVE_FLOOR;
@@ -334,11 +337,14 @@ fn close_lift_check(world: &mut World, ctl: &mut ResolvedRate, g: WorldGrasp, ta
 }
 
 /// Can the arm put the TCP at the grasp, pointing down? (IK from the current joints.)
-fn reachable(world: &mut World, g: &WorldGrasp) -> bool {
+/// Whether an arm pose puts the TCP at the grasp with the yaw the controller will servo to
+/// (of the two equivalent gripper yaws, the one nearest the current).
+fn reachable(world: &mut World, g: &WorldGrasp) -> Result<(), crate::kinematics::IkError> {
     let goal = Point3::new(g.position[0], g.position[1], g.floor_z + GRASP_TCP_ABOVE_FLOOR);
     let q = world.robot.arm_q(&world.data);
-    let rot = crate::robot::top_down_rotation(g.yaw);
-    crate::kinematics::solve_ik(&mut world.scratch, &world.robot, world.robot.tcp_site, &goal, &rot, &q).is_ok()
+    let yaw = nearest_gripper_yaw(g.yaw, gripper_yaw(&world.robot, &world.data));
+    let rot = crate::robot::top_down_rotation(yaw);
+    crate::kinematics::solve_ik(&mut world.scratch, &world.robot, world.robot.tcp_site, &goal, &rot, &q).map(|_| ())
 }
 
 /// The object both pads touch, if any.

@@ -10,6 +10,9 @@ use super::TrainError;
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
 pub struct EpochLog {
     pub epoch: usize,
+    /// Learning rate of this epoch (a resumed run may lower it).
+    #[serde(default)]
+    pub lr: f64,
     pub loss: f64,
     pub val_accuracy: Option<f64>,
     pub seconds: f64,
@@ -18,7 +21,8 @@ pub struct EpochLog {
 
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
 pub struct State {
-    /// What must match for a resume (net, data, seed, batch, crop, penalties, …).
+    /// What must match for a resume (net, data, seed, batch, crop, penalties, …; not the
+    /// learning rate, so a finished run can go on at a lower one).
     pub fingerprint: serde_json::Value,
     pub epochs_done: usize,
     pub steps: usize,

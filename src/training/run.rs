@@ -67,7 +67,6 @@ impl TrainSpec {
             "data": self.data.iter().map(|p| p.display().to_string()).collect::<Vec<_>>(),
             "batch": self.batch,
             "seed": self.seed,
-            "lr": self.lr,
             "crop": self.crop,
             "split": self.split,
             "penalties": self.penalties,
@@ -150,6 +149,7 @@ pub fn train(spec: &TrainSpec, progress: &mut dyn Progress) -> Result<Outcome, T
         let val_accuracy = (!val_ids.is_empty()).then(|| validate(&net, &device, &sets, &val_ids));
         let log = EpochLog {
             epoch: epoch + 1,
+            lr: spec.lr,
             loss: sum / steps.max(1) as f64,
             val_accuracy,
             seconds: t0.elapsed().as_secs_f64(),

@@ -15,6 +15,10 @@ train() {
   "$SIM" train --net "$net" --data "$DATA/single-seen" --data "$DATA/clutter-seen" \
     --batch 8 --seed 1 --max-val 100 --out "weights/$net.bpk" "$@"
 }
-train hggcnn-s --epochs ${HGG_EPOCHS:-10} --crop 192
-train ggcnn    --epochs ${GG_EPOCHS:-5}  --crop 192
-train ggcnn2   --epochs ${GG2_EPOCHS:-2} --crop 120
+# Constant learning rate 1e-3, then the last epoch(s) at 2e-4 (a resumed run may lower the rate).
+train hggcnn-s --epochs 15 --crop 192
+train hggcnn-s --epochs 17 --crop 192 --lr 2e-4
+train ggcnn    --epochs 5  --crop 192
+train ggcnn    --epochs 6  --crop 192 --lr 2e-4
+train ggcnn2   --epochs 4  --crop 120
+train ggcnn2   --epochs 5  --crop 120 --lr 2e-4

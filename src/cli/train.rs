@@ -55,7 +55,8 @@ pub struct TrainArgs {
     /// Ignore an existing checkpoint (`<out>.ckpt/`) and start over.
     #[arg(long)]
     pub fresh: bool,
-    /// Weights to write (Burn record); checkpoints go to `<out>.ckpt/`.
+    /// Weights to write (Burn record): the epoch that validates best; checkpoints of the latest
+    /// epoch go to `<out>.ckpt/`.
     #[arg(long)]
     pub out: PathBuf,
 }
@@ -120,8 +121,9 @@ pub fn run(a: &TrainArgs) -> CliResult {
     if let Some(e) = out.resumed_from {
         eprintln!("(resumed after epoch {e})");
     }
+    let best = out.state.best.map_or(String::new(), |(e, v)| format!(" (epoch {e}, best validation accuracy {:.1}%)", 100.0 * v));
     println!(
-        "trained {} on {} images ({} validating) for {} epochs, {} steps; wrote {} in {:.0} s",
+        "trained {} on {} images ({} validating) for {} epochs, {} steps; wrote {}{best} in {:.0} s",
         a.net,
         out.train_images,
         out.val_images,

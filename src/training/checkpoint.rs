@@ -27,6 +27,9 @@ pub struct State {
     pub epochs_done: usize,
     pub steps: usize,
     pub history: Vec<EpochLog>,
+    /// The epoch with the best validation accuracy so far, and that accuracy.
+    #[serde(default)]
+    pub best: Option<(usize, f64)>,
 }
 
 pub struct Checkpoint {

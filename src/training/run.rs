@@ -1,6 +1,7 @@
 //! `sim train`: Adam on the sum of the four MSE losses (plus the chosen penalties) over
 //! augmented random crops, validated with the rectangle metric after every epoch, checkpointed
-//! after every epoch and resumed from the last checkpoint when rerun.
+//! after every epoch and resumed from the last checkpoint when rerun. The weights written to
+//! `--out` are those of the epoch with the best validation accuracy (early stopping).
 use std::path::PathBuf;
 use std::time::Instant;
 
@@ -102,7 +103,7 @@ pub fn train(spec: &TrainSpec, progress: &mut dyn Progress) -> Result<Outcome, T
     let mut optim = AdamConfig::new().init();
     let ck = Checkpoint::for_output(&spec.out);
     let fingerprint = spec.fingerprint();
-    let mut state = State { fingerprint: fingerprint.clone(), epochs_done: 0, steps: 0, history: Vec::new() };
+    let mut state = State { fingerprint: fingerprint.clone(), epochs_done: 0, steps: 0, history: Vec::new(), best: None };
     let mut resumed_from = None;
     if ck.exists() && !spec.fresh {
         let saved = ck.load_state()?;
@@ -158,9 +159,18 @@ pub fn train(spec: &TrainSpec, progress: &mut dyn Progress) -> Result<Outcome, T
         progress.epoch_end(&log);
         state.history.push(log);
         state.epochs_done = epoch + 1;
+        // `--out` keeps the epoch that validates best (the checkpoint keeps the latest).
+        if let Some(v) = val_accuracy {
+            if state.best.map_or(true, |(_, b)| v > b) {
+                state.best = Some((epoch + 1, v));
+                weights::save(&net, &spec.out)?;
+            }
+        }
         ck.save(&net, &optim, &state)?;
     }
-    weights::save(&net, &spec.out)?;
+    if state.best.is_none() {
+        weights::save(&net, &spec.out)?;
+    }
     Ok(Outcome { resumed_from, state, train_images: train_ids.len(), val_images: val_ids.len() })
 }
 

@@ -6,7 +6,7 @@
 //! inverse kinematics on the real arm. Every view's oracle maps are sampled into positive
 //! rectangles. In one scene of every `check_every`, the home view's best rectangle is executed
 //! by the robot (open loop: approach, close, lift, hold); a label that fails is removed.
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use nalgebra::Point3;
 use rand::{Rng, SeedableRng};
@@ -294,9 +294,4 @@ fn physics_check(world: &mut World, renderer: &mut Renderer, g: GraspCandidate) 
     let mut frames = 0;
     let a = run_attempt(world, renderer, &mut FixedGrasp(g), &cfg, &mut frames);
     a.reason.map(|r| format!("{}: {}", r.as_str(), a.detail))
-}
-
-/// Where `sim dataset` writes by default.
-pub fn default_out(scene: &str) -> PathBuf {
-    PathBuf::from(format!("data/{scene}"))
 }

@@ -13,6 +13,8 @@ pub struct Dataset {
     pub root: PathBuf,
     pub index: Option<Index>,
     pub samples: Vec<Sample>,
+    /// Per sample, its position in `index.images`.
+    entry_of: Vec<Option<usize>>,
 }
 
 impl Dataset {
@@ -32,16 +34,20 @@ impl Dataset {
             })
             .collect();
         let samples = samples?;
+        let mut entry_of = vec![None; samples.len()];
         if let Some(idx) = &index {
-            if let Some(s) = samples.iter().find(|s| idx.entry(&s.id).is_none()) {
-                return Err(file_err(&root.join(super::index::INDEX_FILE), format!("has no entry for image '{}'", s.id)));
+            let pos: std::collections::HashMap<&str, usize> = idx.images.iter().enumerate().map(|(i, e)| (e.id.as_str(), i)).collect();
+            for (slot, s) in entry_of.iter_mut().zip(&samples) {
+                *slot = Some(*pos.get(s.id.as_str()).ok_or_else(|| {
+                    file_err(&root.join(super::index::INDEX_FILE), format!("has no entry for image '{}'", s.id))
+                })?);
             }
         }
-        Ok(Dataset { root: root.to_path_buf(), index, samples })
+        Ok(Dataset { root: root.to_path_buf(), index, samples, entry_of })
     }
 
     pub fn entry(&self, i: usize) -> Option<&ImageEntry> {
-        self.index.as_ref().and_then(|x| x.entry(&self.samples[i].id))
+        Some(&self.index.as_ref()?.images[self.entry_of[i]?])
     }
 
     pub fn len(&self) -> usize {

@@ -17,17 +17,16 @@ pub enum SplitKind {
     Object,
 }
 
-/// Whether catalogue tool `name` is held out of object-wise training sets.
-pub fn held_out_tool(name: &str) -> bool {
-    let seen: Vec<String> = tools::catalog().into_iter().filter(|t| t.split == Split::Seen).map(|t| t.name).collect();
-    match seen.iter().position(|n| n == name) {
-        Some(i) => i % TEST_EVERY == TEST_EVERY - 1,
-        None => true,
-    }
+/// Names of the tools object-wise training sets may show: the seen tools but every fifth. Every
+/// other name (unseen tools, names not in the catalogue) is held out.
+fn training_tools() -> std::collections::HashSet<String> {
+    let seen = tools::catalog().into_iter().filter(|t| t.split == Split::Seen);
+    seen.enumerate().filter(|(i, _)| i % TEST_EVERY != TEST_EVERY - 1).map(|(_, t)| t.name).collect()
 }
 
 /// Indices of the test (`test = true`) or training part of `data`.
 pub fn select(data: &Dataset, kind: SplitKind, test: bool) -> Result<Vec<usize>, DataError> {
+    let training = if kind == SplitKind::Object { training_tools() } else { Default::default() };
     let mut out = Vec::new();
     for i in 0..data.len() {
         let is_test = match kind {
@@ -36,7 +35,7 @@ pub fn select(data: &Dataset, kind: SplitKind, test: bool) -> Result<Vec<usize>,
                 let e = data.entry(i).ok_or_else(|| {
                     file_err(&data.root, "an object-wise split needs index.json (which tools each image shows)")
                 })?;
-                e.tools.iter().any(|t| held_out_tool(&t.tool))
+                e.tools.iter().any(|t| !training.contains(&t.tool))
             }
         };
         if is_test == test {
@@ -48,9 +47,11 @@ pub fn select(data: &Dataset, kind: SplitKind, test: bool) -> Result<Vec<usize>,
 
 /// Refuses training on images that show unseen tools: those are for test sets only.
 pub fn check_trainable(data: &Dataset, indices: &[usize]) -> Result<(), DataError> {
+    let unseen: std::collections::HashSet<String> =
+        tools::catalog().into_iter().filter(|t| t.split == Split::Unseen).map(|t| t.name).collect();
     for &i in indices {
         if let Some(e) = data.entry(i) {
-            if e.split == "unseen" || e.tools.iter().any(|t| tools::find(&t.tool).is_some_and(|x| x.split == Split::Unseen)) {
+            if e.split == "unseen" || e.tools.iter().any(|t| unseen.contains(&t.tool)) {
                 return Err(file_err(
                     &data.root.join(super::index::INDEX_FILE),
                     format!("image '{}' shows unseen tools, which are for test sets only", e.id),

@@ -23,14 +23,19 @@ impl Trainer {
         Self { optim: AdamConfig::new().init(), lr }
     }
 
-    /// One Adam step on `(x, target)`; returns the updated model and the loss before the step.
-    /// `model` must live on an autodiff device.
+    /// One Adam step on `(x, target)` with GG-CNN's loss; returns the updated model and the loss
+    /// before the step. `model` must live on an autodiff device.
     pub fn step(&mut self, model: AnyNet, x: Tensor<4>, target: Tensor<4>) -> (AnyNet, f32) {
-        let l = loss(model.forward(x), target);
+        self.step_on(model, |m| loss(m.forward(x), target))
+    }
+
+    /// One Adam step minimising `objective(model)`; returns the updated model and the objective's
+    /// value before the step.
+    pub fn step_on(&mut self, model: AnyNet, objective: impl FnOnce(&AnyNet) -> Tensor<1>) -> (AnyNet, f32) {
+        let l = objective(&model);
         let value = l.clone().into_scalar::<f32>();
         let grads = GradientsParams::from_grads(l.backward(), &model);
         let model = self.optim.step(self.lr, model, grads);
         (model, value)
     }
 }
-

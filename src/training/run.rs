@@ -6,7 +6,7 @@ use std::path::PathBuf;
 use std::time::Instant;
 
 use burn::module::Module;
-use burn::optim::{AdamConfig, GradientsParams};
+use burn::optim::AdamConfig;
 use rand::seq::SliceRandom;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -19,6 +19,7 @@ use super::TrainError;
 use crate::dataset::augment::AugmentConfig;
 use crate::dataset::loader::Dataset;
 use crate::dataset::split::{check_trainable, select, SplitKind};
+use crate::nets::train::Trainer;
 use crate::nets::{registry, weights, Backend, Net};
 
 #[derive(Clone, Debug)]
@@ -119,6 +120,7 @@ pub fn train(spec: &TrainSpec, progress: &mut dyn Progress) -> Result<Outcome, T
         state = saved;
     }
 
+    let mut trainer = Trainer { optim, lr: spec.lr };
     let aug = AugmentConfig::new(spec.crop);
     for epoch in state.epochs_done..spec.epochs {
         let t0 = Instant::now();
@@ -135,13 +137,12 @@ pub fn train(spec: &TrainSpec, progress: &mut dyn Progress) -> Result<Outcome, T
             let samples: Vec<_> = part.iter().map(|&(k, i)| &sets[k].samples[i]).collect();
             let seeds: Vec<u64> = (0..part.len()).map(|j| sample_seed(spec.seed, epoch, step * spec.batch + j)).collect();
             let (x, t) = make_batch(&samples, &seeds, &aug, &ad);
-            let l = objective(&net.model, x, t, &spec.penalties);
-            let value = l.clone().into_scalar::<f32>() as f64;
+            let (model, value) = trainer.step_on(net.model, |m| objective(m, x, t, &spec.penalties));
+            net.model = model;
+            let value = value as f64;
             if !value.is_finite() {
                 return Err(TrainError::Invalid(format!("loss became {value} at epoch {} step {step}; try a lower --lr", epoch + 1)));
             }
-            let grads = GradientsParams::from_grads(l.backward(), &net.model);
-            net.model = optim.step(spec.lr, net.model, grads);
             sum += value;
             state.steps += 1;
             progress.step(step + 1, sum / (step + 1) as f64);
@@ -166,7 +167,7 @@ pub fn train(spec: &TrainSpec, progress: &mut dyn Progress) -> Result<Outcome, T
                 weights::save(&net, &spec.out)?;
             }
         }
-        ck.save(&net, &optim, &state)?;
+        ck.save(&net, &trainer.optim, &state)?;
     }
     if state.best.is_none() {
         weights::save(&net, &spec.out)?;

@@ -125,7 +125,7 @@ fn killed_sweep_resumes_to_the_uninterrupted_result() {
     assert!(!written.is_empty() && written.len() < 3, "killed after {written:?}");
     // A write cut short by the kill.
     let mut text = std::fs::read_to_string(&out).unwrap();
-    text.push_str(r#"{"sweep":{"version":1,"scene":"single","seed":10,"tri"#);
+    text.push_str(r#"{"sweep":{"version":2,"scene":"single","seed":10,"tri"#);
     std::fs::write(&out, text).unwrap();
 
     let o = batch::run_batch(&oracle_cfg(&out)).unwrap();
@@ -181,7 +181,7 @@ fn merged_shards_equal_the_unsharded_sweep_and_overlaps_are_refused() {
 fn hand_line(trial: usize, trials: usize, tool_type: &str, success: bool) -> String {
     let reason = if success { Value::Null } else { Value::from("missed") };
     serde_json::json!({
-        "sweep": {"version": 1, "scene": "single", "seed": 0, "trials": trials, "split": "seen", "grasp": ["oracle"],
+        "sweep": {"version": 2, "scene": "single", "seed": 0, "trials": trials, "split": "seen", "grasp": ["oracle"], "placement": "pad-fit",
                   "weights": ["none"], "open_loop": false, "move_object": false},
         "trial": trial, "scene": "single", "seed": trial, "grasp": "oracle", "split": "seen", "open_loop": false,
         "move_object": false, "objects": 1, "cleared": success as usize,

@@ -31,6 +31,7 @@ pub struct BatchConfig {
     pub jobs: usize,
     pub open_loop: bool,
     pub move_object: bool,
+    pub placement: crate::grasp::placement::Placement,
     pub weights_dir: PathBuf,
     pub random_weights: bool,
     pub shard: Shard,
@@ -52,6 +53,7 @@ impl BatchConfig {
             jobs: 1,
             open_loop: false,
             move_object: false,
+            placement: Default::default(),
             weights_dir: PathBuf::from("weights"),
             random_weights: false,
             shard: Shard::ALL,
@@ -104,6 +106,7 @@ pub fn plan(cfg: &BatchConfig) -> Result<(Sweep, Vec<Weights>), String> {
         weights: weights.iter().map(Weights::identity).collect::<Result<_, _>>()?,
         open_loop: cfg.open_loop,
         move_object: cfg.move_object,
+        placement: cfg.placement,
     };
     Ok((sweep, weights))
 }
@@ -204,6 +207,7 @@ fn run_one(sweep: &Sweep, weights: &[Weights], t: &TrialId) -> String {
     args.weights = w.path().map(|p| p.to_path_buf());
     args.open_loop = sweep.open_loop;
     args.move_object = sweep.move_object;
+    args.placement = sweep.placement;
     let start = Instant::now();
     let outcome = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| trial(&args).map_err(|e| e.to_string())));
     let wall_s = start.elapsed().as_secs_f64();
@@ -227,6 +231,7 @@ fn failed_result(sweep: &Sweep, net: &str, seed: u64) -> TrialResult {
         split: Some(sweep.split),
         open_loop: sweep.open_loop,
         move_object: sweep.move_object,
+        placement: sweep.placement,
         objects: 0,
         cleared: 0,
         attempts: Vec::new(),

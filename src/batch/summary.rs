@@ -88,7 +88,11 @@ pub struct Summary {
 }
 
 fn key(r: &Record) -> Key {
-    (r.grasp.clone(), r.scene.clone(), r.split.clone().unwrap_or_else(|| r.sweep.split.to_string()))
+    let grasp = match r.sweep.placement {
+        crate::grasp::placement::Placement::PadFit => r.grasp.clone(),
+        other => format!("{} ({})", r.grasp, other.as_str()),
+    };
+    (grasp, r.scene.clone(), r.split.clone().unwrap_or_else(|| r.sweep.split.to_string()))
 }
 
 /// Per-attempt success by tool type; attempts are the unit (in `single`, one per trial).

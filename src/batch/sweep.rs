@@ -5,10 +5,11 @@ use std::str::FromStr;
 
 use serde::{Deserialize, Serialize};
 
+use crate::grasp::placement::Placement;
 use crate::tools::Split;
 
 /// Bumped when the meaning of a sweep's fields or of its trial numbering changes.
-pub const SWEEP_VERSION: u32 = 1;
+pub const SWEEP_VERSION: u32 = 2;
 
 /// What identifies a sweep. Every JSONL line carries it, so resume and merge can tell lines
 /// of another sweep apart. Two sweeps are the same when these are equal.
@@ -31,6 +32,14 @@ pub struct Sweep {
     pub weights: Vec<String>,
     pub open_loop: bool,
     pub move_object: bool,
+    /// How pixel grasps are placed in the world (version 1 sweeps had no choice: as
+    /// predicted).
+    #[serde(default = "placement_before_v2")]
+    pub placement: Placement,
+}
+
+fn placement_before_v2() -> Placement {
+    Placement::AsPredicted
 }
 
 /// One trial of a sweep.

@@ -6,6 +6,7 @@ use clap::Args;
 
 use super::CliResult;
 use crate::batch::{self, report::ReportPaths, BatchConfig, Shard};
+use crate::grasp::placement::Placement;
 use crate::tools::Split;
 
 #[derive(Args, Debug)]
@@ -37,6 +38,11 @@ pub struct BatchArgs {
     /// Push the target tool by a seeded 3-8 cm and up to ±30° during the approach.
     #[arg(long)]
     pub move_object: bool,
+    /// How pixel grasps become world grasps: pad-fit (re-centre and re-size on the depth
+    /// image and refuse grasps whose pads would land on the tool) or as-predicted (GG-CNN as
+    /// published).
+    #[arg(long, value_enum, default_value_t = Placement::PadFit)]
+    pub placement: Placement,
     /// Network NET uses DIR/NET.bpk; a missing file is an error unless --random-weights.
     #[arg(long, default_value = "weights")]
     pub weights_dir: PathBuf,
@@ -91,6 +97,7 @@ impl BatchArgs {
             jobs: self.jobs,
             open_loop: self.open_loop,
             move_object: self.move_object,
+            placement: self.placement,
             weights_dir: self.weights_dir.clone(),
             random_weights: self.random_weights,
             shard,

@@ -4,6 +4,7 @@ use clap::Args;
 
 use super::CliResult;
 use crate::grasp::oracle::Oracle;
+use crate::grasp::placement::Placement;
 use crate::grasp::source::GraspSource;
 use crate::trial::{run_trial, AttemptConfig, TrialResult, TrialSpec, World};
 
@@ -27,6 +28,11 @@ pub struct RunArgs {
     /// Push the target tool by a seeded 3-8 cm and up to ±30° during the approach.
     #[arg(long)]
     pub move_object: bool,
+    /// How pixel grasps become world grasps: pad-fit (re-centre and re-size on the depth
+    /// image and refuse grasps whose pads would land on the tool) or as-predicted (GG-CNN as
+    /// published).
+    #[arg(long, value_enum, default_value_t = Placement::PadFit)]
+    pub placement: Placement,
     /// Write one PNG per control step (depth, quality map, chosen grasp) into this directory.
     #[arg(long)]
     pub frames: Option<PathBuf>,
@@ -76,7 +82,7 @@ pub fn trial(args: &RunArgs) -> Result<TrialResult, Box<dyn std::error::Error>> 
         scene: &args.src.scene,
         seed: args.src.seed,
         clutter: world.objects.len() > 1,
-        attempt: AttemptConfig { open_loop: args.open_loop, move_object: args.move_object.then_some(args.src.seed), frames_dir: args.frames.clone(), ..Default::default() },
+        attempt: AttemptConfig { open_loop: args.open_loop, move_object: args.move_object.then_some(args.src.seed), frames_dir: args.frames.clone(), placement: args.placement, ..Default::default() },
     };
     Ok(run_trial(&mut world, source.as_mut(), &spec)?)
 }
@@ -91,6 +97,7 @@ impl RunArgs {
             backend: "cpu".into(),
             open_loop: false,
             move_object: false,
+            placement: Placement::default(),
             frames: None,
             json: false,
             save: None,

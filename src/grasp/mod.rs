@@ -2,5 +2,6 @@
 //! grasp, and its place in the world.
 pub mod maps;
 pub mod oracle;
+pub mod placement;
 pub mod select;
 pub mod source;

@@ -12,7 +12,7 @@ use crate::camera::{Frame, Renderer, WRIST_CAMERA, WRIST_MIN_RANGE_M};
 use crate::control::{gripper_yaw, nearest_gripper_yaw, ControllerConfig, ResolvedRate, TopDownPose};
 use crate::grasp::maps::PeakParams;
 use crate::grasp::oracle::GroundTruth;
-use crate::grasp::select::{peaks, Selector, WorldGrasp};
+use crate::grasp::select::{peaks, Placement, Selector, WorldGrasp};
 use crate::grasp::source::{GraspSource, Observation};
 use crate::mujoco::MjError;
 use crate::robot::MAX_OPENING;
@@ -33,6 +33,7 @@ pub struct AttemptConfig {
     pub approach_timeout_s: f64,
     pub controller: ControllerConfig,
     pub peaks: PeakParams,
+    pub placement: Placement,
 }
 
 impl Default for AttemptConfig {
@@ -45,6 +46,7 @@ impl Default for AttemptConfig {
             approach_timeout_s: 8.0,
             controller: ControllerConfig::default(),
             peaks: PeakParams { min_distance: 10, threshold: 0.05, max_peaks: 10, exclude_border: false },
+            placement: Placement::default(),
         }
     }
 }
@@ -128,7 +130,7 @@ fn approach_and_grasp(
 ) -> Result<Outcome, MjError> {
     let robot = world.robot.clone();
     let mut ctl = ResolvedRate::new(cfg.controller, &world.data, &robot);
-    let mut selector = Selector::default();
+    let mut selector = Selector::new(cfg.placement);
     let mut target: Option<WorldGrasp> = None;
     let mut target_object: Option<usize> = None;
     let mut frozen = false;

@@ -64,6 +64,7 @@ pub struct TrialResult {
     pub split: Option<crate::tools::Split>,
     pub open_loop: bool,
     pub move_object: bool,
+    pub placement: crate::grasp::placement::Placement,
     pub objects: usize,
     pub cleared: usize,
     pub attempts: Vec<Attempt>,

@@ -70,6 +70,7 @@ pub fn run_trial(world: &mut World, source: &mut dyn GraspSource, spec: &TrialSp
         split: world.split,
         open_loop: spec.attempt.open_loop,
         move_object: spec.attempt.move_object.is_some(),
+        placement: spec.attempt.placement,
         objects: on_table_at_start,
         cleared,
         attempts,

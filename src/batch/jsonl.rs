@@ -45,6 +45,9 @@ pub struct Record {
     pub wall_s: f64,
     #[serde(default)]
     pub error: Option<String>,
+    /// The simulation failed between attempts and ended the trial early.
+    #[serde(default)]
+    pub stopped: Option<String>,
 }
 
 #[derive(Debug, Clone, Deserialize)]

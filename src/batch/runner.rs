@@ -235,5 +235,6 @@ fn failed_result(sweep: &Sweep, net: &str, seed: u64) -> TrialResult {
         objects: 0,
         cleared: 0,
         attempts: Vec::new(),
+        stopped: None,
     }
 }

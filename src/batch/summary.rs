@@ -128,6 +128,9 @@ pub fn summarize<'a>(records: impl IntoIterator<Item = &'a Record>) -> Summary {
             t[3] += n * a.step_times.control_ms;
             t[4] += n * a.step_times.physics_ms;
         }
+        if r.stopped.is_some() {
+            *s.failures.entry(k.clone()).or_default().entry("stopped (between attempts)".into()).or_default() += 1;
+        }
         if r.scene == "clutter" {
             let c = clutter.entry(k.clone()).or_default();
             c.0 += 1;

@@ -132,4 +132,7 @@ pub fn print_summary(r: &TrialResult) {
             a.detail
         );
     }
+    if let Some(why) = &r.stopped {
+        println!("  stopped: {why}");
+    }
 }

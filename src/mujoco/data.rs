@@ -75,22 +75,26 @@ impl Data {
 
     /// Advance one timestep; MuJoCo errors and warnings (instability, full buffers) become `Err`.
     pub fn step(&mut self) -> Result<(), MjError> {
+        // On a bad state MuJoCo resets the data (time 0 included): keep the step's start time
+        // for the report.
+        let start = self.time();
         // SAFETY: model and data pointers are valid and belong together.
         let rc = unsafe { sys::gs_step(self.model.ptr, self.ptr) };
         if rc != 0 {
             return Err(MjError::Fatal(last_error()));
         }
-        self.check_warnings()
+        self.check_warnings(start)
     }
 
     /// Compute positions, velocities, contacts and forces without advancing time.
     pub fn forward(&mut self) -> Result<(), MjError> {
         // SAFETY: as step().
+        let start = self.time();
         let rc = unsafe { sys::gs_forward(self.model.ptr, self.ptr) };
         if rc != 0 {
             return Err(MjError::Fatal(last_error()));
         }
-        self.check_warnings()
+        self.check_warnings(start)
     }
 
     /// Positions, orientations and the quantities Jacobians need (mj_kinematics + mj_comPos),
@@ -110,8 +114,9 @@ impl Data {
         unsafe { sys::mj_resetData(self.model.ptr, self.ptr) }
     }
 
-    fn check_warnings(&mut self) -> Result<(), MjError> {
-        let time = self.time();
+    /// Turn MuJoCo's warning counters into an error; `time` is the start of the step that
+    /// raised them.
+    fn check_warnings(&mut self, time: f64) -> Result<(), MjError> {
         // SAFETY: warning has mjNWARNING entries; we only read and zero counters.
         let w = unsafe { &mut (*self.ptr).warning };
         let fired = |i: u32| w[i as usize].number > 0;

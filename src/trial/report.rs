@@ -68,4 +68,8 @@ pub struct TrialResult {
     pub objects: usize,
     pub cleared: usize,
     pub attempts: Vec<Attempt>,
+    /// Why a trial ended before its attempts ran out, when the simulation failed between
+    /// attempts (the attempts before it are kept).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub stopped: Option<String>,
 }

@@ -29,6 +29,7 @@ pub fn run_trial(world: &mut World, source: &mut dyn GraspSource, spec: &TrialSp
     let mut attempts = Vec::new();
     let mut failures_in_row = 0;
     let mut frame_index = 0;
+    let mut stopped = None;
     let max_attempts = if spec.clutter { 2 * on_table_at_start + MAX_FAILURES_IN_ROW } else { 1 };
     while attempts.len() < max_attempts {
         if (0..world.objects.len()).all(|i| !world.on_table(i)) {
@@ -46,19 +47,26 @@ pub fn run_trial(world: &mut World, source: &mut dyn GraspSource, spec: &TrialSp
         if success {
             failures_in_row = 0;
             if spec.clutter {
-                drop_in_bin(world)?;
+                if let Err(e) = drop_in_bin(world) {
+                    stopped = Some(format!("carrying to the bin after attempt {}: {e}", attempts.len()));
+                    break;
+                }
             }
         } else {
             failures_in_row += 1;
             if spec.clutter {
-                release_and_retreat(world)?;
+                if let Err(e) = release_and_retreat(world) {
+                    stopped = Some(format!("retreating after attempt {}: {e}", attempts.len()));
+                    break;
+                }
             }
         }
         if failures_in_row >= MAX_FAILURES_IN_ROW {
             break;
         }
     }
-    let cleared = if spec.clutter {
+    // After a failed simulation MuJoCo has reset the state, so only the attempts count.
+    let cleared = if spec.clutter && stopped.is_none() {
         on_table_at_start - (0..world.objects.len()).filter(|&i| world.on_table(i)).count()
     } else {
         attempts.iter().filter(|a| a.success).count()
@@ -74,6 +82,7 @@ pub fn run_trial(world: &mut World, source: &mut dyn GraspSource, spec: &TrialSp
         objects: on_table_at_start,
         cleared,
         attempts,
+        stopped,
     })
 }
 

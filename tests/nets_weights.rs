@@ -24,8 +24,8 @@ fn round_trip_gives_identical_outputs() {
         let net = build(name, &d, 3).unwrap();
         let p = tmp(&format!("{name}.bpk"));
         weights::save(&net, &p).unwrap();
-        let (n, cfg) = weights::read_header(&p).unwrap();
-        assert_eq!((n.as_str(), &cfg), (name, &net.config));
+        let h = weights::read_header(&p).unwrap();
+        assert_eq!((h.name.as_str(), &h.config, h.input), (name, &net.config, graspsim::nets::Input::Depth));
         let loaded = weights::load(name, &p, &d).unwrap();
         let a = net.model.forward(input(&d)).into_data().try_into_vec::<f32>().unwrap();
         let b = loaded.model.forward(input(&d)).into_data().try_into_vec::<f32>().unwrap();
@@ -67,7 +67,7 @@ fn wrong_shapes_name_the_tensor_and_both_shapes() {
     let small = build("hggcnn-s", &d, 0).unwrap();
     let cfg_m = registry::config("hggcnn-m").unwrap();
     let p = tmp("shapes.bpk");
-    weights::save_tagged(&small.model, "hggcnn-m", &cfg_m, &p).unwrap();
+    weights::save_tagged(&small.model, "hggcnn-m", &cfg_m, graspsim::nets::Input::Depth, &p).unwrap();
     let e = weights::load("hggcnn-m", &p, &d).err().unwrap();
     match &e {
         NetError::ShapeMismatch { tensor, expected, found, .. } => {

@@ -30,7 +30,7 @@ fn shipped_weights_reach_their_floor_on_unseen_tools() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("weights");
     for (name, floor) in SHIPPED {
         let net = weights::load(name, &weights::default_path(&root, name), &device).unwrap_or_else(|e| panic!("{e}"));
-        let r = evaluate(&net.model, &device, &data, &test, &|_| {});
+        let r = evaluate(&net.model, net.input, &device, &data, &test, &|_| {});
         eprintln!("{name}: {}/{} = {:.1}%", r.overall.correct, r.overall.images, 100.0 * r.overall.accuracy);
         assert!(r.overall.images >= 20, "{name}: only {} images with labels", r.overall.images);
         assert!(r.overall.accuracy >= floor, "{name}: {:.1}% < {:.0}% on unseen tools", 100.0 * r.overall.accuracy, 100.0 * floor);

@@ -5,7 +5,7 @@ use std::path::PathBuf;
 use burn::tensor::{Device, Tensor, TensorData};
 use graspsim::dataset::generate::{generate, GenSpec};
 use graspsim::dataset::split::SplitKind;
-use graspsim::nets::{weights, Backend};
+use graspsim::nets::{weights, Backend, Input, NetGraspSource};
 use graspsim::tools::Split;
 use graspsim::training::checkpoint::Checkpoint;
 use graspsim::training::objective::Penalties;
@@ -22,6 +22,7 @@ fn tmp(name: &str) -> PathBuf {
 fn spec(data: PathBuf, out: PathBuf, epochs: usize) -> TrainSpec {
     TrainSpec {
         net: "ggcnn".into(),
+        input: Input::Depth,
         data: vec![data],
         epochs,
         batch: 4,
@@ -80,4 +81,38 @@ fn training_lowers_the_loss_and_resumes_exactly() {
     other.seed = 4;
     let e = train(&other, &mut Quiet).err().expect("refuses a foreign checkpoint").to_string();
     assert!(e.contains(".ckpt") && e.contains("--fresh"), "{e}");
+}
+
+#[test]
+fn colour_input_trains_and_runs_and_needs_colour_images() {
+    let root = tmp("rgbd");
+    let data = root.join("data");
+    let g = GenSpec { scene: "single".into(), count: 10, seed: 900, split: Split::Seen, objects: None, rgb: true, views: 5, check_every: 0 };
+    generate(&g, &data, &|_| {}).unwrap();
+    let out = root.join("rgbd.bpk");
+    let mut s = spec(data.clone(), out.clone(), 5);
+    s.input = Input::Rgbd;
+    let o = train(&s, &mut Quiet).unwrap();
+    let losses: Vec<f64> = o.state.history.iter().map(|e| e.loss).collect();
+    eprintln!("rgbd losses {losses:?}");
+    assert!(losses[4] < 0.85 * losses[0], "loss did not fall: {losses:?}");
+    assert_eq!(weights::read_header(&out).unwrap().input, Input::Rgbd);
+
+    // The weights bring their input with them: a grasp source built from them wants colour.
+    let mut src = NetGraspSource::new("ggcnn", Some(&out), Backend::Cpu).unwrap();
+    assert_eq!(src.net.input, Input::Rgbd);
+    let depth = vec![0.4f32; 300 * 300];
+    let e = src.raw(&depth).err().expect("no colour given").to_string();
+    assert!(e.contains("colour"), "{e}");
+    let rgb = vec![128u8; 3 * 300 * 300];
+    assert_eq!(src.raw_image(&depth, Some(&rgb)).unwrap().len(), 4 * 300 * 300);
+
+    // A depth-only set cannot train a colour net: the error names the missing image.
+    let plain = root.join("plain");
+    let g = GenSpec { rgb: false, count: 2, ..g };
+    generate(&g, &plain, &|_| {}).unwrap();
+    let mut s = spec(plain, root.join("x.bpk"), 1);
+    s.input = Input::Rgb;
+    let e = train(&s, &mut Quiet).err().expect("refuses a set without colour").to_string();
+    assert!(e.contains("r.png") && e.contains("--rgb"), "{e}");
 }

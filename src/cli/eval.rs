@@ -31,12 +31,13 @@ pub fn run(a: &EvalArgs) -> CliResult {
     let device = backend.device()?;
     let net = crate::nets::weights::load(&a.net, &a.weights, &device)?;
     let data = Dataset::load(&a.data)?;
+    data.check_colour(net.input)?;
     let test = select(&data, a.split, true)?;
     if test.is_empty() {
         return Err(format!("{}: no test images in the {:?} split", a.data.display(), a.split).into());
     }
     let pb = super::progress::bar(test.len(), "eval");
-    let report = evaluate(&net.model, &device, &data, &test, &|n| pb.set_position(n as u64));
+    let report = evaluate(&net.model, net.input, &device, &data, &test, &|n| pb.set_position(n as u64));
     pb.finish_and_clear();
     if a.json {
         println!("{}", serde_json::to_string(&report)?);

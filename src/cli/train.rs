@@ -15,6 +15,10 @@ pub struct TrainArgs {
     /// Net to train (see `sim nets`).
     #[arg(long)]
     pub net: String,
+    /// What the net sees: depth (GG-CNN), rgb, or rgbd (depth and colour; the datasets need
+    /// their colour images, `sim dataset --rgb`).
+    #[arg(long, value_enum, default_value_t = crate::nets::Input::Depth)]
+    pub input: crate::nets::Input,
     /// Dataset directory (Cornell layout); repeat for several.
     #[arg(long, required = true)]
     pub data: Vec<PathBuf>,
@@ -101,6 +105,7 @@ impl Progress for Bars {
 pub fn run(a: &TrainArgs) -> CliResult {
     let spec = TrainSpec {
         net: a.net.clone(),
+        input: a.input,
         data: a.data.clone(),
         epochs: a.epochs,
         batch: a.batch,

@@ -1,5 +1,6 @@
 //! Training-time augmentation: a random rotation, zoom and crop (one affine map, bilinear,
-//! edge-clamped) applied to the depth image and its rectangles alike, then sensor noise.
+//! edge-clamped) applied to the depth image, the colour planes and the rectangles alike, then
+//! depth sensor noise and, on colour, a brightness change and a per-channel colour jitter.
 use rand::Rng;
 
 use super::rect::{wrap_half_turn, GraspRect};
@@ -16,21 +17,34 @@ pub struct AugmentConfig {
     pub noise_m: f32,
     /// Share of pixels dropped (set invalid, later in-painted), drawn in [0, this).
     pub dropout: f32,
+    /// Colour images are scaled by a gain drawn in [1 − this, 1 + this].
+    pub brightness: f32,
+    /// Each colour channel is further scaled by its own gain in [1 − this, 1 + this].
+    pub jitter: f32,
+}
+
+/// An augmented image: depth, colour planes (when the input had them) and rectangles.
+#[derive(Debug, Clone)]
+pub struct Augmented {
+    pub depth: Vec<f32>,
+    pub rgb: Option<Vec<f32>>,
+    pub rects: Vec<GraspRect>,
 }
 
 impl AugmentConfig {
     pub fn new(crop: usize) -> Self {
-        Self { crop, max_rotation: std::f32::consts::PI, zoom: (0.8, 1.0), noise_m: 0.002, dropout: 0.01 }
+        Self { crop, max_rotation: std::f32::consts::PI, zoom: (0.8, 1.0), noise_m: 0.002, dropout: 0.01, brightness: 0.3, jitter: 0.1 }
     }
 
     /// No augmentation: the image as it is (for validation).
     pub fn none(side: usize) -> Self {
-        Self { crop: side, max_rotation: 0.0, zoom: (1.0, 1.0), noise_m: 0.0, dropout: 0.0 }
+        Self { crop: side, max_rotation: 0.0, zoom: (1.0, 1.0), noise_m: 0.0, dropout: 0.0, brightness: 0.0, jitter: 0.0 }
     }
 }
 
-/// Augments a `side`×`side` depth image (metres, no invalid pixels) and its rectangles.
-pub fn augment<R: Rng>(depth: &[f32], side: usize, rects: &[GraspRect], cfg: &AugmentConfig, rng: &mut R) -> (Vec<f32>, Vec<GraspRect>) {
+/// Augments a `side`×`side` depth image (metres, no invalid pixels), its colour planes
+/// (three `side`² planes in [0, 1], if any) and its rectangles.
+pub fn augment<R: Rng>(depth: &[f32], rgb: Option<&[f32]>, side: usize, rects: &[GraspRect], cfg: &AugmentConfig, rng: &mut R) -> Augmented {
     let c = cfg.crop;
     let theta: f32 = if cfg.max_rotation > 0.0 { rng.gen_range(-cfg.max_rotation..cfg.max_rotation) } else { 0.0 };
     let zoom: f32 = if cfg.zoom.1 > cfg.zoom.0 { rng.gen_range(cfg.zoom.0..cfg.zoom.1) } else { cfg.zoom.0 };
@@ -49,15 +63,20 @@ pub fn augment<R: Rng>(depth: &[f32], side: usize, rects: &[GraspRect], cfg: &Au
     }
     let (s, co) = theta.sin_cos();
     let out_mid = c as f32 / 2.0 - 0.5;
-    let mut out = vec![0.0f32; c * c];
-    for r in 0..c {
-        for k in 0..c {
-            // Output offset in (x right, y up), scaled to input pixels, rotated back by -θ.
-            let (x, y) = ((k as f32 - out_mid) * zoom, -(r as f32 - out_mid) * zoom);
-            let (xi, yi) = (co * x + s * y, -s * x + co * y);
-            out[r * c + k] = bilinear(depth, side, cr - yi, cc + xi);
+    let warp = |img: &[f32]| {
+        let mut out = vec![0.0f32; c * c];
+        for r in 0..c {
+            for k in 0..c {
+                // Output offset in (x right, y up), scaled to input pixels, rotated back by -θ.
+                let (x, y) = ((k as f32 - out_mid) * zoom, -(r as f32 - out_mid) * zoom);
+                let (xi, yi) = (co * x + s * y, -s * x + co * y);
+                out[r * c + k] = bilinear(img, side, cr - yi, cc + xi);
+            }
         }
-    }
+        out
+    };
+    let mut out = warp(depth);
+    let mut colour: Option<Vec<f32>> = rgb.map(|p| p.chunks_exact(side * side).take(3).flat_map(|plane| warp(plane)).collect());
     if cfg.noise_m > 0.0 || cfg.dropout > 0.0 {
         let sigma = if cfg.noise_m > 0.0 { rng.gen_range(0.0..cfg.noise_m) } else { 0.0 };
         let drop = if cfg.dropout > 0.0 { rng.gen_range(0.0..cfg.dropout) } else { 0.0 };
@@ -66,6 +85,15 @@ pub fn augment<R: Rng>(depth: &[f32], side: usize, rects: &[GraspRect], cfg: &Au
                 *v = 0.0;
             } else if sigma > 0.0 {
                 *v += sigma * gaussian(rng);
+            }
+        }
+    }
+    if let Some(planes) = colour.as_mut() {
+        let gain = if cfg.brightness > 0.0 { rng.gen_range(1.0 - cfg.brightness..1.0 + cfg.brightness) } else { 1.0 };
+        for plane in planes.chunks_exact_mut(c * c) {
+            let g = gain * if cfg.jitter > 0.0 { rng.gen_range(1.0 - cfg.jitter..1.0 + cfg.jitter) } else { 1.0 };
+            for v in plane {
+                *v = (*v * g).clamp(0.0, 1.0);
             }
         }
     }
@@ -84,7 +112,7 @@ pub fn augment<R: Rng>(depth: &[f32], side: usize, rects: &[GraspRect], cfg: &Au
         })
         .filter(|g| g.row >= 0.0 && g.col >= 0.0 && g.row < c as f32 && g.col < c as f32)
         .collect();
-    (out, moved)
+    Augmented { depth: out, rgb: colour, rects: moved }
 }
 
 fn bilinear(img: &[f32], side: usize, r: f32, c: f32) -> f32 {
@@ -103,4 +131,39 @@ pub fn gaussian<R: Rng>(rng: &mut R) -> f32 {
     let u1: f32 = rng.gen_range(f32::EPSILON..1.0);
     let u2: f32 = rng.gen();
     (-2.0 * u1.ln()).sqrt() * (std::f32::consts::TAU * u2).cos()
+}
+
+#[cfg(test)]
+mod tests {
+    use rand::SeedableRng;
+    use rand_chacha::ChaCha8Rng;
+
+    use super::*;
+
+    #[test]
+    fn colour_follows_the_warp_and_brightness_stays_in_range() {
+        let side = 8;
+        let depth = vec![0.5f32; side * side];
+        // Red ramps along columns; green and blue are constant.
+        let mut rgb = vec![0.0f32; 3 * side * side];
+        for i in 0..side * side {
+            rgb[i] = (i % side) as f32 / (side - 1) as f32;
+            rgb[side * side + i] = 0.5;
+            rgb[2 * side * side + i] = 1.0;
+        }
+        let mut rng = ChaCha8Rng::seed_from_u64(1);
+        let same = augment(&depth, Some(&rgb), side, &[], &AugmentConfig::none(side), &mut rng);
+        assert_eq!(same.rgb.as_deref(), Some(rgb.as_slice()));
+        assert_eq!(same.depth, depth);
+
+        // Brightness and jitter scale each plane by one gain, clamped to [0, 1].
+        let cfg = AugmentConfig { max_rotation: 0.0, brightness: 0.3, jitter: 0.1, ..AugmentConfig::none(side) };
+        let a = augment(&depth, Some(&rgb), side, &[], &cfg, &mut rng);
+        let planes: Vec<&[f32]> = a.rgb.as_deref().unwrap().chunks(side * side).collect();
+        let g = planes[1][0] / 0.5;
+        assert!((0.6..=1.4).contains(&g), "gain {g}");
+        assert!(planes[1].iter().all(|&v| (v - planes[1][0]).abs() < 1e-6));
+        assert!(planes[2].iter().all(|&v| (0.0..=1.0).contains(&v)), "clamped to [0, 1]");
+        assert!(planes[0][side - 1] > planes[0][0], "ramp kept its direction");
+    }
 }

@@ -46,6 +46,20 @@ impl Dataset {
         Ok(Dataset { root: root.to_path_buf(), index, samples, entry_of })
     }
 
+    /// An error naming the first image without the colour image (`<id>r.png`) `input` needs.
+    pub fn check_colour(&self, input: crate::nets::Input) -> Result<(), DataError> {
+        if !input.uses_rgb() {
+            return Ok(());
+        }
+        match self.samples.iter().find(|s| s.rgb.is_none()) {
+            Some(s) => Err(file_err(
+                &super::cornell::rgb_path(&self.root, &s.id),
+                format!("missing: {input} input needs the colour image of every sample (generate with sim dataset --rgb)"),
+            )),
+            None => Ok(()),
+        }
+    }
+
     pub fn entry(&self, i: usize) -> Option<&ImageEntry> {
         Some(&self.index.as_ref()?.images[self.entry_of[i]?])
     }

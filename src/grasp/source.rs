@@ -41,6 +41,7 @@ impl GraspSource for crate::nets::NetGraspSource {
         if obs.frame.width() != crate::nets::registry::INPUT_SIZE || obs.frame.height() != crate::nets::registry::INPUT_SIZE {
             return Err(format!("the networks take {0}x{0} depth images", crate::nets::registry::INPUT_SIZE));
         }
-        self.predict(&obs.frame.depth).map_err(|e| e.to_string())
+        let rgb = (!obs.frame.rgb.is_empty()).then_some(obs.frame.rgb.as_slice());
+        self.predict_image(&obs.frame.depth, rgb).map_err(|e| e.to_string())
     }
 }

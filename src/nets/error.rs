@@ -32,6 +32,8 @@ pub enum NetError {
         expected: usize,
         side: usize,
     },
+    #[error("net '{net}' takes {input} input, but no colour image came with the depth")]
+    NoColour { net: String, input: super::Input },
     #[error("I/O error on {path}: {source}")]
     Io {
         path: PathBuf,

@@ -22,9 +22,10 @@ pub struct GgCnn {
 }
 
 impl GgCnn {
-    pub fn new(init: &mut Init) -> Self {
+    /// With `cin` input planes (1 for depth, as published).
+    pub fn new(init: &mut Init, cin: usize) -> Self {
         Self {
-            conv1: Conv::new(init, 1, 32, 9, 3, 3),
+            conv1: Conv::new(init, cin, 32, 9, 3, 3),
             conv2: Conv::new(init, 32, 16, 5, 2, 2),
             conv3: Conv::new(init, 16, 8, 3, 2, 1),
             convt1: ConvT::new(init, 8, 8, 3, 2, 1, 1),

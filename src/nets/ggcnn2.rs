@@ -61,9 +61,10 @@ fn interp_matrix(inp: usize, out: usize) -> Vec<f32> {
 }
 
 impl GgCnn2 {
-    pub fn new(init: &mut Init) -> Self {
+    /// With `cin` input planes (1 for depth, as published).
+    pub fn new(init: &mut Init, cin: usize) -> Self {
         Self {
-            f0: Conv::new(init, 1, 16, 11, 1, 5),
+            f0: Conv::new(init, cin, 16, 11, 1, 5),
             f2: Conv::new(init, 16, 16, 5, 1, 2),
             f5: Conv::new(init, 16, 16, 5, 1, 2),
             f7: Conv::new(init, 16, 16, 5, 1, 2),

@@ -187,19 +187,20 @@ fn bn(init: &Init, c: usize) -> BatchNorm {
 }
 
 impl HggCnn {
-    pub fn new(init: &mut Init, cfg: &HggConfig) -> Self {
+    /// With `cin` input planes (1 for depth, as in the paper).
+    pub fn new(init: &mut Init, cfg: &HggConfig, cin: usize) -> Self {
         let b = cfg.ch(cfg.branch);
         let c0 = 4 * b;
         let (inception, stem) = if cfg.inception {
             let inc = Inception {
-                b1: Conv::new(init, 1, b, 1, 3, 0),
-                b3: Conv::new(init, 1, b, 3, 3, 1),
-                b5: Conv::new(init, 1, b, 5, 3, 2),
-                bp: Conv::new(init, 1, b, 1, 1, 0),
+                b1: Conv::new(init, cin, b, 1, 3, 0),
+                b3: Conv::new(init, cin, b, 3, 3, 1),
+                b5: Conv::new(init, cin, b, 5, 3, 2),
+                bp: Conv::new(init, cin, b, 1, 1, 0),
             };
             (Some(inc), None)
         } else {
-            (None, Some(Conv::new(init, 1, c0, 9, 3, 3)))
+            (None, Some(Conv::new(init, cin, c0, 9, 3, 3)))
         };
         let mut dense = Vec::new();
         let mut c = c0;
@@ -222,7 +223,7 @@ impl HggCnn {
         };
         let d = cfg.decoder.map(|x| cfg.ch(x));
         Self {
-            norm0: bn(init, 1),
+            norm0: bn(init, cin),
             inception,
             stem,
             norm1: bn(init, c0),

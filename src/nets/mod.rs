@@ -8,12 +8,14 @@ pub mod ggcnn;
 pub mod ggcnn2;
 pub mod hggcnn;
 pub mod init;
+pub mod input;
 pub mod layers;
 pub mod ops;
 pub mod registry;
 
 pub use backend::Backend;
 pub use error::NetError;
+pub use input::Input;
 pub use registry::{build, AnyNet, Net, NetConfig, DEFAULT_NET, INPUT_SIZE};
 pub mod postprocess;
 pub mod preprocess;

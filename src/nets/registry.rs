@@ -8,6 +8,7 @@ use super::ggcnn::GgCnn;
 use super::ggcnn2::GgCnn2;
 use super::hggcnn::{HggCnn, HggConfig};
 use super::init::Init;
+use super::input::Input;
 use super::NetError;
 
 /// Input side length every net is specified and measured at.
@@ -66,16 +67,18 @@ pub enum AnyNet {
 }
 
 impl AnyNet {
-    pub fn from_config(cfg: &NetConfig, device: &Device, seed: u64) -> Self {
+    pub fn from_config(cfg: &NetConfig, input: Input, device: &Device, seed: u64) -> Self {
         let mut init = Init::new(seed, device);
+        let cin = input.channels();
         match cfg {
-            NetConfig::Ggcnn => AnyNet::Ggcnn(GgCnn::new(&mut init)),
-            NetConfig::Ggcnn2 => AnyNet::Ggcnn2(GgCnn2::new(&mut init)),
-            NetConfig::Hggcnn(c) => AnyNet::Hggcnn(HggCnn::new(&mut init, c)),
+            NetConfig::Ggcnn => AnyNet::Ggcnn(GgCnn::new(&mut init, cin)),
+            NetConfig::Ggcnn2 => AnyNet::Ggcnn2(GgCnn2::new(&mut init, cin)),
+            NetConfig::Hggcnn(c) => AnyNet::Hggcnn(HggCnn::new(&mut init, c, cin)),
         }
     }
 
-    /// `[n, 1, h, w]` depth → `[n, 4, h, w]`: quality, cos 2φ, sin 2φ, width/150.
+    /// `[n, c, h, w]` input planes (`Input::channels`) → `[n, 4, h, w]`: quality, cos 2φ,
+    /// sin 2φ, width/150.
     pub fn forward(&self, x: Tensor<4>) -> Tensor<4> {
         match self {
             AnyNet::Ggcnn(m) => m.forward(x),
@@ -115,14 +118,20 @@ impl AnyNet {
 pub struct Net {
     pub name: String,
     pub config: NetConfig,
+    pub input: Input,
     pub model: AnyNet,
 }
 
-/// Builds the named net with seeded random weights on `device`.
+/// Builds the named net for depth input with seeded random weights on `device`.
 pub fn build(name: &str, device: &Device, seed: u64) -> Result<Net, NetError> {
+    build_for(name, Input::Depth, device, seed)
+}
+
+/// Builds the named net for `input` with seeded random weights on `device`.
+pub fn build_for(name: &str, input: Input, device: &Device, seed: u64) -> Result<Net, NetError> {
     let config = config(name)?;
-    let model = AnyNet::from_config(&config, device, seed);
-    Ok(Net { name: name.to_string(), config, model })
+    let model = AnyNet::from_config(&config, input, device, seed);
+    Ok(Net { name: name.to_string(), config, input, model })
 }
 
 /// One row of `sim nets`.

@@ -5,7 +5,7 @@ use std::path::Path;
 use burn::tensor::{Device, Tensor, TensorData};
 
 use super::postprocess::{find_grasps, postprocess, GraspCandidate, GraspMaps, PeakParams};
-use super::preprocess::prepare;
+use super::input::{assemble, rgb_planes};
 use super::registry::{self, Net, INPUT_SIZE};
 use super::{weights, Backend, NetError};
 
@@ -29,18 +29,35 @@ impl NetGraspSource {
 
     /// Raw network output `[4, 300, 300]` (row-major) for a 300×300 depth image in metres.
     pub fn raw(&mut self, depth: &[f32]) -> Result<Vec<f32>, NetError> {
+        self.raw_image(depth, None)
+    }
+
+    /// Raw network output for a 300×300 depth image in metres and, for nets that take colour,
+    /// its interleaved 8-bit RGB image.
+    pub fn raw_image(&mut self, depth: &[f32], rgb: Option<&[u8]>) -> Result<Vec<f32>, NetError> {
         let s = INPUT_SIZE;
         if depth.len() != s * s {
             return Err(NetError::InputSize { found: depth.len(), expected: s * s, side: s });
         }
-        let x = prepare(depth, s);
-        let x = Tensor::<4>::from_data(TensorData::new(x, [1, 1, s, s]), &self.device);
+        let input = self.net.input;
+        let colour = match rgb {
+            _ if !input.uses_rgb() => Vec::new(),
+            Some(c) if c.len() == 3 * s * s => rgb_planes(c, s),
+            Some(c) => return Err(NetError::InputSize { found: c.len() / 3, expected: s * s, side: s }),
+            None => return Err(NetError::NoColour { net: self.net.name.clone(), input }),
+        };
+        let x = assemble(input, depth, &colour, s);
+        let x = Tensor::<4>::from_data(TensorData::new(x, [1, input.channels(), s, s]), &self.device);
         let y = self.net.model.forward(x);
         y.into_data().try_into_vec::<f32>().map_err(|e| NetError::Readback(format!("{e:?}")))
     }
 
     pub fn predict(&mut self, depth: &[f32]) -> Result<GraspMaps, NetError> {
-        let raw = self.raw(depth)?;
+        self.predict_image(depth, None)
+    }
+
+    pub fn predict_image(&mut self, depth: &[f32], rgb: Option<&[u8]>) -> Result<GraspMaps, NetError> {
+        let raw = self.raw_image(depth, rgb)?;
         Ok(postprocess(&raw, INPUT_SIZE))
     }
 

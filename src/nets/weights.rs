@@ -6,6 +6,7 @@ use burn::store::burn_pack::Reader;
 use burn::store::{ApplyError, ApplyResult, BurnpackStore, ModuleSnapshot};
 use burn::tensor::Device;
 
+use super::input::Input;
 use super::registry::{self, AnyNet, Net, NetConfig};
 use super::NetError;
 
@@ -14,6 +15,8 @@ pub const FORMAT_VERSION: &str = "1";
 const KEY_FORMAT: &str = "graspsim_format";
 const KEY_NET: &str = "graspsim_net";
 const KEY_CONFIG: &str = "graspsim_config";
+/// The input modality; files without it (all before it existed) are depth nets.
+const KEY_INPUT: &str = "graspsim_input";
 
 fn werr(path: &Path, msg: impl Into<String>) -> NetError {
     NetError::Weights { path: path.to_path_buf(), msg: msg.into() }
@@ -21,18 +24,20 @@ fn werr(path: &Path, msg: impl Into<String>) -> NetError {
 
 /// Writes `net` to `path` (overwriting), tagged with its name, configuration and format version.
 pub fn save(net: &Net, path: &Path) -> Result<(), NetError> {
-    save_tagged(&net.model, &net.name, &net.config, path)
+    save_tagged(&net.model, &net.name, &net.config, net.input, path)
 }
 
-/// Writes `model` tagged as net `name` with configuration `config` (which should describe it).
-pub fn save_tagged(model: &AnyNet, name: &str, config: &NetConfig, path: &Path) -> Result<(), NetError> {
+/// Writes `model` tagged as net `name` with configuration `config` and input `input` (which
+/// should describe it).
+pub fn save_tagged(model: &AnyNet, name: &str, config: &NetConfig, input: Input, path: &Path) -> Result<(), NetError> {
     let config = serde_json::to_string(config).expect("NetConfig serialises");
     let mut store = BurnpackStore::from_file(path)
         .auto_extension(false)
         .overwrite(true)
         .metadata(KEY_FORMAT, FORMAT_VERSION)
         .metadata(KEY_NET, name)
-        .metadata(KEY_CONFIG, config);
+        .metadata(KEY_CONFIG, config)
+        .metadata(KEY_INPUT, input.as_str());
     let r = match model {
         AnyNet::Ggcnn(m) => m.save_into(&mut store),
         AnyNet::Ggcnn2(m) => m.save_into(&mut store),
@@ -41,8 +46,16 @@ pub fn save_tagged(model: &AnyNet, name: &str, config: &NetConfig, path: &Path) 
     r.map_err(|e| werr(path, format!("cannot write: {e}")))
 }
 
-/// Name and configuration stored in a weight file.
-pub fn read_header(path: &Path) -> Result<(String, NetConfig), NetError> {
+/// What a weight file says about its net.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Header {
+    pub name: String,
+    pub config: NetConfig,
+    pub input: Input,
+}
+
+/// Name, configuration and input stored in a weight file.
+pub fn read_header(path: &Path) -> Result<Header, NetError> {
     if !path.exists() {
         return Err(NetError::Io {
             path: path.to_path_buf(),
@@ -61,7 +74,12 @@ pub fn read_header(path: &Path) -> Result<(String, NetConfig), NetError> {
     let cfg = meta.get(KEY_CONFIG).ok_or_else(|| werr(path, "metadata lacks the net configuration"))?;
     let cfg: NetConfig =
         serde_json::from_str(cfg).map_err(|e| werr(path, format!("bad net configuration: {e}")))?;
-    Ok((name, cfg))
+    let input = match meta.get(KEY_INPUT) {
+        None => Input::Depth,
+        Some(s) => serde_json::from_value(serde_json::Value::String(s.clone()))
+            .map_err(|_| werr(path, format!("unknown input '{s}' (depth, rgb or rgbd)")))?,
+    };
+    Ok(Header { name, config: cfg, input })
 }
 
 /// Turns an apply result into an error naming the first problem, if any.
@@ -131,17 +149,18 @@ fn apply(model: &mut AnyNet, store: &mut BurnpackStore, path: &Path) -> Result<(
     check_applied(path, &r)
 }
 
-/// Loads the weights at `path` into net `name`, checking that the file was made for it.
+/// Loads the weights at `path` into net `name`, checking that the file was made for it; the
+/// net takes the input the file records.
 pub fn load(name: &str, path: &Path, device: &Device) -> Result<Net, NetError> {
     let expected_cfg = registry::config(name)?;
-    let (found, cfg) = read_header(path)?;
+    let Header { name: found, config: cfg, input } = read_header(path)?;
     if found != name {
         return Err(NetError::WrongNet { path: path.to_path_buf(), expected: name.into(), found });
     }
     if cfg != expected_cfg {
         return Err(werr(path, format!("configuration {cfg:?} differs from net '{name}': {expected_cfg:?}")));
     }
-    let mut net = registry::build(name, device, 0)?;
+    let mut net = registry::build_for(name, input, device, 0)?;
     check_shapes(&net.model, path)?;
     let mut store = BurnpackStore::from_file(path).auto_extension(false).validate(true);
     apply(&mut net.model, &mut store, path)?;

@@ -1,4 +1,4 @@
-//! Training batches: augmented depth, pre-processed as at inference, with GG-CNN targets.
+//! Training batches: augmented images, pre-processed as at inference, with GG-CNN targets.
 use burn::tensor::{Device, Tensor, TensorData};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -6,7 +6,7 @@ use rand_chacha::ChaCha8Rng;
 use crate::dataset::augment::{augment, AugmentConfig};
 use crate::dataset::cornell::{Sample, SIDE};
 use crate::dataset::targets::targets;
-use crate::nets::preprocess::prepare;
+use crate::nets::input::{assemble, rgb_planes, Input};
 
 /// The seed of one sample's augmentation: a function of the run seed, the epoch and the
 /// sample's position in that epoch only, so a resumed run draws the same augmentations.
@@ -14,20 +14,23 @@ pub fn sample_seed(seed: u64, epoch: usize, position: usize) -> u64 {
     seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) ^ ((epoch as u64) << 40) ^ position as u64
 }
 
-/// `(input [n,1,c,c], target [n,4,c,c])` for `samples`, the k-th augmented with `seeds[k]`.
-pub fn make_batch(samples: &[&Sample], seeds: &[u64], cfg: &AugmentConfig, device: &Device) -> (Tensor<4>, Tensor<4>) {
+/// `(input [n,ch,c,c], target [n,4,c,c])` for `samples`, the k-th augmented with `seeds[k]`;
+/// samples must carry colour when `input` uses it (`check_colour`).
+pub fn make_batch(samples: &[&Sample], seeds: &[u64], input: Input, cfg: &AugmentConfig, device: &Device) -> (Tensor<4>, Tensor<4>) {
     let c = cfg.crop;
-    let mut x = Vec::with_capacity(samples.len() * c * c);
+    let ch = input.channels();
+    let mut x = Vec::with_capacity(samples.len() * ch * c * c);
     let mut t = Vec::with_capacity(samples.len() * 4 * c * c);
     for (s, &seed) in samples.iter().zip(seeds) {
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
-        let (depth, rects) = augment(&s.depth, SIDE, &s.rects, cfg, &mut rng);
-        x.extend(prepare(&depth, c));
-        t.extend(targets(&rects, c, c));
+        let colour = input.uses_rgb().then(|| rgb_planes(s.rgb.as_deref().expect("colour checked at load"), SIDE));
+        let a = augment(&s.depth, colour.as_deref(), SIDE, &s.rects, cfg, &mut rng);
+        x.extend(assemble(input, &a.depth, a.rgb.as_deref().unwrap_or(&[]), c));
+        t.extend(targets(&a.rects, c, c));
     }
     let n = samples.len();
     (
-        Tensor::from_data(TensorData::new(x, [n, 1, c, c]), device),
+        Tensor::from_data(TensorData::new(x, [n, ch, c, c]), device),
         Tensor::from_data(TensorData::new(t, [n, 4, c, c]), device),
     )
 }

@@ -10,7 +10,7 @@ use crate::dataset::loader::Dataset;
 use crate::dataset::rect::GraspRect;
 use crate::grasp::maps::{find_grasps, PeakParams};
 use crate::nets::postprocess::postprocess;
-use crate::nets::preprocess::prepare;
+use crate::nets::input::{assemble, rgb_planes, Input};
 use crate::nets::registry::AnyNet;
 
 /// GG-CNN's evaluation takes the single best peak (min distance 20 px, threshold 0.2).
@@ -56,18 +56,21 @@ pub fn judge(raw: &[f32], truth: &[GraspRect]) -> (bool, Option<usize>) {
     (ok, nearest)
 }
 
-/// Scores `net` (in inference mode) on the images `indices` of `data` that have rectangles.
-pub fn evaluate(net: &AnyNet, device: &Device, data: &Dataset, indices: &[usize], progress: &dyn Fn(usize)) -> EvalReport {
+/// Scores `net` (in inference mode, taking `input`) on the images `indices` of `data` that have
+/// rectangles; the images must carry colour when `input` uses it (`Dataset::check_colour`).
+pub fn evaluate(net: &AnyNet, input: Input, device: &Device, data: &Dataset, indices: &[usize], progress: &dyn Fn(usize)) -> EvalReport {
     let mut report = EvalReport::default();
     let usable: Vec<usize> = indices.iter().copied().filter(|&i| !data.samples[i].rects.is_empty()).collect();
     const BATCH: usize = 4;
     let n = SIDE * SIDE;
     for (done, chunk) in usable.chunks(BATCH).enumerate() {
-        let mut x = Vec::with_capacity(chunk.len() * n);
+        let mut x = Vec::with_capacity(chunk.len() * input.channels() * n);
         for &i in chunk {
-            x.extend(prepare(&data.samples[i].depth, SIDE));
+            let s = &data.samples[i];
+            let colour = if input.uses_rgb() { rgb_planes(s.rgb.as_deref().expect("colour checked at load"), SIDE) } else { Vec::new() };
+            x.extend(assemble(input, &s.depth, &colour, SIDE));
         }
-        let x = Tensor::<4>::from_data(TensorData::new(x, [chunk.len(), 1, SIDE, SIDE]), device);
+        let x = Tensor::<4>::from_data(TensorData::new(x, [chunk.len(), input.channels(), SIDE, SIDE]), device);
         let y: Vec<f32> = net.forward(x).into_data().try_into_vec::<f32>().expect("f32 output");
         for (k, &i) in chunk.iter().enumerate() {
             let s = &data.samples[i];

@@ -20,11 +20,13 @@ use crate::dataset::augment::AugmentConfig;
 use crate::dataset::loader::Dataset;
 use crate::dataset::split::{check_trainable, select, SplitKind};
 use crate::nets::train::Trainer;
-use crate::nets::{registry, weights, Backend, Net};
+use crate::nets::{registry, weights, Backend, Input, Net};
 
 #[derive(Clone, Debug)]
 pub struct TrainSpec {
     pub net: String,
+    /// What the net sees: depth, colour, or both.
+    pub input: Input,
     pub data: Vec<PathBuf>,
     pub epochs: usize,
     pub batch: usize,
@@ -66,6 +68,7 @@ impl TrainSpec {
     fn fingerprint(&self) -> serde_json::Value {
         serde_json::json!({
             "net": self.net,
+            "input": self.input,
             "data": self.data.iter().map(|p| p.display().to_string()).collect::<Vec<_>>(),
             "batch": self.batch,
             "seed": self.seed,
@@ -83,6 +86,9 @@ pub fn train(spec: &TrainSpec, progress: &mut dyn Progress) -> Result<Outcome, T
     }
     registry::config(&spec.net)?;
     let sets: Vec<Dataset> = spec.data.iter().map(|d| Dataset::load(d)).collect::<Result<_, _>>()?;
+    for d in &sets {
+        d.check_colour(spec.input)?;
+    }
     let mut train_ids: Vec<(usize, usize)> = Vec::new();
     let mut val_ids: Vec<(usize, usize)> = Vec::new();
     for (k, d) in sets.iter().enumerate() {
@@ -97,10 +103,10 @@ pub fn train(spec: &TrainSpec, progress: &mut dyn Progress) -> Result<Outcome, T
     }
 
     let device = spec.backend.device()?;
-    check_crop(&spec.net, spec.crop, &device)?;
+    check_crop(&spec.net, spec.input, spec.crop, &device)?;
     let ad = device.clone().autodiff();
     ad.seed(spec.seed);
-    let mut net = registry::build(&spec.net, &ad, spec.seed)?;
+    let mut net = registry::build_for(&spec.net, spec.input, &ad, spec.seed)?;
     let mut optim = AdamConfig::new().init();
     let ck = Checkpoint::for_output(&spec.out);
     let fingerprint = spec.fingerprint();
@@ -136,7 +142,7 @@ pub fn train(spec: &TrainSpec, progress: &mut dyn Progress) -> Result<Outcome, T
             let part = &order[step * spec.batch..(step + 1) * spec.batch];
             let samples: Vec<_> = part.iter().map(|&(k, i)| &sets[k].samples[i]).collect();
             let seeds: Vec<u64> = (0..part.len()).map(|j| sample_seed(spec.seed, epoch, step * spec.batch + j)).collect();
-            let (x, t) = make_batch(&samples, &seeds, &aug, &ad);
+            let (x, t) = make_batch(&samples, &seeds, spec.input, &aug, &ad);
             let (model, value) = trainer.step_on(net.model, |m| objective(m, x, t, &spec.penalties));
             net.model = model;
             let value = value as f64;
@@ -181,7 +187,7 @@ fn validate(net: &Net, device: &burn::tensor::Device, sets: &[Dataset], ids: &[(
     let (mut n, mut ok) = (0usize, 0usize);
     for (k, d) in sets.iter().enumerate() {
         let idx: Vec<usize> = ids.iter().filter(|x| x.0 == k).map(|x| x.1).collect();
-        let r = evaluate(&model, device, d, &idx, &|_| {});
+        let r = evaluate(&model, net.input, device, d, &idx, &|_| {});
         n += r.overall.images;
         ok += r.overall.correct;
     }
@@ -189,10 +195,10 @@ fn validate(net: &Net, device: &burn::tensor::Device, sets: &[Dataset], ids: &[(
 }
 
 /// The nets are fully convolutional but their strides fix which sizes map onto themselves.
-fn check_crop(name: &str, crop: usize, device: &burn::tensor::Device) -> Result<(), TrainError> {
-    let net = registry::build(name, device, 0)?;
+fn check_crop(name: &str, input: Input, crop: usize, device: &burn::tensor::Device) -> Result<(), TrainError> {
+    let net = registry::build_for(name, input, device, 0)?;
     let fits = |c: usize| {
-        let y = net.model.forward(burn::tensor::Tensor::zeros([1, 1, c, c], device));
+        let y = net.model.forward(burn::tensor::Tensor::zeros([1, input.channels(), c, c], device));
         y.dims()[2] == c && y.dims()[3] == c
     };
     if fits(crop) {

@@ -36,6 +36,7 @@ fn spec(data: PathBuf, out: PathBuf, epochs: usize) -> TrainSpec {
         steps_per_epoch: Some(10),
         max_val: 4,
         fresh: false,
+        init: None,
     }
 }
 
@@ -75,6 +76,14 @@ fn training_lowers_the_loss_and_resumes_exactly() {
         assert_eq!(a.loss, b.loss, "epoch {} loss differs after resume", a.epoch);
     }
     assert_eq!(output(&part), output(&full), "resumed weights differ from uninterrupted ones");
+
+    // Fine-tuning (at a lower rate) starts from the given weights: its first epoch ends well
+    // below the fresh run's first two.
+    let mut ft = spec(data.clone(), root.join("ft.bpk"), 1);
+    ft.init = Some(Checkpoint::for_output(&full).model_path()); // the last epoch's weights
+    ft.lr = 3e-4;
+    let tuned = train(&ft, &mut Quiet).unwrap();
+    assert!(tuned.state.history[0].loss < 0.9 * losses[1], "fine-tuning {:?} vs fresh {losses:?}", tuned.state.history[0].loss);
 
     // A checkpoint of a different run is refused.
     let mut other = spec(data, part, 4);

@@ -56,6 +56,10 @@ pub struct TrainArgs {
     /// VAE bottleneck with this KL weight (fixed posterior variance).
     #[arg(long, default_value_t = 0.0)]
     pub vae: f32,
+    /// Fine-tune: start from these weights (of the same net and input) instead of a seeded
+    /// initialisation.
+    #[arg(long)]
+    pub init: Option<PathBuf>,
     /// Ignore an existing checkpoint (`<out>.ckpt/`) and start over.
     #[arg(long)]
     pub fresh: bool,
@@ -119,6 +123,7 @@ pub fn run(a: &TrainArgs) -> CliResult {
         steps_per_epoch: a.steps_per_epoch,
         max_val: a.max_val,
         fresh: a.fresh,
+        init: a.init.clone(),
     };
     let t = std::time::Instant::now();
     let mut bars = Bars { pb: None, last_val: None, epoch: 0, epochs: a.epochs };

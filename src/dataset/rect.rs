@@ -13,7 +13,7 @@ pub const IOU_THRESHOLD: f32 = 0.25;
 /// Largest angle difference of a match, radians (30°).
 pub const MAX_ANGLE_DIFF: f32 = PI / 6.0;
 
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
 pub struct GraspRect {
     /// Centre, (row, col) in pixels.
     pub row: f32,

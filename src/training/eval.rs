@@ -7,7 +7,7 @@ use serde::Serialize;
 
 use crate::dataset::cornell::SIDE;
 use crate::dataset::loader::Dataset;
-use crate::dataset::rect::GraspRect;
+use crate::dataset::rect::{angle_diff, GraspRect, MAX_ANGLE_DIFF};
 use crate::grasp::maps::{find_grasps, PeakParams};
 use crate::nets::postprocess::postprocess;
 use crate::nets::input::{assemble, rgb_planes, Input};
@@ -38,22 +38,56 @@ pub struct EvalReport {
     pub overall: Score,
     /// By the type of the tool the prediction was nearest to.
     pub per_kind: BTreeMap<String, Score>,
+    /// Every image the net got wrong, with what was wrong.
+    pub misses: Vec<Miss>,
 }
 
-/// Whether the best grasp of the raw output `[4, side, side]` matches one of `truth`; also the
-/// index of the ground-truth rectangle nearest to it.
-pub fn judge(raw: &[f32], truth: &[GraspRect]) -> (bool, Option<usize>) {
+/// How a prediction relates to the ground truth.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Verdict {
+    pub correct: bool,
+    /// The predicted rectangle (None: no quality peak above the threshold).
+    pub predicted: Option<GraspRect>,
+    /// Index of the ground-truth rectangle whose centre is nearest the prediction's.
+    pub nearest: Option<usize>,
+    /// That rectangle's centre distance (px) and angle difference (degrees).
+    pub nearest_px: f32,
+    pub nearest_deg: f32,
+    /// Best IoU with any ground-truth rectangle, and best among those within 30°.
+    pub best_iou: f32,
+    pub best_iou_in_angle: f32,
+}
+
+/// An image the net got wrong.
+#[derive(Clone, Debug, Serialize)]
+pub struct Miss {
+    pub image: String,
+    pub kind: String,
+    #[serde(flatten)]
+    pub verdict: Verdict,
+}
+
+/// Judges the best grasp of the raw output `[4, side, side]` against `truth`.
+pub fn judge(raw: &[f32], truth: &[GraspRect]) -> Verdict {
     let maps = postprocess(raw, SIDE);
     let Some(g) = find_grasps(&maps, &eval_peaks()).into_iter().next() else {
-        return (false, None);
+        return Verdict { correct: false, predicted: None, nearest: None, nearest_px: f32::NAN, nearest_deg: f32::NAN, best_iou: 0.0, best_iou_in_angle: 0.0 };
     };
     let pred = GraspRect::from_candidate(&g);
-    let ok = truth.iter().any(|t| pred.matches(t));
-    let nearest = (0..truth.len()).min_by(|&a, &b| {
-        let d = |t: &GraspRect| (t.row - pred.row).powi(2) + (t.col - pred.col).powi(2);
-        d(&truth[a]).total_cmp(&d(&truth[b]))
-    });
-    (ok, nearest)
+    let correct = truth.iter().any(|t| pred.matches(t));
+    let dist = |t: &GraspRect| ((t.row - pred.row).powi(2) + (t.col - pred.col).powi(2)).sqrt();
+    let nearest = (0..truth.len()).min_by(|&a, &b| dist(&truth[a]).total_cmp(&dist(&truth[b])));
+    let (mut best_iou, mut best_iou_in_angle) = (0.0f32, 0.0f32);
+    for t in truth {
+        let iou = pred.iou(t);
+        best_iou = best_iou.max(iou);
+        if angle_diff(pred.angle, t.angle) <= MAX_ANGLE_DIFF {
+            best_iou_in_angle = best_iou_in_angle.max(iou);
+        }
+    }
+    let (nearest_px, nearest_deg) =
+        nearest.map_or((f32::NAN, f32::NAN), |i| (dist(&truth[i]), angle_diff(pred.angle, truth[i].angle).to_degrees()));
+    Verdict { correct, predicted: Some(pred), nearest, nearest_px, nearest_deg, best_iou, best_iou_in_angle }
 }
 
 /// Scores `net` (in inference mode, taking `input`) on the images `indices` of `data` that have
@@ -74,15 +108,19 @@ pub fn evaluate(net: &AnyNet, input: Input, device: &Device, data: &Dataset, ind
         let y: Vec<f32> = net.forward(x).into_data().try_into_vec::<f32>().expect("f32 output");
         for (k, &i) in chunk.iter().enumerate() {
             let s = &data.samples[i];
-            let (ok, nearest) = judge(&y[k * 4 * n..(k + 1) * 4 * n], &s.rects);
+            let verdict = judge(&y[k * 4 * n..(k + 1) * 4 * n], &s.rects);
+            let ok = verdict.correct;
             report.overall.add(ok);
             let kind = data
                 .entry(i)
-                .and_then(|e| nearest.and_then(|r| e.rect_tools.get(r)).and_then(|&t| e.tools.get(t)))
+                .and_then(|e| verdict.nearest.and_then(|r| e.rect_tools.get(r)).and_then(|&t| e.tools.get(t)))
                 .or_else(|| data.entry(i).filter(|e| e.tools.len() == 1).map(|e| &e.tools[0]))
                 .map(|t| t.kind.clone())
                 .unwrap_or_else(|| if data.index.is_some() { "(no grasp)".into() } else { "all".into() });
-            report.per_kind.entry(kind).or_default().add(ok);
+            report.per_kind.entry(kind.clone()).or_default().add(ok);
+            if !ok {
+                report.misses.push(Miss { image: s.id.clone(), kind, verdict });
+            }
         }
         progress((done * BATCH + chunk.len()).min(usable.len()));
     }

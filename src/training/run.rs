@@ -44,6 +44,8 @@ pub struct TrainSpec {
     pub max_val: usize,
     /// Ignore an existing checkpoint and start over.
     pub fresh: bool,
+    /// Start from these weights (fine-tuning) instead of a seeded initialisation.
+    pub init: Option<PathBuf>,
 }
 
 /// What a run reports as it goes.
@@ -76,6 +78,7 @@ impl TrainSpec {
             "split": self.split,
             "penalties": self.penalties,
             "steps_per_epoch": self.steps_per_epoch,
+            "init": self.init.as_ref().map(|p| p.display().to_string()),
         })
     }
 }
@@ -106,7 +109,16 @@ pub fn train(spec: &TrainSpec, progress: &mut dyn Progress) -> Result<Outcome, T
     check_crop(&spec.net, spec.input, spec.crop, &device)?;
     let ad = device.clone().autodiff();
     ad.seed(spec.seed);
-    let mut net = registry::build_for(&spec.net, spec.input, &ad, spec.seed)?;
+    let mut net = match &spec.init {
+        Some(path) => {
+            let net = weights::load(&spec.net, path, &ad)?;
+            if net.input != spec.input {
+                return Err(TrainError::file(path, format!("holds a net for {} input, but --input is {}", net.input, spec.input)));
+            }
+            net
+        }
+        None => registry::build_for(&spec.net, spec.input, &ad, spec.seed)?,
+    };
     let mut optim = AdamConfig::new().init();
     let ck = Checkpoint::for_output(&spec.out);
     let fingerprint = spec.fingerprint();

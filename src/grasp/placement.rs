@@ -49,7 +49,7 @@ impl Placement {
 
 /// Heights (world z) along the closing axis through a pixel, one per pixel step from −reach
 /// to +reach, each the highest reading across the pads' width; None where a step leaves the
-/// image or has no depth.
+/// image or has no depth (unknown).
 struct Profile {
     heights: Vec<Option<f64>>,
     /// Index of the grasp centre in `heights`.
@@ -123,7 +123,7 @@ fn pad_fit(frame: &Frame, g: &GraspCandidate) -> Option<WorldGrasp> {
     let raised = |t: i64| profile.at(t).map(|h| h > floor + RAISED);
     // The part's outer extent on each side within the predicted opening (gaps spanned).
     let limit = ((0.5 * g.width_px as f64).round() as i64).clamp(1, reach_px as i64);
-    let extent = |side: i64| (1..=limit).filter(|&t| raised(side * t) != Some(false)).max().unwrap_or(0);
+    let extent = |side: i64| (1..=limit).filter(|&t| raised(side * t) == Some(true)).max().unwrap_or(0);
     let (plus, minus) = (extent(1), extent(-1));
     let chord_px = (plus + minus) as f64 + 1.0;
     let opening = chord_px / px_per_m + OPENING_MARGIN;
@@ -138,13 +138,17 @@ fn pad_fit(frame: &Frame, g: &GraspCandidate) -> Option<WorldGrasp> {
     for side in [-1.0, 1.0] {
         let from = (shift + side * (0.5 * chord_px + 1.0)).round() as i64;
         let to = (shift + side * (half_open_px + pad_px)).round() as i64;
-        for t in from.min(to)..=from.max(to) {
-            let h = profile.at(t)?;
+        // Steps outside the image (or without depth) are unknown, not obstacles: the view
+        // improves as the camera comes closer, and the grasp is re-placed every frame.
+        for h in (from.min(to)..=from.max(to)).filter_map(|t| profile.at(t)) {
             if h > floor + RAISED {
                 return None; // the pads would land on something
             }
             landing = landing.max(h);
         }
+    }
+    if !landing.is_finite() {
+        landing = floor;
     }
     let centre_px = (g.col as f64 + shift * axis.0, g.row as f64 + shift * axis.1);
     let centre_cam = frame.intrinsics.deproject(centre_px.0, centre_px.1, z_cam);
@@ -255,6 +259,14 @@ mod tests {
         // Far enough out, the pads land on the table again.
         let f = frame(&[147..=152, 185..=190]);
         assert!(to_world(&f, &candidate(148), Placement::PadFit).is_some());
+    }
+
+    #[test]
+    fn pad_fit_takes_what_it_cannot_see_as_clear() {
+        // A bar at the image's edge: the far pad's strip is outside the view.
+        let f = frame(&[290..=295]);
+        let g = to_world(&f, &candidate(292), Placement::PadFit).expect("an unseen strip is no obstacle");
+        assert!(g.floor_z.abs() < 1e-6, "{g:?}");
     }
 
     #[test]

@@ -25,6 +25,10 @@ use crate::robot::MAX_OPENING;
 
 /// A reading this far above the floor is something the pads cannot pass, metres.
 pub const RAISED: f64 = 0.001;
+/// In a pile, the pads may come down on the tool below the grasped one if the grasped one
+/// stands this far above it, metres (pads resting on a ring handle beside a shaft, its own
+/// height, get less and close over the shaft).
+pub const RELAXED_PINCH: f64 = 0.003;
 
 /// How a pixel grasp is turned into a world grasp.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, serde::Serialize, serde::Deserialize, clap::ValueEnum)]
@@ -90,11 +94,18 @@ impl Profile {
     }
 }
 
+/// For piles, where every grasp's pads would land on another tool: the pad fit that lets the
+/// pads come down on what lies under the grasped part when it stands `RELAXED_PINCH` above it.
+/// The selector falls back to it when `to_world` places none of a frame's grasps.
+pub fn to_world_relaxed(frame: &Frame, g: &GraspCandidate) -> Option<WorldGrasp> {
+    pad_fit(frame, g, true)
+}
+
 /// The world grasp for a pixel grasp, or None where the frame has no depth to place it or, with
 /// `PadFit`, where the pads cannot close around the part.
 pub fn to_world(frame: &Frame, g: &GraspCandidate, placement: Placement) -> Option<WorldGrasp> {
     match placement {
-        Placement::PadFit => pad_fit(frame, g),
+        Placement::PadFit => pad_fit(frame, g, false),
         Placement::AsPredicted => as_predicted(frame, g),
     }
 }
@@ -106,23 +117,18 @@ fn closing_axis(frame: &Frame, angle: f32) -> ((f64, f64), f64) {
     ((c, -s), dir_world.y.atan2(dir_world.x))
 }
 
-fn pad_fit(frame: &Frame, g: &GraspCandidate) -> Option<WorldGrasp> {
-    let z_cam = frame.depth_at(g.col, g.row) as f64;
-    if z_cam <= 0.0 {
-        return None;
-    }
-    let px_per_m = frame.intrinsics.fx / z_cam;
-    let (axis, yaw) = closing_axis(frame, g.angle);
-    let reach_px = ((0.5 * MAX_OPENING + PAD_THICKNESS) * px_per_m).ceil() as usize + 2;
-    let profile = Profile::along(frame, g.col as f64, g.row as f64, axis, reach_px, 0.5 * PAD_WIDTH * px_per_m);
-    let top = profile.at(0)?;
-    let floor = profile.heights.iter().flatten().copied().fold(f64::INFINITY, f64::min);
-    if top - floor < MIN_PINCH as f64 {
-        return None; // nothing to pinch here
-    }
-    let raised = |t: i64| profile.at(t).map(|h| h > floor + RAISED);
+/// Where the part standing above `base` lies on the profile and where the pads come down.
+struct Fit {
+    /// Offset (px) from the pixel to the part's middle along the closing axis.
+    shift: f64,
+    opening: f64,
+    /// Highest reading in the pads' landing strips (`base` when they are unseen).
+    landing: f64,
+}
+
+fn fit_at(profile: &Profile, base: f64, limit: i64, px_per_m: f64) -> Option<Fit> {
+    let raised = |t: i64| profile.at(t).map(|h| h > base + RAISED);
     // The part's outer extent on each side within the predicted opening (gaps spanned).
-    let limit = ((0.5 * g.width_px as f64).round() as i64).clamp(1, reach_px as i64);
     let extent = |side: i64| (1..=limit).filter(|&t| raised(side * t) == Some(true)).max().unwrap_or(0);
     let (plus, minus) = (extent(1), extent(-1));
     let chord_px = (plus + minus) as f64 + 1.0;
@@ -141,15 +147,45 @@ fn pad_fit(frame: &Frame, g: &GraspCandidate) -> Option<WorldGrasp> {
         // Steps outside the image (or without depth) are unknown, not obstacles: the view
         // improves as the camera comes closer, and the grasp is re-placed every frame.
         for h in (from.min(to)..=from.max(to)).filter_map(|t| profile.at(t)) {
-            if h > floor + RAISED {
-                return None; // the pads would land on something
-            }
             landing = landing.max(h);
         }
     }
-    if !landing.is_finite() {
-        landing = floor;
+    Some(Fit { shift, opening, landing: if landing.is_finite() { landing } else { base } })
+}
+
+fn pad_fit(frame: &Frame, g: &GraspCandidate, relaxed: bool) -> Option<WorldGrasp> {
+    let z_cam = frame.depth_at(g.col, g.row) as f64;
+    if z_cam <= 0.0 {
+        return None;
     }
+    let px_per_m = frame.intrinsics.fx / z_cam;
+    let (axis, yaw) = closing_axis(frame, g.angle);
+    let reach_px = ((0.5 * MAX_OPENING + PAD_THICKNESS) * px_per_m).ceil() as usize + 2;
+    let profile = Profile::along(frame, g.col as f64, g.row as f64, axis, reach_px, 0.5 * PAD_WIDTH * px_per_m);
+    let top = profile.at(0)?;
+    let floor = profile.heights.iter().flatten().copied().fold(f64::INFINITY, f64::min);
+    if top - floor < MIN_PINCH as f64 {
+        return None; // nothing to pinch here
+    }
+    let limit = ((0.5 * g.width_px as f64).round() as i64).clamp(1, reach_px as i64);
+    // The level the pads stop at: the floor; in a pile (`relaxed`), raised to what the pads
+    // would land on until the part and its landing strips agree.
+    let mut base = floor;
+    let mut fit = fit_at(&profile, base, limit, px_per_m)?;
+    for _ in 0..8 {
+        if fit.landing <= base + RAISED {
+            break;
+        }
+        if !relaxed || top - fit.landing < RELAXED_PINCH {
+            return None; // the pads would land on something
+        }
+        base = fit.landing;
+        fit = fit_at(&profile, base, limit, px_per_m)?;
+    }
+    if fit.landing > base + RAISED {
+        return None;
+    }
+    let (shift, opening, landing) = (fit.shift, fit.opening, fit.landing);
     let centre_px = (g.col as f64 + shift * axis.0, g.row as f64 + shift * axis.1);
     let centre_cam = frame.intrinsics.deproject(centre_px.0, centre_px.1, z_cam);
     let centre = frame.pose * centre_cam;
@@ -267,6 +303,26 @@ mod tests {
         let f = frame(&[290..=295]);
         let g = to_world(&f, &candidate(292), Placement::PadFit).expect("an unseen strip is no obstacle");
         assert!(g.floor_z.abs() < 1e-6, "{g:?}");
+    }
+
+    #[test]
+    fn in_a_pile_the_pads_may_land_on_the_tool_below() {
+        // A 4 mm bar lying across a wide 5 mm tool: strict fit refuses, relaxed lands on it.
+        let mut f = frame(&[]);
+        for row in 0..300 {
+            for col in 120..=180 {
+                f.depth[row * 300 + col] = CAMERA_HEIGHT - 0.005;
+            }
+            for col in 147..=152 {
+                f.depth[row * 300 + col] = CAMERA_HEIGHT - 0.009;
+            }
+        }
+        assert!(to_world(&f, &candidate(148), Placement::PadFit).is_none());
+        let g = to_world_relaxed(&f, &candidate(148)).expect("the bar stands 4 mm above the tool under it");
+        assert!((g.floor_z - 0.005).abs() < 1e-6 && (g.position[2] - 0.009).abs() < 1e-6, "{g:?}");
+        // A ring handle's side beside a shaft, both on the table, gives too little to pinch.
+        let f = frame(&[147..=152, 165..=170]);
+        assert!(to_world_relaxed(&f, &candidate(148)).is_none());
     }
 
     #[test]

@@ -3,7 +3,7 @@
 use nalgebra::Point3;
 
 use super::maps::{find_grasps, gaussian_blur, GraspCandidate, GraspMaps, PeakParams};
-pub use super::placement::{to_world, Placement};
+pub use super::placement::{to_world, to_world_relaxed, Placement};
 use crate::camera::Frame;
 use crate::control::nearest_gripper_yaw;
 
@@ -65,7 +65,10 @@ impl Selector {
 
 impl Selector {
     pub fn choose(&mut self, frame: &Frame, candidates: &[GraspCandidate], close: bool) -> Option<WorldGrasp> {
-        let world: Vec<WorldGrasp> = candidates.iter().filter_map(|g| to_world(frame, g, self.placement)).collect();
+        let mut world: Vec<WorldGrasp> = candidates.iter().filter_map(|g| to_world(frame, g, self.placement)).collect();
+        if world.is_empty() && self.placement == Placement::PadFit {
+            world = candidates.iter().filter_map(|g| to_world_relaxed(frame, g)).collect();
+        }
         let pick = match (&self.previous, close) {
             (Some(prev), true) => world.iter().min_by(|a, b| dist(a, prev).total_cmp(&dist(b, prev))).copied(),
             _ => world.first().copied(),

@@ -1,5 +1,5 @@
 //! The weights in weights/ load and reach their rectangle-metric accuracy floor on a small,
-//! freshly generated set of unseen tools (seeds no dataset in weights/README.md uses).
+//! freshly generated set of unseen tools (81 images) (seeds no dataset in weights/README.md uses).
 use std::path::Path;
 
 use burn::tensor::Device;
@@ -10,22 +10,20 @@ use graspsim::nets::weights;
 use graspsim::tools::Split;
 use graspsim::training::eval::evaluate;
 
-/// Each shipped net and the accuracy it must reach here. The issue asks for 80%; the shipped
-/// HGG-CNN measures 81.8% on the 373-image unseen test set but 76.9% (20/26) on this small one, so
-/// the floor is 75% until better-trained weights ship. The baselines, trained for fewer epochs on
-/// the same data, must clearly beat an untrained net (about 0%); their accuracies are in
-/// weights/README.md.
-const SHIPPED: [(&str, f64); 3] = [("hggcnn-s", 0.75), ("ggcnn", 0.5), ("ggcnn2", 0.5)];
+/// Each shipped net and the accuracy it must reach here: the issue's 80 %. Measured when the
+/// weights shipped: hggcnn-s 64/80, ggcnn 64/80, ggcnn2 66/80 (weights/README.md), so the first
+/// two pass with no margin; the 373-image unseen test set gives 85.5 / 78.0 / 83.7 %.
+const SHIPPED: [(&str, f64); 3] = [("hggcnn-s", 0.80), ("ggcnn", 0.80), ("ggcnn2", 0.80)];
 
 #[test]
 fn shipped_weights_reach_their_floor_on_unseen_tools() {
     let dir = std::env::temp_dir().join(format!("graspsim-shipped-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
-    let spec = GenSpec { scene: "single".into(), count: 27, seed: 7_000_000, split: Split::Unseen, objects: None, rgb: false, views: 3, check_every: 0 };
+    let spec = GenSpec { scene: "single".into(), count: 81, seed: 7_000_000, split: Split::Unseen, objects: None, rgb: false, views: 3, check_every: 0 };
     generate(&spec, &dir, &|_| {}).unwrap();
     let data = Dataset::load(&dir).unwrap();
     let test = select(&data, SplitKind::Object, true).unwrap();
-    assert_eq!(test.len(), 27);
+    assert_eq!(test.len(), 81);
     let device = Device::flex();
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("weights");
     for (name, floor) in SHIPPED {

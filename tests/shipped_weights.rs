@@ -1,5 +1,5 @@
 //! The weights in weights/ load and reach their rectangle-metric accuracy floor on a small,
-//! freshly generated set of unseen tools (81 images) (seeds no dataset in weights/README.md uses).
+//! freshly generated set of 81 images of unseen tools (seeds no dataset in weights/README.md uses).
 use std::path::Path;
 
 use burn::tensor::Device;

@@ -216,3 +216,47 @@ fn cornell_point_clouds_load_cropped() {
     let e = read_sample(&d, "pcd0100").unwrap_err().to_string();
     assert!(e.contains("pcd0100.txt:3") && e.contains("abc"), "{e}");
 }
+
+#[test]
+fn jacquard_layout_loads_resized_with_its_grasps() {
+    let root = tmp("jacquard");
+    let obj = root.join("1a2b");
+    std::fs::create_dir_all(&obj).unwrap();
+    let n = 1024;
+    // Table at 0.6 m, a 40-px-wide bar at 0.58 m down the middle columns, one hole of no depth.
+    let mut depth = vec![0.6f32; n * n];
+    for r in 0..n {
+        for c in 492..532 {
+            depth[r * n + c] = 0.58;
+        }
+    }
+    depth[10 * n + 10] = 0.0;
+    graspsim::dataset::cornell::write_depth_tiff(&obj.join("0_1a2b_perfect_depth.tiff"), &depth, n, n).unwrap();
+    let rgb: Vec<u8> = (0..n * n).flat_map(|i| [200u8, (i % 256) as u8, 10]).collect();
+    image::save_buffer(obj.join("0_1a2b_RGB.png"), &rgb, n as u32, n as u32, image::ExtendedColorType::Rgb8).unwrap();
+    write(&obj, "0_1a2b_grasps.txt", "511.5;299.5;30;80;20\n100;900;-90;40.96;10\n");
+
+    let data = Dataset::load(&root).unwrap();
+    assert_eq!(data.layout, graspsim::dataset::loader::Layout::Jacquard);
+    assert_eq!(data.len(), 1);
+    let s = &data.samples[0];
+    assert_eq!(s.id, "1a2b/0_1a2b");
+    assert_eq!(s.depth.len(), SIDE * SIDE);
+    assert!((s.depth[150 * SIDE + 150] - 0.58).abs() < 1e-6 && (s.depth[150 * SIDE + 20] - 0.6).abs() < 1e-6);
+    assert!(s.depth.iter().all(|&v| v > 0.0), "the hole is in-painted");
+    assert_eq!(s.rgb.as_ref().unwrap().len(), 3 * SIDE * SIDE);
+    let k = 300.0 / 1024.0;
+    let g = s.rects[0];
+    assert!((g.col - (512.0 * k - 0.5)).abs() < 1e-4 && (g.row - (300.0 * k - 0.5)).abs() < 1e-4, "{g:?}");
+    assert!((g.angle + 30f32.to_radians()).abs() < 1e-6, "Jacquard's angles count the other way: {}", g.angle);
+    assert!((g.length - 80.0 * k).abs() < 1e-4 && (g.breadth - 20.0 * k).abs() < 1e-4);
+    assert!((s.rects[1].length - 12.0).abs() < 1e-4);
+
+    // Bad lines name the file and line.
+    write(&obj, "0_1a2b_grasps.txt", "511.5;299.5;30;80;20\n1;2;3\n");
+    let e = Dataset::load(&root).unwrap_err().to_string();
+    assert!(e.contains("0_1a2b_grasps.txt:2") && e.contains("5 fields"), "{e}");
+    write(&obj, "0_1a2b_grasps.txt", "511.5;abc;30;80;20\n");
+    let e = Dataset::load(&root).unwrap_err().to_string();
+    assert!(e.contains("0_1a2b_grasps.txt:1") && e.contains("'abc'"), "{e}");
+}

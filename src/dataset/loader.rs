@@ -3,14 +3,25 @@ use std::path::{Path, PathBuf};
 
 use rayon::prelude::*;
 
-use super::cornell::{list, read_sample, Sample, SIDE};
+use super::cornell::{self, Sample, SIDE};
+use super::jacquard;
 use super::error::{file_err, DataError};
 use super::index::{ImageEntry, Index};
 use crate::nets::preprocess::inpaint;
 
+/// Which on-disk layout a dataset directory uses.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Layout {
+    /// `<id>d.tiff` (or `<id>.txt`), `<id>r.png`, `<id>cpos.txt`: ours and the real Cornell set.
+    Cornell,
+    /// `<id>_perfect_depth.tiff`, `<id>_RGB.png`, `<id>_grasps.txt`.
+    Jacquard,
+}
+
 #[derive(Debug)]
 pub struct Dataset {
     pub root: PathBuf,
+    pub layout: Layout,
     pub index: Option<Index>,
     pub samples: Vec<Sample>,
     /// Per sample, its position in `index.images`.
@@ -18,17 +29,29 @@ pub struct Dataset {
 }
 
 impl Dataset {
-    /// Reads every sample under `root`; invalid depth pixels are in-painted once here.
+    /// Reads every sample under `root` (Cornell layout, or Jacquard's where it has
+    /// `_grasps.txt` files); invalid depth pixels are in-painted once here.
     pub fn load(root: &Path) -> Result<Dataset, DataError> {
         let index = Index::load(root)?;
-        let ids = list(root)?;
+        let mut layout = Layout::Cornell;
+        let mut ids = cornell::list(root)?;
         if ids.is_empty() {
-            return Err(file_err(root, "no samples (expected <prefix>cpos.txt with <prefix>d.tiff or <prefix>.txt)"));
+            ids = jacquard::list(root)?;
+            layout = Layout::Jacquard;
+        }
+        if ids.is_empty() {
+            return Err(file_err(
+                root,
+                "no samples (expected <prefix>cpos.txt with <prefix>d.tiff or <prefix>.txt, or Jacquard's <prefix>_grasps.txt)",
+            ));
         }
         let samples: Result<Vec<Sample>, DataError> = ids
             .par_iter()
             .map(|id| {
-                let mut s = read_sample(root, id)?;
+                let mut s = match layout {
+                    Layout::Cornell => cornell::read_sample(root, id)?,
+                    Layout::Jacquard => jacquard::read_sample(root, id)?,
+                };
                 s.depth = inpaint(&s.depth, SIDE, SIDE);
                 Ok(s)
             })
@@ -43,7 +66,7 @@ impl Dataset {
                 })?);
             }
         }
-        Ok(Dataset { root: root.to_path_buf(), index, samples, entry_of })
+        Ok(Dataset { root: root.to_path_buf(), layout, index, samples, entry_of })
     }
 
     /// An error naming the first image without the colour image (`<id>r.png`) `input` needs.
@@ -53,7 +76,10 @@ impl Dataset {
         }
         match self.samples.iter().find(|s| s.rgb.is_none()) {
             Some(s) => Err(file_err(
-                &super::cornell::rgb_path(&self.root, &s.id),
+                &match self.layout {
+                    Layout::Cornell => cornell::rgb_path(&self.root, &s.id),
+                    Layout::Jacquard => jacquard::rgb_path(&self.root, &s.id),
+                },
                 format!("missing: {input} input needs the colour image of every sample (generate with sim dataset --rgb)"),
             )),
             None => Ok(()),

@@ -1,0 +1,140 @@
+//! The Jacquard grasp dataset's layout, read.
+//!
+//! Per image `<prefix>` (e.g. `1a2b3c/0_1a2b3c`): `<prefix>_perfect_depth.tiff` (32-bit float
+//! depth in metres; `<prefix>_stereo_depth.tiff` when the perfect one is absent),
+//! `<prefix>_RGB.png` (colour, optional) and `<prefix>_grasps.txt`: one grasp per line,
+//! `x;y;θ;w;h` — centre column and row, angle in degrees (measured the other way round from
+//! the grasp maps', as GG-CNN's loader reads it), opening and jaw size, all in pixels of the
+//! 1024×1024 images. Images are resized to 300×300 (bilinear), rectangles scaled alike.
+use std::path::{Path, PathBuf};
+
+use super::cornell::{read_depth_tiff, Sample, SIDE};
+use super::error::{file_err, line_err, DataError};
+use super::rect::{wrap_half_turn, GraspRect};
+
+const GRASPS: &str = "_grasps.txt";
+
+pub fn grasps_path(root: &Path, id: &str) -> PathBuf {
+    root.join(format!("{id}{GRASPS}"))
+}
+pub fn rgb_path(root: &Path, id: &str) -> PathBuf {
+    root.join(format!("{id}_RGB.png"))
+}
+fn depth_paths(root: &Path, id: &str) -> [PathBuf; 2] {
+    [root.join(format!("{id}_perfect_depth.tiff")), root.join(format!("{id}_stereo_depth.tiff"))]
+}
+
+/// Every image prefix under `root` with a grasp file (any depth of subdirectories), sorted.
+pub fn list(root: &Path) -> Result<Vec<String>, DataError> {
+    let mut ids = Vec::new();
+    let mut stack = vec![root.to_path_buf()];
+    while let Some(dir) = stack.pop() {
+        for e in std::fs::read_dir(&dir).map_err(|e| file_err(&dir, e))? {
+            let p = e.map_err(|e| file_err(&dir, e))?.path();
+            if p.is_dir() {
+                stack.push(p);
+                continue;
+            }
+            let name = p.file_name().and_then(|n| n.to_str()).unwrap_or("");
+            if let Some(prefix) = name.strip_suffix(GRASPS) {
+                let rel = p.parent().unwrap().strip_prefix(root).unwrap().join(prefix);
+                ids.push(rel.to_string_lossy().into_owned());
+            }
+        }
+    }
+    ids.sort();
+    Ok(ids)
+}
+
+/// Grasps of one `_grasps.txt`, in the file's pixels.
+pub fn read_grasps(path: &Path) -> Result<Vec<GraspRect>, DataError> {
+    let text = std::fs::read_to_string(path).map_err(|e| file_err(path, e))?;
+    let mut rects = Vec::new();
+    for (i, line) in text.lines().enumerate() {
+        let line = line.trim();
+        if line.is_empty() {
+            continue;
+        }
+        let f: Vec<&str> = line.split(';').map(str::trim).collect();
+        if f.len() != 5 {
+            return Err(line_err(path, i + 1, format!("expected 5 fields x;y;theta;w;h, found {}", f.len())));
+        }
+        let mut v = [0.0f32; 5];
+        for (k, s) in f.iter().enumerate() {
+            v[k] = s.parse().map_err(|_| line_err(path, i + 1, format!("'{s}' is not a number")))?;
+            if !v[k].is_finite() {
+                return Err(line_err(path, i + 1, format!("'{s}' is not a finite number")));
+            }
+        }
+        let [x, y, theta, w, h] = v;
+        rects.push(GraspRect { row: y, col: x, angle: wrap_half_turn(-theta.to_radians()), length: w, breadth: h });
+    }
+    Ok(rects)
+}
+
+/// Reads one image: depth, colour when present, grasps; resized from its square size to 300.
+pub fn read_sample(root: &Path, id: &str) -> Result<Sample, DataError> {
+    let gp = grasps_path(root, id);
+    let mut rects = read_grasps(&gp)?;
+    let [perfect, stereo] = depth_paths(root, id);
+    let dp = if perfect.exists() {
+        perfect
+    } else if stereo.exists() {
+        stereo
+    } else {
+        return Err(file_err(&perfect, "missing (and no _stereo_depth.tiff at the same prefix)"));
+    };
+    let (depth, w, h) = read_depth_tiff(&dp)?;
+    if w != h || w < SIDE {
+        return Err(file_err(&dp, format!("image is {w}x{h}; Jacquard images are square (1024x1024) and at least {SIDE} wide")));
+    }
+    let rp = rgb_path(root, id);
+    let rgb = if rp.exists() {
+        let img = image::open(&rp).map_err(|e| file_err(&rp, e))?.to_rgb8();
+        if (img.width() as usize, img.height() as usize) != (w, h) {
+            return Err(file_err(&rp, format!("colour image is {}x{}, depth is {w}x{h}", img.width(), img.height())));
+        }
+        let raw: Vec<f32> = img.into_raw().into_iter().map(f32::from).collect();
+        Some(resize(&raw, w, 3).into_iter().map(|v| v.round().clamp(0.0, 255.0) as u8).collect())
+    } else {
+        None
+    };
+    let s = SIDE as f32 / w as f32;
+    for r in &mut rects {
+        // Pixel centres sit at integers in both images.
+        r.row = (r.row + 0.5) * s - 0.5;
+        r.col = (r.col + 0.5) * s - 0.5;
+        r.length *= s;
+        r.breadth *= s;
+    }
+    Ok(Sample { id: id.to_string(), depth: resize(&depth, w, 1), rgb, rects })
+}
+
+/// Bilinear resize of a square `side`×`side` image with `ch` interleaved channels to 300×300.
+/// Invalid depth (0) would bleed into its neighbours; such pixels stay 0 unless all four
+/// neighbours are valid.
+fn resize(img: &[f32], side: usize, ch: usize) -> Vec<f32> {
+    let scale = side as f32 / SIDE as f32;
+    let max = (side - 1) as f32;
+    let mut out = vec![0.0f32; SIDE * SIDE * ch];
+    for r in 0..SIDE {
+        let y = ((r as f32 + 0.5) * scale - 0.5).clamp(0.0, max);
+        let (y0, fy) = (y.floor() as usize, y - y.floor());
+        let y1 = (y0 + 1).min(side - 1);
+        for c in 0..SIDE {
+            let x = ((c as f32 + 0.5) * scale - 0.5).clamp(0.0, max);
+            let (x0, fx) = (x.floor() as usize, x - x.floor());
+            let x1 = (x0 + 1).min(side - 1);
+            for k in 0..ch {
+                let at = |yy: usize, xx: usize| img[(yy * side + xx) * ch + k];
+                let (a, b, cc, d) = (at(y0, x0), at(y0, x1), at(y1, x0), at(y1, x1));
+                out[(r * SIDE + c) * ch + k] = if ch == 1 && [a, b, cc, d].iter().any(|&v| !(v > 0.0)) {
+                    0.0
+                } else {
+                    (a * (1.0 - fx) + b * fx) * (1.0 - fy) + (cc * (1.0 - fx) + d * fx) * fy
+                };
+            }
+        }
+    }
+    out
+}

@@ -92,7 +92,7 @@ fn a_tool_out_of_reach_ends_as_unreachable() {
     use graspsim::grasp::oracle::Oracle;
     use graspsim::trial::{run_trial, AttemptConfig, TrialSpec, World};
     // The bar scene with the arm looking down from the edge of its reach and the bar on the
-    // table 0.16 m further out, in view but beyond any top-down grasp.
+    // table further out, in view but beyond any top-down grasp.
     let src = graspsim::scenes::cli::SceneSource { scene: "bar".into(), seed: 0, objects: None, tool: None, split: None, load: None };
     let mut world = World::open(&src).unwrap();
     let robot = world.robot.clone();
@@ -102,8 +102,8 @@ fn a_tool_out_of_reach_ends_as_unreachable() {
         graspsim::kinematics::solve_ik(s, &robot, robot.tcp_site, &nalgebra::Point3::new(x, 0.05, z), &down, &graspsim::robot::HOME_Q).ok()
     };
     let (look_x, look) = (0..40).map(|i| 0.95 - 0.01 * i as f64).find_map(|x| ik(&mut scratch, x, 0.35).map(|q| (x, q))).unwrap();
-    let bar_x = look_x + 0.16;
-    assert!(ik(&mut scratch, bar_x, 0.0098).is_none(), "precondition: the bar at x = {bar_x} is reachable");
+    // The nearest such spot, so the pads' strips around the bar stay in the picture.
+    let bar_x = (10..=20).map(|k| look_x + 0.01 * k as f64).find(|&x| ik(&mut scratch, x, 0.0098).is_none()).expect("a spot out of reach");
     let bar = world.objects[0].clone();
     world.data.qpos_mut()[bar.qpos_adr] = bar_x;
     world.data.qpos_mut()[bar.qpos_adr + 1] = 0.0;

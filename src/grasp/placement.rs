@@ -52,8 +52,8 @@ impl Placement {
 }
 
 /// Heights (world z) along the closing axis through a pixel, one per pixel step from −reach
-/// to +reach, each the highest reading across the pads' width; None where a step leaves the
-/// image or has no depth (unknown).
+/// to +reach, each the highest reading across the pads' width; +∞ where a step has no depth
+/// reading, None where it leaves the image.
 struct Profile {
     heights: Vec<Option<f64>>,
     /// Index of the grasp centre in `heights`.
@@ -75,7 +75,9 @@ impl Profile {
                     if ur < 0.0 || vr < 0.0 || ur >= frame.width() as f64 || vr >= frame.height() as f64 {
                         return None;
                     }
-                    let z = frame.deproject(ur as usize, vr as usize)?.z;
+                    // No reading inside the image is something nearer than the camera's
+                    // minimum range (or the gripper itself): an obstacle, infinitely high.
+                    let z = frame.deproject(ur as usize, vr as usize).map_or(f64::INFINITY, |p| p.z);
                     top = Some(top.map_or(z, |h: f64| h.max(z)));
                 }
                 top
@@ -144,13 +146,13 @@ fn fit_at(profile: &Profile, base: f64, limit: i64, px_per_m: f64) -> Option<Fit
     for side in [-1.0, 1.0] {
         let from = (shift + side * (0.5 * chord_px + 1.0)).round() as i64;
         let to = (shift + side * (half_open_px + pad_px)).round() as i64;
-        // Steps outside the image (or without depth) are unknown, not obstacles: the view
-        // improves as the camera comes closer, and the grasp is re-placed every frame.
-        for h in (from.min(to)..=from.max(to)).filter_map(|t| profile.at(t)) {
-            landing = landing.max(h);
+        // A strip the camera does not see (outside the image) counts as blocked: near the
+        // image's edge the wrist camera, offset from the fingers, may never see it.
+        for t in from.min(to)..=from.max(to) {
+            landing = landing.max(profile.at(t).unwrap_or(f64::INFINITY));
         }
     }
-    Some(Fit { shift, opening, landing: if landing.is_finite() { landing } else { base } })
+    Some(Fit { shift, opening, landing })
 }
 
 fn pad_fit(frame: &Frame, g: &GraspCandidate, relaxed: bool) -> Option<WorldGrasp> {
@@ -162,8 +164,11 @@ fn pad_fit(frame: &Frame, g: &GraspCandidate, relaxed: bool) -> Option<WorldGras
     let (axis, yaw) = closing_axis(frame, g.angle);
     let reach_px = ((0.5 * MAX_OPENING + PAD_THICKNESS) * px_per_m).ceil() as usize + 2;
     let profile = Profile::along(frame, g.col as f64, g.row as f64, axis, reach_px, 0.5 * PAD_WIDTH * px_per_m);
-    let top = profile.at(0)?;
+    let top = profile.at(0).filter(|h| h.is_finite())?;
     let floor = profile.heights.iter().flatten().copied().fold(f64::INFINITY, f64::min);
+    if !floor.is_finite() {
+        return None;
+    }
     if top - floor < MIN_PINCH as f64 {
         return None; // nothing to pinch here
     }
@@ -298,11 +303,18 @@ mod tests {
     }
 
     #[test]
-    fn pad_fit_takes_what_it_cannot_see_as_clear() {
+    fn pad_fit_refuses_pads_it_cannot_see_land() {
         // A bar at the image's edge: the far pad's strip is outside the view.
         let f = frame(&[290..=295]);
-        let g = to_world(&f, &candidate(292), Placement::PadFit).expect("an unseen strip is no obstacle");
-        assert!(g.floor_z.abs() < 1e-6, "{g:?}");
+        assert!(to_world(&f, &candidate(292), Placement::PadFit).is_none());
+        // No depth where a pad comes down: something nearer than the camera's minimum range.
+        let mut f = frame(&[147..=152]);
+        for row in 0..300 {
+            for col in 165..=170 {
+                f.depth[row * 300 + col] = 0.0;
+            }
+        }
+        assert!(to_world(&f, &candidate(148), Placement::PadFit).is_none());
     }
 
     #[test]

@@ -197,7 +197,7 @@ fn approach_and_grasp(
         }
         Clock::add(&mut clock.times.grasp_source_ms, t);
         if let Some(dir) = &cfg.frames_dir {
-            save_frame(dir, *frame_index, &frame, shown.as_ref(), target.map(|g| g.pixel));
+            save_frame(dir, *frame_index, &frame, shown.as_ref(), target.map(|g| in_image(&frame, &g)));
             *frame_index += 1;
         }
 
@@ -374,6 +374,20 @@ fn robot_collides(world: &World) -> bool {
         let r2 = world.robot.owns_body(b2) && !fingers.contains(&b2);
         (r1 || r2) && c.force[0] > 1.0
     })
+}
+
+/// The grasp as placed (re-centred, re-sized), drawn back into the frame it came from.
+fn in_image(frame: &Frame, g: &WorldGrasp) -> crate::grasp::maps::GraspCandidate {
+    let mut px = g.pixel;
+    let centre = Point3::from(g.position);
+    if let Some((u, v)) = frame.project(&centre) {
+        let z = (frame.pose.inverse() * centre).z;
+        let (w, h) = (frame.width() as f64 - 1.0, frame.height() as f64 - 1.0);
+        px.col = u.round().clamp(0.0, w) as usize;
+        px.row = v.round().clamp(0.0, h) as usize;
+        px.width_px = (g.opening * frame.intrinsics.fx / z) as f32;
+    }
+    px
 }
 
 fn camera_distance(frame: &Frame, g: &WorldGrasp) -> f64 {

@@ -49,14 +49,9 @@ pub fn run(a: &EvalArgs) -> CliResult {
         println!("{:<16} {:>7} {:>8.2}%", kind, s.images, 100.0 * s.accuracy);
     }
     println!("{:<16} {:>7} {:>8.2}%", "overall", report.overall.images, 100.0 * report.overall.accuracy);
-    let (mut none, mut angle, mut overlap) = (0, 0, 0);
-    for m in &report.misses {
-        match &m.verdict {
-            v if v.predicted.is_none() => none += 1,
-            v if v.best_iou > crate::dataset::rect::IOU_THRESHOLD => angle += 1,
-            _ => overlap += 1,
-        }
-    }
+    use crate::training::eval::MissCause;
+    let count = |c: MissCause| report.misses.iter().filter(|m| m.verdict.miss_cause() == Some(c)).count();
+    let (none, angle, overlap) = (count(MissCause::NoGrasp), count(MissCause::WrongAngle), count(MissCause::NoOverlap));
     println!("misses: {none} without a grasp, {angle} overlapping a rectangle at the wrong angle, {overlap} overlapping none (--json lists them)");
     Ok(())
 }

@@ -153,33 +153,46 @@ pub fn read_cpos(path: &Path) -> Result<Vec<GraspRect>, DataError> {
     Ok(rects)
 }
 
-/// Every sample prefix under `root` (any depth of subdirectories), sorted.
-pub fn list(root: &Path) -> Result<Vec<String>, DataError> {
+/// Every file under `root` (any depth of subdirectories), as paths relative to it, sorted.
+pub fn files(root: &Path) -> Result<Vec<PathBuf>, DataError> {
     if !root.is_dir() {
         return Err(file_err(root, "not a directory"));
     }
-    let mut ids = Vec::new();
+    let mut out = Vec::new();
     let mut stack = vec![root.to_path_buf()];
     while let Some(dir) = stack.pop() {
         for e in std::fs::read_dir(&dir).map_err(|e| file_err(&dir, e))? {
             let p = e.map_err(|e| file_err(&dir, e))?.path();
             if p.is_dir() {
                 stack.push(p);
-                continue;
-            }
-            let name = p.file_name().and_then(|n| n.to_str()).unwrap_or("");
-            let prefix = name
-                .strip_suffix("d.tiff")
-                .or_else(|| name.strip_suffix("cpos.txt"));
-            if let Some(prefix) = prefix {
-                let rel = p.parent().unwrap().strip_prefix(root).unwrap().join(prefix);
-                ids.push(rel.to_string_lossy().into_owned());
+            } else {
+                out.push(p.strip_prefix(root).expect("walked from root").to_path_buf());
             }
         }
     }
+    out.sort();
+    Ok(out)
+}
+
+/// The sample prefixes among `files` (relative paths) whose names end in one of `suffixes`,
+/// sorted and unique: `a/pcd0001cpos.txt` with suffix `cpos.txt` gives `a/pcd0001`.
+pub fn prefixes(files: &[PathBuf], suffixes: &[&str]) -> Vec<String> {
+    let mut ids: Vec<String> = files
+        .iter()
+        .filter_map(|f| {
+            let name = f.file_name()?.to_str()?;
+            let prefix = suffixes.iter().find_map(|s| name.strip_suffix(s))?;
+            Some(f.with_file_name(prefix).to_string_lossy().into_owned())
+        })
+        .collect();
     ids.sort();
     ids.dedup();
-    Ok(ids)
+    ids
+}
+
+/// Sample prefixes of the Cornell layout among `files`.
+pub fn list(files: &[PathBuf]) -> Vec<String> {
+    prefixes(files, &["d.tiff", "cpos.txt"])
 }
 
 /// Reads one sample, cropping Cornell-sized images to 300×300 around their rectangles.

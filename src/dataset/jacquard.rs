@@ -8,7 +8,7 @@
 //! 1024×1024 images. Images are resized to 300×300 (bilinear), rectangles scaled alike.
 use std::path::{Path, PathBuf};
 
-use super::cornell::{read_depth_tiff, Sample, SIDE};
+use super::cornell::{prefixes, read_depth_tiff, Sample, SIDE};
 use super::error::{file_err, line_err, DataError};
 use super::rect::{wrap_half_turn, GraspRect};
 
@@ -24,26 +24,9 @@ fn depth_paths(root: &Path, id: &str) -> [PathBuf; 2] {
     [root.join(format!("{id}_perfect_depth.tiff")), root.join(format!("{id}_stereo_depth.tiff"))]
 }
 
-/// Every image prefix under `root` with a grasp file (any depth of subdirectories), sorted.
-pub fn list(root: &Path) -> Result<Vec<String>, DataError> {
-    let mut ids = Vec::new();
-    let mut stack = vec![root.to_path_buf()];
-    while let Some(dir) = stack.pop() {
-        for e in std::fs::read_dir(&dir).map_err(|e| file_err(&dir, e))? {
-            let p = e.map_err(|e| file_err(&dir, e))?.path();
-            if p.is_dir() {
-                stack.push(p);
-                continue;
-            }
-            let name = p.file_name().and_then(|n| n.to_str()).unwrap_or("");
-            if let Some(prefix) = name.strip_suffix(GRASPS) {
-                let rel = p.parent().unwrap().strip_prefix(root).unwrap().join(prefix);
-                ids.push(rel.to_string_lossy().into_owned());
-            }
-        }
-    }
-    ids.sort();
-    Ok(ids)
+/// Image prefixes of the Jacquard layout among `files` (relative paths under the root).
+pub fn list(files: &[PathBuf]) -> Vec<String> {
+    prefixes(files, &[GRASPS])
 }
 
 /// Grasps of one `_grasps.txt`, in the file's pixels.

@@ -18,6 +18,22 @@ pub enum Layout {
     Jacquard,
 }
 
+impl Layout {
+    fn read_sample(self, root: &Path, id: &str) -> Result<Sample, DataError> {
+        match self {
+            Layout::Cornell => cornell::read_sample(root, id),
+            Layout::Jacquard => jacquard::read_sample(root, id),
+        }
+    }
+
+    fn rgb_path(self, root: &Path, id: &str) -> PathBuf {
+        match self {
+            Layout::Cornell => cornell::rgb_path(root, id),
+            Layout::Jacquard => jacquard::rgb_path(root, id),
+        }
+    }
+}
+
 #[derive(Debug)]
 pub struct Dataset {
     pub root: PathBuf,
@@ -33,10 +49,11 @@ impl Dataset {
     /// `_grasps.txt` files); invalid depth pixels are in-painted once here.
     pub fn load(root: &Path) -> Result<Dataset, DataError> {
         let index = Index::load(root)?;
+        let files = cornell::files(root)?;
         let mut layout = Layout::Cornell;
-        let mut ids = cornell::list(root)?;
+        let mut ids = cornell::list(&files);
         if ids.is_empty() {
-            ids = jacquard::list(root)?;
+            ids = jacquard::list(&files);
             layout = Layout::Jacquard;
         }
         if ids.is_empty() {
@@ -48,10 +65,7 @@ impl Dataset {
         let samples: Result<Vec<Sample>, DataError> = ids
             .par_iter()
             .map(|id| {
-                let mut s = match layout {
-                    Layout::Cornell => cornell::read_sample(root, id)?,
-                    Layout::Jacquard => jacquard::read_sample(root, id)?,
-                };
+                let mut s = layout.read_sample(root, id)?;
                 s.depth = inpaint(&s.depth, SIDE, SIDE);
                 Ok(s)
             })
@@ -76,10 +90,7 @@ impl Dataset {
         }
         match self.samples.iter().find(|s| s.rgb.is_none()) {
             Some(s) => Err(file_err(
-                &match self.layout {
-                    Layout::Cornell => cornell::rgb_path(&self.root, &s.id),
-                    Layout::Jacquard => jacquard::rgb_path(&self.root, &s.id),
-                },
+                &self.layout.rgb_path(&self.root, &s.id),
                 format!("missing: {input} input needs the colour image of every sample (generate with sim dataset --rgb)"),
             )),
             None => Ok(()),

@@ -61,9 +61,7 @@ impl Selector {
     pub fn new(placement: Placement) -> Self {
         Selector { alpha: 0.25, placement, previous: None }
     }
-}
 
-impl Selector {
     pub fn choose(&mut self, frame: &Frame, candidates: &[GraspCandidate], close: bool) -> Option<WorldGrasp> {
         let mut world: Vec<WorldGrasp> = candidates.iter().filter_map(|g| to_world(frame, g, self.placement)).collect();
         if world.is_empty() && self.placement == Placement::PadFit {

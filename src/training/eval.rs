@@ -7,7 +7,7 @@ use serde::Serialize;
 
 use crate::dataset::cornell::SIDE;
 use crate::dataset::loader::Dataset;
-use crate::dataset::rect::{angle_diff, GraspRect, MAX_ANGLE_DIFF};
+use crate::dataset::rect::{angle_diff, GraspRect, IOU_THRESHOLD, MAX_ANGLE_DIFF};
 use crate::grasp::maps::{find_grasps, PeakParams};
 use crate::nets::postprocess::postprocess;
 use crate::nets::input::{assemble, rgb_planes, Input};
@@ -56,6 +56,30 @@ pub struct Verdict {
     /// Best IoU with any ground-truth rectangle, and best among those within 30°.
     pub best_iou: f32,
     pub best_iou_in_angle: f32,
+}
+
+/// Why a prediction missed.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum MissCause {
+    /// No quality peak above the threshold.
+    NoGrasp,
+    /// It overlaps a ground-truth rectangle enough, but at more than 30°.
+    WrongAngle,
+    /// It overlaps no ground-truth rectangle enough.
+    NoOverlap,
+}
+
+impl Verdict {
+    /// Why it missed (None when it is correct).
+    pub fn miss_cause(&self) -> Option<MissCause> {
+        match self {
+            v if v.correct => None,
+            v if v.predicted.is_none() => Some(MissCause::NoGrasp),
+            v if v.best_iou > IOU_THRESHOLD => Some(MissCause::WrongAngle),
+            _ => Some(MissCause::NoOverlap),
+        }
+    }
 }
 
 /// An image the net got wrong.

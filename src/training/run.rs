@@ -68,9 +68,8 @@ pub struct Outcome {
 
 impl TrainSpec {
     fn fingerprint(&self) -> serde_json::Value {
-        serde_json::json!({
+        let mut f = serde_json::json!({
             "net": self.net,
-            "input": self.input,
             "data": self.data.iter().map(|p| p.display().to_string()).collect::<Vec<_>>(),
             "batch": self.batch,
             "seed": self.seed,
@@ -78,8 +77,15 @@ impl TrainSpec {
             "split": self.split,
             "penalties": self.penalties,
             "steps_per_epoch": self.steps_per_epoch,
-            "init": self.init.as_ref().map(|p| p.display().to_string()),
-        })
+        });
+        // Left out at their defaults, so checkpoints made before these options still resume.
+        if self.input != Input::Depth {
+            f["input"] = serde_json::json!(self.input);
+        }
+        if let Some(p) = &self.init {
+            f["init"] = serde_json::json!(p.display().to_string());
+        }
+        f
     }
 }
 

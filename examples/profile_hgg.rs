@@ -47,6 +47,13 @@ fn main() {
         println!("t1 {:.2} t2 {:.2} t3 {:.2} t4 {:.2} heads {:.2}", tm(|| h.convt1.forward(x3.clone(), true)), tm(|| h.convt2.forward(t1.clone(), true)),
             tm(|| h.convt3.forward(t2.clone(), true)), tm(|| h.convt4.forward(t3.clone(), true)),
             tm(|| graspsim::nets::layers::fused_heads(&[&h.pos_output, &h.cos_output, &h.sin_output, &h.width_output], t4.clone())));
+        println!("maxpool {:.2}", tm(|| max_pool2d(h.norm1.forward(x1.clone()), MaxPoolOptions::new([4, 4]).with_stride([4, 4]))));
+        let xd = dense();
+        println!("norm2 {:.2}", tm(|| h.norm2.forward(xd.clone())));
+        if let (Some(se), Some(n3)) = (&h.se, &h.norm3) { println!("se+norm3 {:.2}", tm(|| n3.forward(se.forward(x3.clone())))); }
+        println!("encode {:.2}", tm(|| h.encode(x.clone())));
+        let e = h.encode(x.clone());
+        println!("decode {:.2}", tm(|| h.decode(e.clone())));
         println!("total {:.2}", tm(|| h.forward(x.clone())));
     });
 }

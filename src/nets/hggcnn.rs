@@ -154,7 +154,7 @@ pub struct SeLayer {
 }
 
 impl SeLayer {
-    fn forward(&self, x: Tensor<4>) -> Tensor<4> {
+    pub fn forward(&self, x: Tensor<4>) -> Tensor<4> {
         let [n, c, h, w] = x.dims();
         let s = x.clone().reshape([n, c, h * w]).mean_dim(2).reshape([n, c]);
         let s = sigmoid(self.fc2.forward(relu(self.fc1.forward(s))));

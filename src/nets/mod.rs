@@ -9,6 +9,7 @@ pub mod ggcnn2;
 pub mod hggcnn;
 pub mod init;
 pub mod input;
+pub mod host;
 pub mod layers;
 pub mod ops;
 pub mod registry;

@@ -16,6 +16,8 @@
 
 use std::sync::atomic::{AtomicBool, Ordering};
 
+use super::host;
+
 use burn::tensor::activation::relu;
 use burn::tensor::module::{conv2d as burn_conv2d, conv_transpose2d as burn_conv_transpose2d};
 use burn::tensor::ops::{ConvOptions, ConvTransposeOptions};
@@ -51,14 +53,22 @@ pub struct ConvTSpec {
 
 pub fn conv2d(x: Tensor<4>, w: Tensor<4>, b: Tensor<1>, s: ConvSpec) -> Tensor<4> {
     let y = if fast() { conv2d_fast(x, w, b, s) } else { conv2d_stock(x, w, b, s) };
-    if s.relu {
-        relu(y)
-    } else {
-        y
+    activate(y, s.relu)
+}
+
+/// ReLU on request; in place on the host where the host kernels run.
+fn activate<const D: usize>(y: Tensor<D>, on: bool) -> Tensor<D> {
+    match on {
+        false => y,
+        true if host::enabled(&y.device()) => host::relu(y),
+        true => relu(y),
     }
 }
 
 pub fn conv_transpose2d(x: Tensor<4>, w: Tensor<4>, b: Tensor<1>, s: ConvTSpec) -> Tensor<4> {
+    if s.stride > 1 && host::enabled(&x.device()) {
+        return conv_transpose2d_subpixel_host(x, w, b, s);
+    }
     let y = if fast() {
         conv_transpose2d_fast(x, w, b, s)
     } else {
@@ -281,11 +291,16 @@ pub fn conv2d_shift_valid(
 ) -> Tensor<4> {
     let [n, c, h, wd] = x.dims();
     let [co, _, kh, kw] = w.dims();
-    let x = if pad == [(0, 0), (0, 0)] { x } else { x.pad([pad[0], pad[1]], PadMode::Constant(0.0)) };
-    let (hp, wp) = (h + pad[0].0 + pad[0].1, wd + pad[1].0 + pad[1].1);
     let (oh, ow) = (valid[0] + pad[0].0 + pad[0].1 - kh + 1, valid[1] + pad[1].0 + pad[1].1 - kw + 1);
     // [co, c, kh, kw] -> [kh, kw, co, c] -> [kh·kw·co, c]
     let wt = w.permute([2, 3, 0, 1]).reshape([1, kh * kw * co, c]);
+    if host::enabled(&x.device()) {
+        // No padded copy: the shifted sum reads zeros outside the image.
+        let y = wt.matmul(x.reshape([n, c, h * wd])).reshape([n, kh * kw * co, h, wd]);
+        return host::shift_sum(y, [kh, kw], co, (pad[0].0, pad[1].0), [oh, ow], b, false);
+    }
+    let x = if pad == [(0, 0), (0, 0)] { x } else { x.pad([pad[0], pad[1]], PadMode::Constant(0.0)) };
+    let (hp, wp) = (h + pad[0].0 + pad[0].1, wd + pad[1].0 + pad[1].1);
     let y = wt.matmul(x.reshape([n, c, hp * wp])).reshape([n, kh * kw * co, hp, wp]);
     let mut out: Option<Tensor<4>> = None;
     for i in 0..kh {
@@ -318,6 +333,12 @@ pub fn conv2d_im2col(
     let wp = wd + pad[1].0 + pad[1].1;
     let oh = (hp - dil * (kh - 1) - 1) / stride + 1;
     let ow = (wp - dil * (kw - 1) - 1) / stride + 1;
+    if host::enabled(&x.device()) && !(kh == 1 && kw == 1 && stride == 1) {
+        let cols = host::im2col(x, [kh, kw], stride, pad, dil);
+        let k_all = c * kh * kw + 1;
+        let wm = Tensor::cat(vec![w.permute([0, 2, 3, 1]).reshape([co, k_all - 1]), b.reshape([co, 1])], 1);
+        return wm.reshape([1, co, k_all]).matmul(cols).reshape([n, co, oh, ow]);
+    }
     let x = if pad == [(0, 0), (0, 0)] { x } else { x.pad([pad[0], pad[1]], PadMode::Constant(0.0)) };
     let cols = if kh == 1 && kw == 1 && stride == 1 {
         x.reshape([n, c, oh * ow])
@@ -410,6 +431,11 @@ pub fn conv_transpose2d_loose(x: Tensor<4>, w: Tensor<4>, b: Tensor<1>, s: ConvT
         let [_, _, h, wd] = y.dims();
         return (y, [h, wd]);
     }
+    if host::enabled(&x.device()) {
+        let y = conv_transpose2d_subpixel_host(x, w, b, s);
+        let [_, _, h, wd] = y.dims();
+        return (y, [h, wd]);
+    }
     let (z, [oh, ow], [qh, qw]) = subpixel_phases(x, w, b, s);
     let [n, _, zh, zw] = z.dims();
     let st = s.stride;
@@ -456,9 +482,14 @@ pub fn conv_transpose2d_then_shift(
     if q0 + (s - 1 + kh - 1) / s + lq_h > zh || q0 + (s - 1 + kw - 1) / s + lq_w > zw {
         return None;
     }
-    let z = if st.relu { relu(z) } else { z };
+    let host = host::enabled(&z.device());
+    let z = activate(z, st.relu);
     let taps = wh.permute([2, 3, 0, 1]).reshape([1, kh * kw * co, ct]);
-    let y = taps.matmul(z.reshape([n, ct, s * s * zh * zw])).reshape([n, kh * kw * co, s, s, zh, zw]);
+    let y = taps.matmul(z.reshape([n, ct, s * s * zh * zw]));
+    if host {
+        return Some(host::phase_heads(y, s, [zh, zw], [kh, kw], co, q0, [hh, hw], bh));
+    }
+    let y = y.reshape([n, kh * kw * co, s, s, zh, zw]);
     let mut phases = Vec::with_capacity(s * s);
     for rho_h in 0..s {
         for rho_w in 0..s {
@@ -512,6 +543,12 @@ fn subpixel_phases(x: Tensor<4>, w: Tensor<4>, b: Tensor<1>, s: ConvTSpec) -> (T
     let z = conv2d_padded(x, wk, bk, 1, [(t - 1, pad_b), (t - 1, pad_r)], 1);
     let _ = n;
     (z, [oh, ow], [qh, qw])
+}
+
+/// [`conv_transpose2d_subpixel`] with the shuffle, crop and ReLU in one host pass.
+fn conv_transpose2d_subpixel_host(x: Tensor<4>, w: Tensor<4>, b: Tensor<1>, s: ConvTSpec) -> Tensor<4> {
+    let (z, out, _) = subpixel_phases(x, w, b, s);
+    host::pixel_shuffle(z, s.stride, s.padding, out, s.relu)
 }
 
 fn conv_transpose2d_subpixel(x: Tensor<4>, w: Tensor<4>, b: Tensor<1>, s: ConvTSpec) -> Tensor<4> {

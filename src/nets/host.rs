@@ -1,0 +1,266 @@
+//! Host-memory kernels for inference on the CPU backend: the data movement around the GEMMs
+//! (column packing, shifted-window sums, pixel shuffle, bias and ReLU), each done in one pass
+//! over a plain slice instead of a chain of Burn ops that each allocate and make a strided
+//! pass. The GEMMs stay the backend's matmul.
+//!
+//! Flex tensors move to and from host memory without a copy when they are contiguous and not
+//! shared (`into_data` / `from_data` hand the buffer over). These kernels run only where
+//! [`enabled`] says so: the fast path, on the non-autodiff Flex device. Training (autodiff) and
+//! wgpu keep the Burn-op formulations in `ops.rs`, and the tests compare the two
+//! (`tests/nets_ops.rs`, `tests/nets_fastpath.rs`).
+
+use std::sync::atomic::{AtomicBool, Ordering};
+
+use burn::tensor::{Device, Tensor, TensorData};
+
+static HOST: AtomicBool = AtomicBool::new(true);
+
+/// Turns the host kernels on (default) or off process-wide; off, the fast path runs as Burn ops
+/// everywhere (what training and wgpu run), which the equivalence tests use.
+pub fn set_host(on: bool) {
+    HOST.store(on, Ordering::SeqCst);
+}
+
+/// Whether tensors on `device` take the host kernels.
+pub fn enabled(device: &Device) -> bool {
+    HOST.load(Ordering::SeqCst) && super::ops::fast() && !device.is_autodiff() && *device == Device::flex()
+}
+
+/// The tensor's values, row-major (no copy when the tensor is contiguous and unshared).
+pub fn values<const D: usize>(t: Tensor<D>) -> TensorData {
+    t.into_data()
+}
+
+fn slice(d: &TensorData) -> &[f32] {
+    d.as_slice::<f32>().expect("the nets compute in f32")
+}
+
+fn tensor<const D: usize>(v: Vec<f32>, shape: [usize; D], device: &Device) -> Tensor<D> {
+    Tensor::from_data(TensorData::new(v, shape), device)
+}
+
+/// Zero-padded im2col with a trailing row of ones (the bias folds into the GEMM):
+/// `x [n, c, h, w]` → `[n, kh·kw·c + 1, oh·ow]`, rows ordered (tap, channel) like a weight
+/// permuted to `[co, kh, kw, c]`.
+pub fn im2col(
+    x: Tensor<4>,
+    k: [usize; 2],
+    stride: usize,
+    pad: [(usize, usize); 2],
+    dil: usize,
+) -> Tensor<3> {
+    let device = x.device();
+    let [n, c, h, w] = x.dims();
+    let [kh, kw] = k;
+    let oh = (h + pad[0].0 + pad[0].1 - dil * (kh - 1) - 1) / stride + 1;
+    let ow = (w + pad[1].0 + pad[1].1 - dil * (kw - 1) - 1) / stride + 1;
+    let rows = kh * kw * c + 1;
+    let data = values(x);
+    let x = slice(&data);
+    let mut out = vec![0.0f32; n * rows * oh * ow];
+    for (b, cols) in out.chunks_exact_mut(rows * oh * ow).enumerate() {
+        let xb = &x[b * c * h * w..(b + 1) * c * h * w];
+        for i in 0..kh {
+            for j in 0..kw {
+                for ch in 0..c {
+                    let row = &mut cols[((i * kw + j) * c + ch) * oh * ow..][..oh * ow];
+                    let plane = &xb[ch * h * w..(ch + 1) * h * w];
+                    // Output columns whose source column lies inside the image.
+                    let off = (j * dil) as isize - pad[1].0 as isize;
+                    let c_lo = if off >= 0 { 0 } else { ((-off) as usize).div_ceil(stride) };
+                    let c_hi = if w as isize > off { ((w as isize - off) as usize).div_ceil(stride).min(ow) } else { 0 };
+                    for r in 0..oh {
+                        let sr = (r * stride + i * dil) as isize - pad[0].0 as isize;
+                        if sr < 0 || sr >= h as isize || c_lo >= c_hi {
+                            continue;
+                        }
+                        let src = &plane[sr as usize * w..(sr as usize + 1) * w];
+                        let dst = &mut row[r * ow + c_lo..r * ow + c_hi];
+                        let s0 = (c_lo * stride) as isize + off;
+                        if stride == 1 {
+                            dst.copy_from_slice(&src[s0 as usize..s0 as usize + dst.len()]);
+                        } else {
+                            for (d, s) in dst.iter_mut().zip(src[s0 as usize..].iter().step_by(stride)) {
+                                *d = *s;
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        cols[(rows - 1) * oh * ow..].fill(1.0);
+    }
+    tensor(out, [n, rows, oh * ow], &device)
+}
+
+/// Shifted-window sum: `y [n, kh·kw·co, h, w]` holds one GEMM output per tap (tap-major);
+/// returns `out[o, r, c] = bias[o] + Σ_taps y[tap·co + o, r + i − pt, c + j − pl]`, reading
+/// zeros outside `h`×`w`, for `r < oh`, `c < ow`; ReLU on request.
+#[allow(clippy::too_many_arguments)]
+pub fn shift_sum(
+    y: Tensor<4>,
+    k: [usize; 2],
+    co: usize,
+    pad: (usize, usize),
+    out_size: [usize; 2],
+    bias: Tensor<1>,
+    relu: bool,
+) -> Tensor<4> {
+    let device = y.device();
+    let [n, t, h, w] = y.dims();
+    let [kh, kw] = k;
+    debug_assert_eq!(t, kh * kw * co);
+    let [oh, ow] = out_size;
+    let bias = values(bias);
+    let bias = slice(&bias);
+    let data = values(y);
+    let y = slice(&data);
+    let mut out = vec![0.0f32; n * co * oh * ow];
+    for (b, ob) in out.chunks_exact_mut(co * oh * ow).enumerate() {
+        for (o, plane) in ob.chunks_exact_mut(oh * ow).enumerate() {
+            plane.fill(bias[o]);
+            for i in 0..kh {
+                for j in 0..kw {
+                    let src = &y[((b * t) + (i * kw + j) * co + o) * h * w..][..h * w];
+                    let off = j as isize - pad.1 as isize;
+                    let c_lo = (-off).max(0) as usize;
+                    let c_hi = ((w as isize - off).max(0) as usize).min(ow);
+                    if c_lo >= c_hi {
+                        continue;
+                    }
+                    for r in 0..oh {
+                        let sr = (r + i) as isize - pad.0 as isize;
+                        if sr < 0 || sr >= h as isize {
+                            continue;
+                        }
+                        let s = &src[sr as usize * w..(sr as usize + 1) * w];
+                        let s = &s[(c_lo as isize + off) as usize..(c_hi as isize + off) as usize];
+                        for (d, v) in plane[r * ow + c_lo..r * ow + c_hi].iter_mut().zip(s) {
+                            *d += *v;
+                        }
+                    }
+                }
+            }
+            if relu {
+                plane.iter_mut().for_each(|v| *v = v.max(0.0));
+            }
+        }
+    }
+    tensor(out, [n, co, oh, ow], &device)
+}
+
+/// Pixel shuffle of sub-pixel phases with a crop and optional ReLU:
+/// `z [n, co·s·s, zh, zw]` → `out[o, qh·s + rh − p, qw·s + rw − p] = z[o·s² + rh·s + rw, qh, qw]`
+/// for output positions inside `oh`×`ow`.
+pub fn pixel_shuffle(z: Tensor<4>, s: usize, p: usize, out_size: [usize; 2], relu: bool) -> Tensor<4> {
+    let device = z.device();
+    let [n, c, zh, zw] = z.dims();
+    let co = c / (s * s);
+    let [oh, ow] = out_size;
+    let data = values(z);
+    let z = slice(&data);
+    let mut out = vec![0.0f32; n * co * oh * ow];
+    for (bo, plane) in out.chunks_exact_mut(oh * ow).enumerate() {
+        let (b, o) = (bo / co, bo % co);
+        for rh in 0..s {
+            for rw in 0..s {
+                let src = &z[(b * c + o * s * s + rh * s + rw) * zh * zw..][..zh * zw];
+                for qh in 0..zh {
+                    let r = (qh * s + rh) as isize - p as isize;
+                    if r < 0 || r >= oh as isize {
+                        continue;
+                    }
+                    let row = &mut plane[r as usize * ow..(r as usize + 1) * ow];
+                    let srow = &src[qh * zw..(qh + 1) * zw];
+                    // Columns qw with 0 <= qw·s + rw − p < ow.
+                    let q_lo = p.saturating_sub(rw).div_ceil(s);
+                    let q_hi = (ow + p - rw).div_ceil(s).min(zw);
+                    for qw in q_lo..q_hi {
+                        let v = srow[qw];
+                        row[qw * s + rw - p] = if relu { v.max(0.0) } else { v };
+                    }
+                }
+            }
+        }
+    }
+    tensor(out, [n, co, oh, ow], &device)
+}
+
+/// ReLU in place (no copy when the tensor is contiguous and unshared).
+pub fn relu<const D: usize>(x: Tensor<D>) -> Tensor<D> {
+    let device = x.device();
+    let mut data = values(x);
+    data.as_mut_slice::<f32>()
+        .expect("the nets compute in f32")
+        .iter_mut()
+        .for_each(|v| *v = v.max(0.0));
+    Tensor::from_data(data, &device)
+}
+
+/// The heads of [`super::ops::conv_transpose2d_then_shift`] in phase space:
+/// `y [n, kh·kw·co, s, s, zh, zw]` (the heads' per-tap GEMM on the transposed conv's phases)
+/// → `out[o, R, C] = bias[o] + Σ_{di,dj} y[(di·kw + dj)·co + o, (R+di) mod s, (C+dj) mod s,
+/// q0 + (R+di) div s, q0 + (C+dj) div s]` for `R < hh`, `C < hw`. Sums run per output phase
+/// on contiguous rows; one shuffle writes the image.
+#[allow(clippy::too_many_arguments)]
+pub fn phase_heads(
+    y: Tensor<3>,
+    s: usize,
+    grid: [usize; 2],
+    k: [usize; 2],
+    co: usize,
+    q0: usize,
+    out_size: [usize; 2],
+    bias: Tensor<1>,
+) -> Tensor<4> {
+    let device = y.device();
+    let [n, t, _] = y.dims();
+    let [zh, zw] = grid;
+    let [kh, kw] = k;
+    let [hh, hw] = out_size;
+    let (lh, lw) = (hh.div_ceil(s), hw.div_ceil(s));
+    let bias = values(bias);
+    let bias = slice(&bias);
+    let data = values(y);
+    let y = slice(&data);
+    let plane = zh * zw;
+    let mut out = vec![0.0f32; n * co * hh * hw];
+    let mut acc = vec![0.0f32; lh * lw];
+    for b in 0..n {
+        for o in 0..co {
+            let dst = &mut out[(b * co + o) * hh * hw..][..hh * hw];
+            for ph in 0..s {
+                for pw in 0..s {
+                    acc.fill(bias[o]);
+                    for di in 0..kh {
+                        for dj in 0..kw {
+                            let (rh, rw) = ((ph + di) % s, (pw + dj) % s);
+                            let (qh, qw) = (q0 + (ph + di) / s, q0 + (pw + dj) / s);
+                            let src = &y[((b * t + (di * kw + dj) * co + o) * s * s + rh * s + rw) * plane..][..plane];
+                            for a in 0..lh {
+                                let srow = &src[(qh + a) * zw + qw..][..lw];
+                                for (d, v) in acc[a * lw..(a + 1) * lw].iter_mut().zip(srow) {
+                                    *d += *v;
+                                }
+                            }
+                        }
+                    }
+                    for a in 0..lh {
+                        let r = a * s + ph;
+                        if r >= hh {
+                            break;
+                        }
+                        let row = &mut dst[r * hw..(r + 1) * hw];
+                        for (bb, v) in acc[a * lw..(a + 1) * lw].iter().enumerate() {
+                            let c = bb * s + pw;
+                            if c < hw {
+                                row[c] = *v;
+                            }
+                        }
+                    }
+                }
+            }
+        }
+    }
+    tensor(out, [n, co, hh, hw], &device)
+}

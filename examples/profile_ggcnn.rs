@@ -1,14 +1,19 @@
 //! Stage timing of GG-CNN at 300×300 (1 thread, min of 9): `cargo run --release --example profile_ggcnn`
-use std::time::Instant;
 use burn::tensor::{Device, Distribution, Tensor};
-use graspsim::nets::{registry, AnyNet};
 use graspsim::nets::layers::convt_then_heads;
+use graspsim::nets::{registry, AnyNet};
+use std::time::Instant;
 
 fn tm<F: FnMut() -> Tensor<4>>(mut f: F) -> f64 {
     let _ = f().into_data();
     let mut v = vec![];
-    for _ in 0..9 { let s = Instant::now(); let _ = f().into_data(); v.push(s.elapsed().as_secs_f64() * 1e3); }
-    v.sort_by(|a, b| a.total_cmp(b)); v[0]
+    for _ in 0..9 {
+        let s = Instant::now();
+        let _ = f().into_data();
+        v.push(s.elapsed().as_secs_f64() * 1e3);
+    }
+    v.sort_by(|a, b| a.total_cmp(b));
+    v[0]
 }
 
 fn main() {
@@ -23,9 +28,14 @@ fn main() {
         let c3 = g.conv3.forward(c2.clone(), true);
         let t1 = g.convt1.forward(c3.clone(), true);
         let t2 = g.convt2.forward(t1.clone(), true);
-        println!("conv1 {:.2} conv2 {:.2} conv3 {:.2} convt1 {:.2} convt2 {:.2}",
-            tm(|| g.conv1.forward(x.clone(), true)), tm(|| g.conv2.forward(c1.clone(), true)), tm(|| g.conv3.forward(c2.clone(), true)),
-            tm(|| g.convt1.forward(c3.clone(), true)), tm(|| g.convt2.forward(t1.clone(), true)));
+        println!(
+            "conv1 {:.2} conv2 {:.2} conv3 {:.2} convt1 {:.2} convt2 {:.2}",
+            tm(|| g.conv1.forward(x.clone(), true)),
+            tm(|| g.conv2.forward(c1.clone(), true)),
+            tm(|| g.conv3.forward(c2.clone(), true)),
+            tm(|| g.convt1.forward(c3.clone(), true)),
+            tm(|| g.convt2.forward(t1.clone(), true))
+        );
         let heads = [&g.pos_output, &g.cos_output, &g.sin_output, &g.width_output];
         println!("convt3+heads {:.2}", tm(|| convt_then_heads(&g.convt3, &heads, t2.clone())));
         println!("total {:.2}", tm(|| g.forward(x.clone())));

@@ -1,21 +1,43 @@
-//! Whole nets: the fast paths give the same outputs as Burn's stock ops.
-//! (One test in its own binary: it flips the process-wide path switch.)
+//! Whole nets: the fast paths give the same outputs as Burn's stock ops, both as Burn-op
+//! compositions (what training and wgpu run) and with the CPU's host kernels (CPU inference).
+//! (One test in its own binary: it flips the process-wide path switches.)
+
+use std::path::Path;
 
 use burn::tensor::{Device, Tensor, TensorData};
-use graspsim::nets::{build, ops, registry};
+use graspsim::nets::{build, host, ops, registry, weights, AnyNet};
+
+fn outputs(model: &AnyNet, x: &Tensor<4>, fast: bool, host_kernels: bool) -> Vec<f32> {
+    ops::set_fast(fast);
+    host::set_host(host_kernels);
+    let y = model.forward(x.clone()).into_data().try_into_vec::<f32>().unwrap();
+    ops::set_fast(true);
+    host::set_host(true);
+    y
+}
+
+fn max_abs_diff(a: &[f32], b: &[f32]) -> f32 {
+    a.iter().zip(b).map(|(p, q)| (p - q).abs()).fold(0.0f32, f32::max)
+}
 
 #[test]
 fn every_net_matches_its_stock_path() {
     let d = Device::flex();
     let v: Vec<f32> = (0..300 * 300).map(|i| ((i % 617) as f32 * 0.021).sin() * 0.3).collect();
     let x = Tensor::<4>::from_data(TensorData::new(v, [1, 1, 300, 300]), &d);
-    for name in registry::names() {
-        let net = build(name, &d, 2).unwrap();
-        ops::set_fast(false);
-        let a = net.model.forward(x.clone()).into_data().try_into_vec::<f32>().unwrap();
-        ops::set_fast(true);
-        let b = net.model.forward(x.clone()).into_data().try_into_vec::<f32>().unwrap();
-        let diff = a.iter().zip(&b).map(|(p, q)| (p - q).abs()).fold(0.0f32, f32::max);
-        assert!(diff < 1e-4, "{name}: fast vs stock max abs diff {diff}");
+    let mut nets: Vec<(String, AnyNet)> =
+        registry::names().iter().map(|n| (n.to_string(), build(n, &d, 2).unwrap().model)).collect();
+    // Trained weights too: their batch norms carry real running statistics.
+    for name in ["ggcnn", "ggcnn2", registry::SHIPPED_HGGCNN] {
+        let path = weights::default_path(Path::new(env!("CARGO_MANIFEST_DIR")).join("weights").as_path(), name);
+        nets.push((format!("{name} (shipped weights)"), weights::load(name, &path, &d).unwrap().model));
+    }
+    for (name, model) in &nets {
+        let stock = outputs(model, &x, false, false);
+        let burn_ops = outputs(model, &x, true, false);
+        let host_kernels = outputs(model, &x, true, true);
+        let (a, b) = (max_abs_diff(&stock, &burn_ops), max_abs_diff(&stock, &host_kernels));
+        assert!(a < 1e-4, "{name}: fast (Burn ops) vs stock max abs diff {a}");
+        assert!(b < 1e-4, "{name}: fast (host kernels) vs stock max abs diff {b}");
     }
 }

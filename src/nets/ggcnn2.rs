@@ -3,8 +3,6 @@
 //! state-dict keys map onto `fN.*`.
 
 use burn::module::Module;
-use burn::tensor::module::max_pool2d;
-use burn::tensor::ops::MaxPoolOptions;
 use burn::tensor::{Tensor, TensorData};
 
 use super::init::Init;
@@ -27,7 +25,7 @@ pub struct GgCnn2 {
 }
 
 fn pool2(x: Tensor<4>) -> Tensor<4> {
-    max_pool2d(x, MaxPoolOptions::new([2, 2]).with_stride([2, 2]))
+    super::ops::max_pool2d(x, 2, 2, 0)
 }
 
 /// Bilinear ×2 upsampling with `align_corners = true` (PyTorch's `UpsamplingBilinear2d`), written

@@ -42,13 +42,12 @@
 use burn::module::{Module, Param};
 use burn::nn::{BatchNorm, BatchNormConfig, Dropout, DropoutConfig};
 use burn::tensor::activation::{relu, sigmoid};
-use burn::tensor::module::max_pool2d;
-use burn::tensor::ops::MaxPoolOptions;
 use burn::tensor::Tensor;
 use serde::{Deserialize, Serialize};
 
 use super::init::Init;
 use super::layers::{convt_then_heads, Conv, ConvT};
+use super::{host, ops};
 
 /// Configuration of HGG-CNN and its ablations (stored in weight files).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -119,20 +118,20 @@ pub struct Inception {
 }
 
 impl Inception {
+    /// The three convolution branches share stride 3 and their centre taps (paddings 0, 1, 2),
+    /// so they run as one 5×5 conv whose kernel holds the 1×1 and 3×3 kernels zero-padded:
+    /// one column matrix and one GEMM instead of three.
     fn forward(&self, x: Tensor<4>) -> Tensor<4> {
-        let p = max_pool2d(
-            x.clone(),
-            MaxPoolOptions::new([3, 3]).with_stride([3, 3]).with_padding([1, 1]),
-        );
-        Tensor::cat(
-            vec![
-                self.b1.forward(x.clone(), true),
-                self.b3.forward(x.clone(), true),
-                self.b5.forward(x, true),
-                self.bp.forward(p, true),
-            ],
-            1,
-        )
+        let p = ops::max_pool2d(x.clone(), 3, 3, 1);
+        let k = self.b5.weight.dims()[2];
+        let embed = |c: &Conv| {
+            let m = (k - c.weight.dims()[2]) / 2;
+            c.weight.val().pad([(m, m), (m, m)], burn::tensor::ops::PadMode::Constant(0.0))
+        };
+        let w = Tensor::cat(vec![embed(&self.b1), embed(&self.b3), self.b5.weight.val()], 0);
+        let b = Tensor::cat(vec![self.b1.bias.val(), self.b3.bias.val(), self.b5.bias.val()], 0);
+        let spec = ops::ConvSpec { stride: self.b5.stride, padding: self.b5.padding, dilation: 1, relu: true };
+        Tensor::cat(vec![ops::conv2d(x, w, b, spec), self.bp.forward(p, true)], 1)
     }
 
     fn macs(&self, h: usize, w: usize) -> u64 {
@@ -248,24 +247,44 @@ impl HggCnn {
 
     /// Everything before the transposed convolutions (the bottleneck, a quarter of the input size).
     pub fn encode(&self, x: Tensor<4>) -> Tensor<4> {
-        let x = self.norm0.forward(x);
+        let x = ops::batch_norm(&self.norm0, x, false);
         let x = match (&self.inception, &self.stem) {
             (Some(inc), _) => inc.forward(x),
             (None, Some(stem)) => stem.forward(x, true),
             (None, None) => x,
         };
-        let x = self.norm1.forward(x);
-        let mut x = max_pool2d(x, MaxPoolOptions::new([4, 4]).with_stride([4, 4]));
-        for layer in &self.dense {
-            let y = layer.conv.forward(relu(layer.norm.forward(x.clone())), false);
-            let y = layer.drop.forward(y);
-            x = Tensor::cat(vec![x, y], 1);
+        let x = ops::batch_norm(&self.norm1, x, false);
+        let mut x = ops::max_pool2d(x, 4, 4, 0);
+        if host::enabled(&x.device()) && !self.dense.is_empty() {
+            x = self.dense_host(x);
+        } else {
+            for layer in &self.dense {
+                let y = layer.conv.forward(ops::batch_norm(&layer.norm, x.clone(), true), false);
+                let y = layer.drop.forward(y);
+                x = Tensor::cat(vec![x, y], 1);
+            }
         }
-        let mut x = self.norm2.forward(x);
+        let mut x = ops::batch_norm(&self.norm2, x, false);
         if let (Some(se), Some(norm3)) = (&self.se, &self.norm3) {
-            x = norm3.forward(se.forward(x));
+            x = ops::batch_norm(norm3, se.forward(x), false);
         }
         x
+    }
+
+    /// The dense block at inference on the CPU: one growing host buffer, each layer's 3×3 conv as
+    /// a per-tap GEMM whose shifted sum lands after the channels it read (dropout is the identity).
+    fn dense_host(&self, x: Tensor<4>) -> Tensor<4> {
+        let total = x.dims()[1] + self.dense.iter().map(|l| l.conv.weight.dims()[0]).sum::<usize>();
+        let mut buf = host::DenseBuffer::new(x, total);
+        for layer in &self.dense {
+            let a = buf.normalised(&layer.norm);
+            let [co, c, kh, kw] = layer.conv.weight.dims();
+            let [n, _, h, w] = a.dims();
+            let wt = layer.conv.weight.val().permute([2, 3, 0, 1]).reshape([1, kh * kw * co, c]);
+            let y = wt.matmul(a.reshape([n, c, h * w])).reshape([n, kh * kw * co, h, w]);
+            buf.append_shifted(y, [kh, kw], co, layer.conv.bias.val());
+        }
+        buf.into_tensor()
     }
 
     pub fn decode(&self, x: Tensor<4>) -> Tensor<4> {
@@ -301,5 +320,38 @@ impl HggCnn {
             (h, w) = (t.out_size(h), t.out_size(w));
         }
         m + 4 * self.pos_output.macs(h, w)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use burn::tensor::{Device, Distribution};
+
+    #[test]
+    fn merged_inception_equals_its_three_branches() {
+        let d = Device::flex();
+        let mut init = Init::new(5, &d);
+        let inc = Inception {
+            b1: Conv::new(&mut init, 2, 4, 1, 3, 0),
+            b3: Conv::new(&mut init, 2, 4, 3, 3, 1),
+            b5: Conv::new(&mut init, 2, 4, 5, 3, 2),
+            bp: Conv::new(&mut init, 2, 4, 1, 1, 0),
+        };
+        let x = Tensor::<4>::random([2, 2, 31, 29], Distribution::Default, &d);
+        let p = ops::max_pool2d(x.clone(), 3, 3, 1);
+        let apart = Tensor::cat(
+            vec![
+                inc.b1.forward(x.clone(), true),
+                inc.b3.forward(x.clone(), true),
+                inc.b5.forward(x.clone(), true),
+                inc.bp.forward(p, true),
+            ],
+            1,
+        );
+        let merged = inc.forward(x);
+        assert_eq!(merged.dims(), apart.dims());
+        let diff: f32 = (merged - apart).abs().max().into_scalar();
+        assert!(diff < 1e-5, "max abs diff {diff}");
     }
 }

@@ -42,13 +42,7 @@ fn tensor<const D: usize>(v: Vec<f32>, shape: [usize; D], device: &Device) -> Te
 /// Zero-padded im2col with a trailing row of ones (the bias folds into the GEMM):
 /// `x [n, c, h, w]` → `[n, kh·kw·c + 1, oh·ow]`, rows ordered (tap, channel) like a weight
 /// permuted to `[co, kh, kw, c]`.
-pub fn im2col(
-    x: Tensor<4>,
-    k: [usize; 2],
-    stride: usize,
-    pad: [(usize, usize); 2],
-    dil: usize,
-) -> Tensor<3> {
+pub fn im2col(x: Tensor<4>, k: [usize; 2], stride: usize, pad: [(usize, usize); 2], dil: usize) -> Tensor<3> {
     let device = x.device();
     let [n, c, h, w] = x.dims();
     let [kh, kw] = k;
@@ -68,7 +62,8 @@ pub fn im2col(
                     // Output columns whose source column lies inside the image.
                     let off = (j * dil) as isize - pad[1].0 as isize;
                     let c_lo = if off >= 0 { 0 } else { ((-off) as usize).div_ceil(stride) };
-                    let c_hi = if w as isize > off { ((w as isize - off) as usize).div_ceil(stride).min(ow) } else { 0 };
+                    let c_hi =
+                        if w as isize > off { ((w as isize - off) as usize).div_ceil(stride).min(ow) } else { 0 };
                     for r in 0..oh {
                         let sr = (r * stride + i * dil) as isize - pad[0].0 as isize;
                         if sr < 0 || sr >= h as isize || c_lo >= c_hi {
@@ -190,10 +185,7 @@ pub fn pixel_shuffle(z: Tensor<4>, s: usize, p: usize, out_size: [usize; 2], rel
 pub fn relu<const D: usize>(x: Tensor<D>) -> Tensor<D> {
     let device = x.device();
     let mut data = values(x);
-    data.as_mut_slice::<f32>()
-        .expect("the nets compute in f32")
-        .iter_mut()
-        .for_each(|v| *v = v.max(0.0));
+    data.as_mut_slice::<f32>().expect("the nets compute in f32").iter_mut().for_each(|v| *v = v.max(0.0));
     Tensor::from_data(data, &device)
 }
 
@@ -245,22 +237,203 @@ pub fn phase_heads(
                             }
                         }
                     }
-                    for a in 0..lh {
-                        let r = a * s + ph;
-                        if r >= hh {
-                            break;
-                        }
-                        let row = &mut dst[r * hw..(r + 1) * hw];
-                        for (bb, v) in acc[a * lw..(a + 1) * lw].iter().enumerate() {
-                            let c = bb * s + pw;
-                            if c < hw {
-                                row[c] = *v;
-                            }
-                        }
-                    }
+                    scatter_phase(&acc, lw, dst, [hh, hw], s, [ph, pw]);
                 }
             }
         }
     }
     tensor(out, [n, co, hh, hw], &device)
+}
+
+/// Max pooling with `-inf` padding (PyTorch's), `x [n, c, h, w]`.
+pub fn max_pool2d(x: Tensor<4>, k: usize, stride: usize, pad: usize) -> Tensor<4> {
+    let device = x.device();
+    let [n, c, h, w] = x.dims();
+    let oh = (h + 2 * pad - k) / stride + 1;
+    let ow = (w + 2 * pad - k) / stride + 1;
+    let data = values(x);
+    let x = slice(&data);
+    let mut out = vec![f32::NEG_INFINITY; n * c * oh * ow];
+    for (plane, dst) in x.chunks_exact(h * w).zip(out.chunks_exact_mut(oh * ow)) {
+        for r in 0..oh {
+            let drow = &mut dst[r * ow..(r + 1) * ow];
+            for i in 0..k {
+                let sr = (r * stride + i) as isize - pad as isize;
+                if sr < 0 || sr >= h as isize {
+                    continue;
+                }
+                let srow = &plane[sr as usize * w..(sr as usize + 1) * w];
+                if pad == 0 && stride == k {
+                    for (d, win) in drow.iter_mut().zip(srow.chunks_exact(k)) {
+                        *d = win.iter().fold(*d, |m, v| m.max(*v));
+                    }
+                    continue;
+                }
+                for (cix, d) in drow.iter_mut().enumerate() {
+                    let c0 = (cix * stride) as isize - pad as isize;
+                    let lo = c0.max(0) as usize;
+                    let hi = ((c0 + k as isize).max(0) as usize).min(w);
+                    *d = srow[lo..hi].iter().fold(*d, |m, v| m.max(*v));
+                }
+            }
+        }
+    }
+    tensor(out, [n, c, oh, ow], &device)
+}
+
+/// Inference batch norm (running statistics) of `x [n, c, ...]`, then ReLU on request:
+/// `y = (x − mean) / sqrt(var + eps) · gamma + beta`.
+pub fn batch_norm(x: Tensor<4>, norm: &burn::nn::BatchNorm, relu: bool) -> Tensor<4> {
+    let device = x.device();
+    let dims = x.dims();
+    let plane = dims[2] * dims[3];
+    let get = |t: Tensor<1>| values(t).try_into_vec::<f32>().expect("the nets compute in f32");
+    let (gamma, beta) = (get(norm.gamma.val()), get(norm.beta.val()));
+    let (mean, var) = (get(norm.running_mean.value()), get(norm.running_var.value()));
+    let mut data = values(x);
+    let v = data.as_mut_slice::<f32>().expect("the nets compute in f32");
+    for (i, p) in v.chunks_exact_mut(plane).enumerate() {
+        let ch = i % dims[1];
+        let scale = gamma[ch] / (var[ch] + norm.epsilon as f32).sqrt();
+        let shift = beta[ch] - mean[ch] * scale;
+        if relu {
+            p.iter_mut().for_each(|x| *x = (*x * scale + shift).max(0.0));
+        } else {
+            p.iter_mut().for_each(|x| *x = *x * scale + shift);
+        }
+    }
+    Tensor::from_data(data, &device)
+}
+
+/// [`phase_heads`] straight from the transposed conv's phases `z [n, ct·s·s, zh, zw]` with
+/// the heads' weight `wh [co, ct, kh, kw]`, no GEMM: for few channels (`ct`) the GEMM's output,
+/// `kh·kw·co` planes per phase, costs more memory traffic than the multiply-adds it saves.
+#[allow(clippy::too_many_arguments)]
+pub fn phase_heads_direct(
+    z: Tensor<4>,
+    wh: Tensor<4>,
+    s: usize,
+    q0: usize,
+    out_size: [usize; 2],
+    bias: Tensor<1>,
+) -> Tensor<4> {
+    let device = z.device();
+    let [n, c, zh, zw] = z.dims();
+    let [co, ct, kh, kw] = wh.dims();
+    debug_assert_eq!(c, ct * s * s);
+    let [hh, hw] = out_size;
+    let (lh, lw) = (hh.div_ceil(s), hw.div_ceil(s));
+    let wh = values(wh).try_into_vec::<f32>().expect("the nets compute in f32");
+    let bias = values(bias);
+    let bias = slice(&bias);
+    let data = values(z);
+    let z = slice(&data);
+    let plane = zh * zw;
+    let mut out = vec![0.0f32; n * co * hh * hw];
+    let mut acc = vec![0.0f32; lh * lw];
+    for b in 0..n {
+        for o in 0..co {
+            let dst = &mut out[(b * co + o) * hh * hw..][..hh * hw];
+            for ph in 0..s {
+                for pw in 0..s {
+                    acc.fill(bias[o]);
+                    for di in 0..kh {
+                        for dj in 0..kw {
+                            let (rh, rw) = ((ph + di) % s, (pw + dj) % s);
+                            let (qh, qw) = (q0 + (ph + di) / s, q0 + (pw + dj) / s);
+                            for ch in 0..ct {
+                                let wv = wh[((o * ct + ch) * kh + di) * kw + dj];
+                                let src = &z[((b * ct + ch) * s * s + rh * s + rw) * plane..][..plane];
+                                for a in 0..lh {
+                                    let srow = &src[(qh + a) * zw + qw..][..lw];
+                                    for (d, v) in acc[a * lw..(a + 1) * lw].iter_mut().zip(srow) {
+                                        *d += wv * *v;
+                                    }
+                                }
+                            }
+                        }
+                    }
+                    scatter_phase(&acc, lw, dst, [hh, hw], s, [ph, pw]);
+                }
+            }
+        }
+    }
+    tensor(out, [n, co, hh, hw], &device)
+}
+
+/// Writes one output phase `(ph, pw)` (rows `a·s + ph`, columns `b·s + pw`) of an image.
+fn scatter_phase(acc: &[f32], lw: usize, dst: &mut [f32], size: [usize; 2], s: usize, phase: [usize; 2]) {
+    let [hh, hw] = size;
+    for (a, arow) in acc.chunks_exact(lw).enumerate() {
+        let r = a * s + phase[0];
+        if r >= hh {
+            break;
+        }
+        let row = &mut dst[r * hw..(r + 1) * hw];
+        for (bb, v) in arow.iter().enumerate() {
+            let c = bb * s + phase[1];
+            if c < hw {
+                row[c] = *v;
+            }
+        }
+    }
+}
+
+/// A dense block's growing concatenation kept in one host buffer: each layer reads the
+/// normalised channels so far and its output is written in place after them, instead of a
+/// new concatenation (and a copy of everything before) per layer.
+pub struct DenseBuffer {
+    v: Vec<f32>,
+    n: usize,
+    used: usize,
+    total: usize,
+    hw: [usize; 2],
+    device: Device,
+}
+
+impl DenseBuffer {
+    /// Room for `total` channels, starting with `x [n, c, h, w]`.
+    pub fn new(x: Tensor<4>, total: usize) -> Self {
+        let device = x.device();
+        let [n, c, h, w] = x.dims();
+        let data = values(x);
+        let x = slice(&data);
+        let mut v = vec![0.0f32; n * total * h * w];
+        for b in 0..n {
+            v[b * total * h * w..][..c * h * w].copy_from_slice(&x[b * c * h * w..][..c * h * w]);
+        }
+        Self { v, n, used: c, total, hw: [h, w], device }
+    }
+
+    /// Batch norm (inference) and ReLU of the channels so far, `[n, used, h, w]`.
+    pub fn normalised(&self, norm: &burn::nn::BatchNorm) -> Tensor<4> {
+        let [h, w] = self.hw;
+        let plane = h * w;
+        let mut out = Vec::with_capacity(self.n * self.used * plane);
+        for b in 0..self.n {
+            out.extend_from_slice(&self.v[b * self.total * plane..][..self.used * plane]);
+        }
+        let x = tensor(out, [self.n, self.used, h, w], &self.device);
+        batch_norm(x, norm, true)
+    }
+
+    /// Appends a stride-1 "same" conv's output, given as its per-tap GEMM output
+    /// `y [n, kh·kw·co, h, w]` (see [`shift_sum`]) and bias.
+    pub fn append_shifted(&mut self, y: Tensor<4>, k: [usize; 2], co: usize, bias: Tensor<1>) {
+        let [h, w] = self.hw;
+        let out = shift_sum(y, k, co, (k[0] / 2, k[1] / 2), [h, w], bias, false);
+        let data = values(out);
+        let o = slice(&data);
+        for b in 0..self.n {
+            self.v[(b * self.total + self.used) * h * w..][..co * h * w]
+                .copy_from_slice(&o[b * co * h * w..][..co * h * w]);
+        }
+        self.used += co;
+    }
+
+    pub fn into_tensor(self) -> Tensor<4> {
+        let [h, w] = self.hw;
+        debug_assert_eq!(self.used, self.total);
+        tensor(self.v, [self.n, self.total, h, w], &self.device)
+    }
 }

@@ -7,9 +7,9 @@ pub mod error;
 pub mod ggcnn;
 pub mod ggcnn2;
 pub mod hggcnn;
+pub mod host;
 pub mod init;
 pub mod input;
-pub mod host;
 pub mod layers;
 pub mod ops;
 pub mod registry;
@@ -25,5 +25,5 @@ pub mod weights;
 
 pub use postprocess::{GraspCandidate, GraspMaps, PeakParams};
 pub use source::NetGraspSource;
-pub mod train;
 pub mod import;
+pub mod train;

@@ -20,8 +20,8 @@ use super::host;
 
 use burn::tensor::activation::relu;
 use burn::tensor::module::{conv2d as burn_conv2d, conv_transpose2d as burn_conv_transpose2d};
-use burn::tensor::ops::{ConvOptions, ConvTransposeOptions};
 use burn::tensor::ops::PadMode;
+use burn::tensor::ops::{ConvOptions, ConvTransposeOptions};
 use burn::tensor::{s, Tensor, TensorData};
 
 static FAST: AtomicBool = AtomicBool::new(true);
@@ -69,11 +69,7 @@ pub fn conv_transpose2d(x: Tensor<4>, w: Tensor<4>, b: Tensor<1>, s: ConvTSpec) 
     if s.stride > 1 && host::enabled(&x.device()) {
         return conv_transpose2d_subpixel_host(x, w, b, s);
     }
-    let y = if fast() {
-        conv_transpose2d_fast(x, w, b, s)
-    } else {
-        conv_transpose2d_stock(x, w, b, s)
-    };
+    let y = if fast() { conv_transpose2d_fast(x, w, b, s) } else { conv_transpose2d_stock(x, w, b, s) };
     if s.relu {
         relu(y)
     } else {
@@ -484,6 +480,9 @@ pub fn conv_transpose2d_then_shift(
     }
     let host = host::enabled(&z.device());
     let z = activate(z, st.relu);
+    if host && ct <= 8 {
+        return Some(host::phase_heads_direct(z, wh, s, q0, [hh, hw], bh));
+    }
     let taps = wh.permute([2, 3, 0, 1]).reshape([1, kh * kw * co, ct]);
     let y = taps.matmul(z.reshape([n, ct, s * s * zh * zw]));
     if host {
@@ -509,10 +508,12 @@ pub fn conv_transpose2d_then_shift(
             phases.push(acc.expect("at least one tap").reshape([n, co, 1, lq_h * lq_w]));
         }
     }
-    let out = Tensor::cat(phases, 2)
-        .reshape([n, co, s, s, lq_h, lq_w])
-        .permute([0, 1, 4, 2, 5, 3])
-        .reshape([n, co, lq_h * s, lq_w * s]);
+    let out = Tensor::cat(phases, 2).reshape([n, co, s, s, lq_h, lq_w]).permute([0, 1, 4, 2, 5, 3]).reshape([
+        n,
+        co,
+        lq_h * s,
+        lq_w * s,
+    ]);
     let out = if (lq_h * s, lq_w * s) == (hh, hw) { out } else { out.slice([0..n, 0..co, 0..hh, 0..hw]) };
     Some(out + bh.reshape([1, co, 1, 1]))
 }
@@ -536,7 +537,8 @@ fn subpixel_phases(x: Tensor<4>, w: Tensor<4>, b: Tensor<1>, s: ConvTSpec) -> (T
     let device = w.device();
     let flat = Tensor::cat(vec![w.reshape([cin * cout * k * k]), Tensor::zeros([1], &device)], 0);
     let idx = subpixel_index(cin, cout, k, st, t);
-    let idx_t = Tensor::<1, burn::tensor::Int>::from_data(TensorData::new(idx, [cout * st * st * cin * t * t]), &device);
+    let idx_t =
+        Tensor::<1, burn::tensor::Int>::from_data(TensorData::new(idx, [cout * st * st * cin * t * t]), &device);
     let wk = flat.select(0, idx_t).reshape([cout * st * st, cin, t, t]);
     let bk = b.reshape([cout, 1]).expand([cout, st * st]).reshape([cout * st * st]);
 
@@ -558,9 +560,30 @@ fn conv_transpose2d_subpixel(x: Tensor<4>, w: Tensor<4>, b: Tensor<1>, s: ConvTS
     let [_, c, zh, zw] = z.dims();
     let cout = c / (st * st);
     // Pixel shuffle: [n, cout, st, st, zh, zw] -> [n, cout, zh, st, zw, st].
-    let y = z
-        .reshape([n, cout, st, st, zh, zw])
-        .permute([0, 1, 4, 2, 5, 3])
-        .reshape([n, cout, zh * st, zw * st]);
+    let y = z.reshape([n, cout, st, st, zh, zw]).permute([0, 1, 4, 2, 5, 3]).reshape([n, cout, zh * st, zw * st]);
     y.slice([0..n, 0..cout, s.padding..s.padding + oh, s.padding..s.padding + ow])
+}
+
+/// Max pooling (kernel `k`, stride, `-inf` padding): the host kernel where it runs, else Burn's.
+pub fn max_pool2d(x: Tensor<4>, k: usize, stride: usize, pad: usize) -> Tensor<4> {
+    if host::enabled(&x.device()) {
+        return host::max_pool2d(x, k, stride, pad);
+    }
+    burn::tensor::module::max_pool2d(
+        x,
+        burn::tensor::ops::MaxPoolOptions::new([k, k]).with_stride([stride, stride]).with_padding([pad, pad]),
+    )
+}
+
+/// A batch norm layer, then ReLU on request; one host pass where the host kernels run.
+pub fn batch_norm(norm: &burn::nn::BatchNorm, x: Tensor<4>, relu_after: bool) -> Tensor<4> {
+    if host::enabled(&x.device()) {
+        return host::batch_norm(x, norm, relu_after);
+    }
+    let y = norm.forward(x);
+    if relu_after {
+        relu(y)
+    } else {
+        y
+    }
 }

@@ -14,8 +14,9 @@ use super::NetError;
 /// Input side length every net is specified and measured at.
 pub const INPUT_SIZE: usize = 300;
 
-/// The grasp net the project ships as its default (chosen by the benchmark in NETS_NOTES.md).
-pub const DEFAULT_NET: &str = "ggcnn";
+/// The grasp net the project ships as its default: the most accurate shipped net
+/// (weights/README.md) and the fastest on one core (docs/networks.md); `make run` uses it.
+pub const DEFAULT_NET: &str = SHIPPED_HGGCNN;
 
 /// The HGG-CNN configuration the project ships (the full net is too slow for a 50 Hz loop on CPU).
 pub const SHIPPED_HGGCNN: &str = "hggcnn-s";

@@ -19,13 +19,13 @@ fn wgpu_without_the_feature_is_a_clear_error() {
 
 #[cfg(feature = "wgpu")]
 #[test]
-fn cpu_and_wgpu_agree_within_1e_4() {
+fn every_net_agrees_on_cpu_and_wgpu_within_1e_4() {
     use burn::tensor::{Tensor, TensorData};
     use graspsim::nets::{build, registry};
     let cpu = Backend::Cpu.device().unwrap();
     let gpu = Backend::Wgpu.device().expect("a wgpu adapter (lavapipe: apt-get install mesa-vulkan-drivers)");
     let v: Vec<f32> = (0..300 * 300).map(|i| ((i % 331) as f32 * 0.03).sin() * 0.2).collect();
-    for name in ["ggcnn", "ggcnn2", registry::SHIPPED_HGGCNN] {
+    for name in registry::names() {
         let run = |d: &burn::tensor::Device| {
             let net = build(name, d, 4).unwrap();
             let x = Tensor::<4>::from_data(TensorData::new(v.clone(), [1, 1, 300, 300]), d);

@@ -39,39 +39,58 @@ fn tensor<const D: usize>(v: Vec<f32>, shape: [usize; D], device: &Device) -> Te
     Tensor::from_data(TensorData::new(v, shape), device)
 }
 
-/// Zero-padded im2col with a trailing row of ones (the bias folds into the GEMM):
-/// `x [n, c, h, w]` → `[n, kh·kw·c + 1, oh·ow]`, rows ordered (tap, channel) like a weight
-/// permuted to `[co, kh, kw, c]`.
-pub fn im2col(x: Tensor<4>, k: [usize; 2], stride: usize, pad: [(usize, usize); 2], dil: usize) -> Tensor<3> {
-    let device = x.device();
-    let [n, c, h, w] = x.dims();
-    let [kh, kw] = k;
-    let oh = (h + pad[0].0 + pad[0].1 - dil * (kh - 1) - 1) / stride + 1;
-    let ow = (w + pad[1].0 + pad[1].1 - dil * (kw - 1) - 1) / stride + 1;
-    let rows = kh * kw * c + 1;
-    let data = values(x);
-    let x = slice(&data);
-    let mut out = vec![0.0f32; n * rows * oh * ow];
-    for (b, cols) in out.chunks_exact_mut(rows * oh * ow).enumerate() {
-        let xb = &x[b * c * h * w..(b + 1) * c * h * w];
+/// The geometry of one convolution: input `c`×`h`×`w`, kernel, stride, padding, dilation.
+#[derive(Clone, Copy, Debug)]
+struct Geom {
+    c: usize,
+    h: usize,
+    w: usize,
+    k: [usize; 2],
+    stride: usize,
+    pad: [(usize, usize); 2],
+    dil: usize,
+    oh: usize,
+    ow: usize,
+}
+
+impl Geom {
+    fn new(dims: [usize; 4], k: [usize; 2], stride: usize, pad: [(usize, usize); 2], dil: usize) -> Self {
+        let [_, c, h, w] = dims;
+        let oh = (h + pad[0].0 + pad[0].1 - dil * (k[0] - 1) - 1) / stride + 1;
+        let ow = (w + pad[1].0 + pad[1].1 - dil * (k[1] - 1) - 1) / stride + 1;
+        Self { c, h, w, k, stride, pad, dil, oh, ow }
+    }
+
+    /// Column-matrix rows: one per (tap, channel), plus the row of ones.
+    fn rows(&self) -> usize {
+        self.k[0] * self.k[1] * self.c + 1
+    }
+
+    /// Fills `cols` (`[rows, (r1 − r0)·ow]`, zeroed) with the columns of output rows `r0..r1`
+    /// of one image `x [c, h, w]`.
+    fn fill_cols(&self, x: &[f32], r0: usize, r1: usize, cols: &mut [f32]) {
+        let Geom { c, h, w, k: [kh, kw], stride, pad, dil, ow, .. } = *self;
+        let len = (r1 - r0) * ow;
         for i in 0..kh {
             for j in 0..kw {
+                // Output columns whose source column lies inside the image.
+                let off = (j * dil) as isize - pad[1].0 as isize;
+                let c_lo = if off >= 0 { 0 } else { ((-off) as usize).div_ceil(stride) };
+                let c_hi = if w as isize > off { ((w as isize - off) as usize).div_ceil(stride).min(ow) } else { 0 };
+                if c_lo >= c_hi {
+                    continue;
+                }
+                let s0 = (c_lo * stride) as isize + off;
                 for ch in 0..c {
-                    let row = &mut cols[((i * kw + j) * c + ch) * oh * ow..][..oh * ow];
-                    let plane = &xb[ch * h * w..(ch + 1) * h * w];
-                    // Output columns whose source column lies inside the image.
-                    let off = (j * dil) as isize - pad[1].0 as isize;
-                    let c_lo = if off >= 0 { 0 } else { ((-off) as usize).div_ceil(stride) };
-                    let c_hi =
-                        if w as isize > off { ((w as isize - off) as usize).div_ceil(stride).min(ow) } else { 0 };
-                    for r in 0..oh {
+                    let row = &mut cols[((i * kw + j) * c + ch) * len..][..len];
+                    let plane = &x[ch * h * w..(ch + 1) * h * w];
+                    for r in r0..r1 {
                         let sr = (r * stride + i * dil) as isize - pad[0].0 as isize;
-                        if sr < 0 || sr >= h as isize || c_lo >= c_hi {
+                        if sr < 0 || sr >= h as isize {
                             continue;
                         }
                         let src = &plane[sr as usize * w..(sr as usize + 1) * w];
-                        let dst = &mut row[r * ow + c_lo..r * ow + c_hi];
-                        let s0 = (c_lo * stride) as isize + off;
+                        let dst = &mut row[(r - r0) * ow + c_lo..(r - r0) * ow + c_hi];
                         if stride == 1 {
                             dst.copy_from_slice(&src[s0 as usize..s0 as usize + dst.len()]);
                         } else {
@@ -83,9 +102,67 @@ pub fn im2col(x: Tensor<4>, k: [usize; 2], stride: usize, pad: [(usize, usize); 
                 }
             }
         }
-        cols[(rows - 1) * oh * ow..].fill(1.0);
+        cols[(self.rows() - 1) * len..][..len].fill(1.0);
     }
-    tensor(out, [n, rows, oh * ow], &device)
+}
+
+/// Zero-padded im2col with a trailing row of ones (the bias folds into the GEMM):
+/// `x [n, c, h, w]` → `[n, kh·kw·c + 1, oh·ow]`, rows ordered (tap, channel) like a weight
+/// permuted to `[co, kh, kw, c]`.
+pub fn im2col(x: Tensor<4>, k: [usize; 2], stride: usize, pad: [(usize, usize); 2], dil: usize) -> Tensor<3> {
+    let device = x.device();
+    let g = Geom::new(x.dims(), k, stride, pad, dil);
+    let n = x.dims()[0];
+    let data = values(x);
+    let x = slice(&data);
+    let per = g.rows() * g.oh * g.ow;
+    let mut out = vec![0.0f32; n * per];
+    for (b, cols) in out.chunks_exact_mut(per).enumerate() {
+        g.fill_cols(&x[b * g.c * g.h * g.w..][..g.c * g.h * g.w], 0, g.oh, cols);
+    }
+    tensor(out, [n, g.rows(), g.oh * g.ow], &device)
+}
+
+/// Column matrices up to this many floats (1 MiB, half this core's L2) are built whole; bigger ones in bands of
+/// output rows, so that a band stays in cache between its packing and its GEMM.
+const BAND_FLOATS: usize = 1 << 18;
+
+/// Convolution as im2col + GEMM in bands of output rows, for any stride and dilation:
+/// `wm [co, kh·kw·c + 1]` is the weight permuted to (tap, channel) order with the bias as its
+/// last column. Needs no column matrix bigger than a band.
+pub fn conv2d_banded(
+    x: Tensor<4>,
+    wm: Tensor<2>,
+    k: [usize; 2],
+    stride: usize,
+    pad: [(usize, usize); 2],
+    dil: usize,
+) -> Tensor<4> {
+    let device = x.device();
+    let g = Geom::new(x.dims(), k, stride, pad, dil);
+    let n = x.dims()[0];
+    let co = wm.dims()[0];
+    let rows = g.rows();
+    let band = (BAND_FLOATS / (rows * g.ow)).clamp(1, g.oh);
+    let wm = wm.reshape([1, co, rows]);
+    let data = values(x);
+    let x = slice(&data);
+    let mut out = vec![0.0f32; n * co * g.oh * g.ow];
+    for b in 0..n {
+        let xb = &x[b * g.c * g.h * g.w..][..g.c * g.h * g.w];
+        for r0 in (0..g.oh).step_by(band) {
+            let r1 = (r0 + band).min(g.oh);
+            let len = (r1 - r0) * g.ow;
+            let mut cols = vec![0.0f32; rows * len];
+            g.fill_cols(xb, r0, r1, &mut cols);
+            let y = wm.clone().matmul(tensor(cols, [1, rows, len], &device));
+            let y = values(y);
+            for (o, src) in slice(&y).chunks_exact(len).enumerate() {
+                out[((b * co + o) * g.oh + r0) * g.ow..][..len].copy_from_slice(src);
+            }
+        }
+    }
+    tensor(out, [n, co, g.oh, g.ow], &device)
 }
 
 /// Shifted-window sum: `y [n, kh·kw·co, h, w]` holds one GEMM output per tap (tap-major);

@@ -142,6 +142,13 @@ pub fn conv2d_padded(
     let oh = (h + pad[0].0 + pad[0].1 - dil * (k - 1) - 1) / stride + 1;
     let ow = (wd + pad[1].0 + pad[1].1 - dil * (k - 1) - 1) / stride + 1;
     let mut path = choose_path(ci, co, k, stride, dil, oh * ow);
+    if host::enabled(&x.device()) && matches!(path, ConvPath::Backend | ConvPath::SpaceToDepth) && k > 1 {
+        // On the host the shapes left to the backend pack their columns band by band (no
+        // column matrix beyond a band) for one GEMM per band: GG-CNN2's f0 13 -> 6 ms, f18
+        // 20 -> 7.7 ms, f2 29 -> 24 ms, f12 5.9 -> 4.1 ms (examples/micro.rs shapes, 1 thread).
+        let wm = Tensor::cat(vec![w.permute([0, 2, 3, 1]).reshape([co, ci * k * k]), b.reshape([co, 1])], 1);
+        return host::conv2d_banded(x, wm, [k, k], stride, pad, dil);
+    }
     if x.device().is_autodiff() && matches!(path, ConvPath::Im2col | ConvPath::Polyphase) && k > 1 {
         // In training (batch 8) these two lose to the backend: the backward of k² (or s²)
         // slices of one tensor materialises that many input-sized gradients

@@ -81,6 +81,7 @@ const CONV_CASES: &[(usize, usize, usize, usize, usize, usize, usize)] = &[
     (12, 4, 5, 1, 2, 1, 100), // GG-CNN2 f2-like: space-to-depth
     (8, 3, 7, 1, 3, 1, 100),  // space-to-depth, k=7
     (16, 4, 1, 1, 0, 1, 7),  // 1x1
+    (16, 8, 5, 1, 4, 2, 40),  // dilated, input-heavy: backend (on the host: three bands of columns)
 ];
 
 #[test]

@@ -12,6 +12,7 @@
 use std::sync::atomic::{AtomicBool, Ordering};
 
 use burn::tensor::{Device, Tensor, TensorData};
+use rayon::prelude::*;
 
 static HOST: AtomicBool = AtomicBool::new(true);
 
@@ -147,19 +148,24 @@ pub fn conv2d_banded(
     let wm = wm.reshape([1, co, rows]);
     let data = values(x);
     let x = slice(&data);
-    let mut out = vec![0.0f32; n * co * g.oh * g.ow];
-    for b in 0..n {
-        let xb = &x[b * g.c * g.h * g.w..][..g.c * g.h * g.w];
-        for r0 in (0..g.oh).step_by(band) {
+    // Bands are independent: they run on the thread pool (one GEMM each, too small for the
+    // GEMM's own threading), and are copied into place in order.
+    let jobs: Vec<(usize, usize)> =
+        (0..n).flat_map(|b| (0..g.oh).step_by(band).map(move |r0| (b, r0))).collect();
+    let bands: Vec<TensorData> = jobs
+        .par_iter()
+        .map(|&(b, r0)| {
             let r1 = (r0 + band).min(g.oh);
-            let len = (r1 - r0) * g.ow;
-            let mut cols = vec![0.0f32; rows * len];
-            g.fill_cols(xb, r0, r1, &mut cols);
-            let y = wm.clone().matmul(tensor(cols, [1, rows, len], &device));
-            let y = values(y);
-            for (o, src) in slice(&y).chunks_exact(len).enumerate() {
-                out[((b * co + o) * g.oh + r0) * g.ow..][..len].copy_from_slice(src);
-            }
+            let mut cols = vec![0.0f32; rows * (r1 - r0) * g.ow];
+            g.fill_cols(&x[b * g.c * g.h * g.w..][..g.c * g.h * g.w], r0, r1, &mut cols);
+            values(wm.clone().matmul(tensor(cols, [1, rows, (r1 - r0) * g.ow], &device)))
+        })
+        .collect();
+    let mut out = vec![0.0f32; n * co * g.oh * g.ow];
+    for (&(b, r0), y) in jobs.iter().zip(&bands) {
+        let len = ((r0 + band).min(g.oh) - r0) * g.ow;
+        for (o, src) in slice(y).chunks_exact(len).enumerate() {
+            out[((b * co + o) * g.oh + r0) * g.ow..][..len].copy_from_slice(src);
         }
     }
     tensor(out, [n, co, g.oh, g.ow], &device)

@@ -28,7 +28,7 @@ pub fn enabled(device: &Device) -> bool {
 }
 
 /// The tensor's values, row-major (no copy when the tensor is contiguous and unshared).
-pub fn values<const D: usize>(t: Tensor<D>) -> TensorData {
+fn values<const D: usize>(t: Tensor<D>) -> TensorData {
     t.into_data()
 }
 

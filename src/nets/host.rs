@@ -107,44 +107,39 @@ impl Geom {
     }
 }
 
-/// Zero-padded im2col with a trailing row of ones (the bias folds into the GEMM):
-/// `x [n, c, h, w]` → `[n, kh·kw·c + 1, oh·ow]`, rows ordered (tap, channel) like a weight
-/// permuted to `[co, kh, kw, c]`.
-pub fn im2col(x: Tensor<4>, k: [usize; 2], stride: usize, pad: [(usize, usize); 2], dil: usize) -> Tensor<3> {
-    let device = x.device();
-    let g = Geom::new(x.dims(), k, stride, pad, dil);
-    let n = x.dims()[0];
-    let data = values(x);
-    let x = slice(&data);
-    let per = g.rows() * g.oh * g.ow;
-    let mut out = vec![0.0f32; n * per];
-    for (b, cols) in out.chunks_exact_mut(per).enumerate() {
-        g.fill_cols(&x[b * g.c * g.h * g.w..][..g.c * g.h * g.w], 0, g.oh, cols);
-    }
-    tensor(out, [n, g.rows(), g.oh * g.ow], &device)
+/// How much of the column matrix [`conv2d_columns`] packs at a time.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Bands {
+    /// The whole matrix, one GEMM (small matrices: the GEMM runs best on long rows).
+    Whole,
+    /// Bands of output rows of at most 1 MiB of columns (half this core's L2), so a band stays in
+    /// cache between its packing and its GEMM; the bands run on the thread pool.
+    Cached,
 }
 
-/// Column matrices up to this many floats (1 MiB, half this core's L2) are built whole; bigger ones in bands of
-/// output rows, so that a band stays in cache between its packing and its GEMM.
 const BAND_FLOATS: usize = 1 << 18;
 
-/// Convolution as im2col + GEMM in bands of output rows, for any stride and dilation:
-/// `wm [co, kh·kw·c + 1]` is the weight permuted to (tap, channel) order with the bias as its
-/// last column. Needs no column matrix bigger than a band.
-pub fn conv2d_banded(
+/// Convolution as zero-padded im2col + GEMM, for any stride and dilation: `wm [co, kh·kw·c + 1]`
+/// is the weight permuted to (tap, channel) order with the bias as its last column (the
+/// columns end with a row of ones).
+pub fn conv2d_columns(
     x: Tensor<4>,
     wm: Tensor<2>,
     k: [usize; 2],
     stride: usize,
     pad: [(usize, usize); 2],
     dil: usize,
+    bands: Bands,
 ) -> Tensor<4> {
     let device = x.device();
     let g = Geom::new(x.dims(), k, stride, pad, dil);
     let n = x.dims()[0];
     let co = wm.dims()[0];
     let rows = g.rows();
-    let band = (BAND_FLOATS / (rows * g.ow)).clamp(1, g.oh);
+    let band = match bands {
+        Bands::Whole => g.oh,
+        Bands::Cached => (BAND_FLOATS / (rows * g.ow)).clamp(1, g.oh),
+    };
     let wm = wm.reshape([1, co, rows]);
     let data = values(x);
     let x = slice(&data);

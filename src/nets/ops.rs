@@ -146,8 +146,7 @@ pub fn conv2d_padded(
         // On the host the shapes left to the backend pack their columns band by band (no
         // column matrix beyond a band) for one GEMM per band: GG-CNN2's f0 13 -> 6 ms, f18
         // 20 -> 7.7 ms, f2 29 -> 24 ms, f12 5.9 -> 4.1 ms (examples/micro.rs shapes, 1 thread).
-        let wm = Tensor::cat(vec![w.permute([0, 2, 3, 1]).reshape([co, ci * k * k]), b.reshape([co, 1])], 1);
-        return host::conv2d_banded(x, wm, [k, k], stride, pad, dil);
+        return host::conv2d_columns(x, tap_major(w, b), [k, k], stride, pad, dil, host::Bands::Cached);
     }
     if x.device().is_autodiff() && matches!(path, ConvPath::Im2col | ConvPath::Polyphase) && k > 1 {
         // In training (batch 8) these two lose to the backend: the backward of k² (or s²)
@@ -337,10 +336,7 @@ pub fn conv2d_im2col(
     let oh = (hp - dil * (kh - 1) - 1) / stride + 1;
     let ow = (wp - dil * (kw - 1) - 1) / stride + 1;
     if host::enabled(&x.device()) && !(kh == 1 && kw == 1 && stride == 1) {
-        let cols = host::im2col(x, [kh, kw], stride, pad, dil);
-        let k_all = c * kh * kw + 1;
-        let wm = Tensor::cat(vec![w.permute([0, 2, 3, 1]).reshape([co, k_all - 1]), b.reshape([co, 1])], 1);
-        return wm.reshape([1, co, k_all]).matmul(cols).reshape([n, co, oh, ow]);
+        return host::conv2d_columns(x, tap_major(w, b), [kh, kw], stride, pad, dil, host::Bands::Whole);
     }
     let x = if pad == [(0, 0), (0, 0)] { x } else { x.pad([pad[0], pad[1]], PadMode::Constant(0.0)) };
     let cols = if kh == 1 && kw == 1 && stride == 1 {
@@ -363,13 +359,18 @@ pub fn conv2d_im2col(
         taps.push(Tensor::ones([n, oh * ow], &x.device()));
         let k_all = c * kh * kw + 1;
         let cols = Tensor::cat(taps, 1).reshape([n, kh * kw * c + 1, oh * ow]);
-        // Column order is (tap, channel) + bias; permute the weight to match.
-        let wm = Tensor::cat(vec![w.permute([0, 2, 3, 1]).reshape([co, k_all - 1]), b.reshape([co, 1])], 1);
-        return wm.reshape([1, co, k_all]).matmul(cols).reshape([n, co, oh, ow]);
+        return tap_major(w, b).reshape([1, co, k_all]).matmul(cols).reshape([n, co, oh, ow]);
     };
     let wm = w.reshape([1, co, c * kh * kw]);
     let y = wm.matmul(cols) + b.reshape([1, co, 1]);
     y.reshape([n, co, oh, ow])
+}
+
+/// The weight `[co, c, kh, kw]` as a GEMM operand for (tap, channel)-ordered columns with a
+/// trailing row of ones: `[co, kh·kw·c + 1]`, the bias as its last column.
+fn tap_major(w: Tensor<4>, b: Tensor<1>) -> Tensor<2> {
+    let [co, c, kh, kw] = w.dims();
+    Tensor::cat(vec![w.permute([0, 2, 3, 1]).reshape([co, kh * kw * c]), b.reshape([co, 1])], 1)
 }
 
 /// Burn's own transposed convolution (no activation).

@@ -286,14 +286,35 @@ pub fn phase_heads(
     let device = y.device();
     let [n, t, _] = y.dims();
     let [zh, zw] = grid;
+    let plane = zh * zw;
+    let bias = values(bias);
+    let data = values(y);
+    let y = slice(&data);
+    let out = phase_space(n, co, s, k, q0, out_size, slice(&bias), |acc, b, o, tap, r, q, lw| {
+        let src = &y[((b * t + tap * co + o) * s * s + r[0] * s + r[1]) * plane..][..plane];
+        add_window(acc, src, zw, q, lw, 1.0);
+    });
+    tensor(out, [n, co, out_size[0], out_size[1]], &device)
+}
+
+/// The loop both phase-space head kernels share: for every image `b`, head channel `o` and
+/// output phase `(ph, pw)`, the bias plus `taps(acc, b, o, tap, (rh, rw), (qh, qw), lw)` for each
+/// head tap `(di, dj)` — which reads phase `(rh, rw) = ((ph + di) mod s, (pw + dj) mod s)` from
+/// grid position `q0 + (ph + di) div s`, `q0 + (pw + dj) div s` — scattered into the image.
+#[allow(clippy::too_many_arguments)]
+fn phase_space(
+    n: usize,
+    co: usize,
+    s: usize,
+    k: [usize; 2],
+    q0: usize,
+    out_size: [usize; 2],
+    bias: &[f32],
+    mut taps: impl FnMut(&mut [f32], usize, usize, usize, [usize; 2], [usize; 2], usize),
+) -> Vec<f32> {
     let [kh, kw] = k;
     let [hh, hw] = out_size;
     let (lh, lw) = (hh.div_ceil(s), hw.div_ceil(s));
-    let bias = values(bias);
-    let bias = slice(&bias);
-    let data = values(y);
-    let y = slice(&data);
-    let plane = zh * zw;
     let mut out = vec![0.0f32; n * co * hh * hw];
     let mut acc = vec![0.0f32; lh * lw];
     for b in 0..n {
@@ -304,15 +325,9 @@ pub fn phase_heads(
                     acc.fill(bias[o]);
                     for di in 0..kh {
                         for dj in 0..kw {
-                            let (rh, rw) = ((ph + di) % s, (pw + dj) % s);
-                            let (qh, qw) = (q0 + (ph + di) / s, q0 + (pw + dj) / s);
-                            let src = &y[((b * t + (di * kw + dj) * co + o) * s * s + rh * s + rw) * plane..][..plane];
-                            for a in 0..lh {
-                                let srow = &src[(qh + a) * zw + qw..][..lw];
-                                for (d, v) in acc[a * lw..(a + 1) * lw].iter_mut().zip(srow) {
-                                    *d += *v;
-                                }
-                            }
+                            let r = [(ph + di) % s, (pw + dj) % s];
+                            let q = [q0 + (ph + di) / s, q0 + (pw + dj) / s];
+                            taps(&mut acc, b, o, di * kw + dj, r, q, lw);
                         }
                     }
                     scatter_phase(&acc, lw, dst, [hh, hw], s, [ph, pw]);
@@ -320,7 +335,17 @@ pub fn phase_heads(
             }
         }
     }
-    tensor(out, [n, co, hh, hw], &device)
+    out
+}
+
+/// Adds `w ·` the window of `acc`'s shape at row `q[0]`, column `q[1]` of a `zw`-wide plane.
+fn add_window(acc: &mut [f32], plane: &[f32], zw: usize, q: [usize; 2], lw: usize, w: f32) {
+    for (a, arow) in acc.chunks_exact_mut(lw).enumerate() {
+        let srow = &plane[(q[0] + a) * zw + q[1]..][..lw];
+        for (d, v) in arow.iter_mut().zip(srow) {
+            *d += w * *v;
+        }
+    }
 }
 
 /// Max pooling with `-inf` padding (PyTorch's), `x [n, c, h, w]`.
@@ -386,7 +411,6 @@ pub fn batch_norm(x: Tensor<4>, norm: &burn::nn::BatchNorm, relu: bool) -> Tenso
 /// [`phase_heads`] straight from the transposed conv's phases `z [n, ct·s·s, zh, zw]` with
 /// the heads' weight `wh [co, ct, kh, kw]`, no GEMM: for few channels (`ct`) the GEMM's output,
 /// `kh·kw·co` planes per phase, costs more memory traffic than the multiply-adds it saves.
-#[allow(clippy::too_many_arguments)]
 pub fn phase_heads_direct(
     z: Tensor<4>,
     wh: Tensor<4>,
@@ -399,44 +423,18 @@ pub fn phase_heads_direct(
     let [n, c, zh, zw] = z.dims();
     let [co, ct, kh, kw] = wh.dims();
     debug_assert_eq!(c, ct * s * s);
-    let [hh, hw] = out_size;
-    let (lh, lw) = (hh.div_ceil(s), hw.div_ceil(s));
+    let plane = zh * zw;
     let wh = values(wh).try_into_vec::<f32>().expect("the nets compute in f32");
     let bias = values(bias);
-    let bias = slice(&bias);
     let data = values(z);
     let z = slice(&data);
-    let plane = zh * zw;
-    let mut out = vec![0.0f32; n * co * hh * hw];
-    let mut acc = vec![0.0f32; lh * lw];
-    for b in 0..n {
-        for o in 0..co {
-            let dst = &mut out[(b * co + o) * hh * hw..][..hh * hw];
-            for ph in 0..s {
-                for pw in 0..s {
-                    acc.fill(bias[o]);
-                    for di in 0..kh {
-                        for dj in 0..kw {
-                            let (rh, rw) = ((ph + di) % s, (pw + dj) % s);
-                            let (qh, qw) = (q0 + (ph + di) / s, q0 + (pw + dj) / s);
-                            for ch in 0..ct {
-                                let wv = wh[((o * ct + ch) * kh + di) * kw + dj];
-                                let src = &z[((b * ct + ch) * s * s + rh * s + rw) * plane..][..plane];
-                                for a in 0..lh {
-                                    let srow = &src[(qh + a) * zw + qw..][..lw];
-                                    for (d, v) in acc[a * lw..(a + 1) * lw].iter_mut().zip(srow) {
-                                        *d += wv * *v;
-                                    }
-                                }
-                            }
-                        }
-                    }
-                    scatter_phase(&acc, lw, dst, [hh, hw], s, [ph, pw]);
-                }
-            }
+    let out = phase_space(n, co, s, [kh, kw], q0, out_size, slice(&bias), |acc, b, o, tap, r, q, lw| {
+        for ch in 0..ct {
+            let src = &z[((b * ct + ch) * s * s + r[0] * s + r[1]) * plane..][..plane];
+            add_window(acc, src, zw, q, lw, wh[(o * ct + ch) * kh * kw + tap]);
         }
-    }
-    tensor(out, [n, co, hh, hw], &device)
+    });
+    tensor(out, [n, co, out_size[0], out_size[1]], &device)
 }
 
 /// Writes one output phase `(ph, pw)` (rows `a·s + ph`, columns `b·s + pw`) of an image.

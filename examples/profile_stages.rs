@@ -1,8 +1,9 @@
-//! Stage timing of an HGG-CNN configuration (1 thread, min of 7): `cargo run --release --example profile_hgg -- hggcnn-s`
-use burn::tensor::activation::relu;
+//! Stage timing of GG-CNN or an HGG-CNN configuration at 300×300 (1 thread, min of 25):
+//! `cargo run --release --example profile_stages -- hggcnn-s` (or `-- ggcnn`)
 use burn::tensor::module::max_pool2d;
 use burn::tensor::ops::MaxPoolOptions;
 use burn::tensor::{Device, Distribution, Tensor};
+use graspsim::nets::layers::convt_then_heads;
 use graspsim::nets::{registry, AnyNet};
 use std::time::Instant;
 
@@ -22,7 +23,10 @@ fn main() {
     let name = std::env::args().nth(1).unwrap_or("hggcnn-s".into());
     let d = Device::flex();
     let net = registry::build(&name, &d, 0).unwrap();
-    let AnyNet::Hggcnn(h) = &net.model else { panic!("not an HGG-CNN") };
+    if let AnyNet::Ggcnn(g) = &net.model {
+        return ggcnn_stages(g, &d);
+    }
+    let AnyNet::Hggcnn(h) = &net.model else { panic!("not GG-CNN or an HGG-CNN") };
     let pool = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap();
     pool.install(|| {
         let x = Tensor::<4>::random([1, 1, 300, 300], Distribution::Default, &d);
@@ -88,5 +92,28 @@ fn main() {
         let e = h.encode(x.clone());
         println!("decode {:.2}", tm(|| h.decode(e.clone())));
         println!("total {:.2}", tm(|| h.forward(x.clone())));
+    });
+}
+
+fn ggcnn_stages(g: &graspsim::nets::ggcnn::GgCnn, d: &Device) {
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap();
+    pool.install(|| {
+        let x = Tensor::<4>::random([1, 1, 300, 300], Distribution::Default, d);
+        let c1 = g.conv1.forward(x.clone(), true);
+        let c2 = g.conv2.forward(c1.clone(), true);
+        let c3 = g.conv3.forward(c2.clone(), true);
+        let t1 = g.convt1.forward(c3.clone(), true);
+        let t2 = g.convt2.forward(t1.clone(), true);
+        println!(
+            "conv1 {:.2} conv2 {:.2} conv3 {:.2} convt1 {:.2} convt2 {:.2}",
+            tm(|| g.conv1.forward(x.clone(), true)),
+            tm(|| g.conv2.forward(c1.clone(), true)),
+            tm(|| g.conv3.forward(c2.clone(), true)),
+            tm(|| g.convt1.forward(c3.clone(), true)),
+            tm(|| g.convt2.forward(t1.clone(), true))
+        );
+        let heads = [&g.pos_output, &g.cos_output, &g.sin_output, &g.width_output];
+        println!("convt3+heads {:.2}", tm(|| convt_then_heads(&g.convt3, &heads, t2.clone())));
+        println!("total {:.2}", tm(|| g.forward(x.clone())));
     });
 }

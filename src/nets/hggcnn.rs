@@ -255,7 +255,7 @@ impl HggCnn {
         };
         let x = ops::batch_norm(&self.norm1, x, false);
         let mut x = ops::max_pool2d(x, 4, 4, 0);
-        if host::enabled(&x.device()) && !self.dense.is_empty() {
+        if host::enabled(&x.device()) {
             x = self.dense_host(x);
         } else {
             for layer in &self.dense {

@@ -168,58 +168,60 @@ pub fn conv2d_columns(
 
 /// Shifted-window sum: `y [n, kh·kw·co, h, w]` holds one GEMM output per tap (tap-major);
 /// returns `out[o, r, c] = bias[o] + Σ_taps y[tap·co + o, r + i − pt, c + j − pl]`, reading
-/// zeros outside `h`×`w`, for `r < oh`, `c < ow`; ReLU on request.
-#[allow(clippy::too_many_arguments)]
-pub fn shift_sum(
-    y: Tensor<4>,
-    k: [usize; 2],
-    co: usize,
-    pad: (usize, usize),
-    out_size: [usize; 2],
-    bias: Tensor<1>,
-    relu: bool,
-) -> Tensor<4> {
+/// zeros outside `h`×`w`, for `r < oh`, `c < ow`.
+pub fn shift_sum(y: Tensor<4>, k: [usize; 2], co: usize, pad: (usize, usize), out_size: [usize; 2], bias: Tensor<1>) -> Tensor<4> {
     let device = y.device();
     let [n, t, h, w] = y.dims();
-    let [kh, kw] = k;
-    debug_assert_eq!(t, kh * kw * co);
+    debug_assert_eq!(t, k[0] * k[1] * co);
     let [oh, ow] = out_size;
     let bias = values(bias);
-    let bias = slice(&bias);
     let data = values(y);
     let y = slice(&data);
     let mut out = vec![0.0f32; n * co * oh * ow];
     for (b, ob) in out.chunks_exact_mut(co * oh * ow).enumerate() {
-        for (o, plane) in ob.chunks_exact_mut(oh * ow).enumerate() {
-            plane.fill(bias[o]);
-            for i in 0..kh {
-                for j in 0..kw {
-                    let src = &y[((b * t) + (i * kw + j) * co + o) * h * w..][..h * w];
-                    let off = j as isize - pad.1 as isize;
-                    let c_lo = (-off).max(0) as usize;
-                    let c_hi = ((w as isize - off).max(0) as usize).min(ow);
-                    if c_lo >= c_hi {
+        shift_sum_image(&y[b * t * h * w..][..t * h * w], [h, w], k, pad, ow, slice(&bias), ob);
+    }
+    tensor(out, [n, co, oh, ow], &device)
+}
+
+/// [`shift_sum`] of one image's GEMM output `y [kh·kw·co, h, w]` into `out [co, oh, ow]`
+/// (`co` = `bias.len()`, `oh` from `out`'s length).
+fn shift_sum_image(
+    y: &[f32],
+    [h, w]: [usize; 2],
+    [kh, kw]: [usize; 2],
+    pad: (usize, usize),
+    ow: usize,
+    bias: &[f32],
+    out: &mut [f32],
+) {
+    let co = bias.len();
+    let oh = out.len() / (co * ow);
+    for (o, plane) in out.chunks_exact_mut(oh * ow).enumerate() {
+        plane.fill(bias[o]);
+        for i in 0..kh {
+            for j in 0..kw {
+                let src = &y[((i * kw + j) * co + o) * h * w..][..h * w];
+                let off = j as isize - pad.1 as isize;
+                let c_lo = (-off).max(0) as usize;
+                let c_hi = ((w as isize - off).max(0) as usize).min(ow);
+                if c_lo >= c_hi {
+                    continue;
+                }
+                for r in 0..oh {
+                    let sr = (r + i) as isize - pad.0 as isize;
+                    if sr < 0 || sr >= h as isize {
                         continue;
                     }
-                    for r in 0..oh {
-                        let sr = (r + i) as isize - pad.0 as isize;
-                        if sr < 0 || sr >= h as isize {
-                            continue;
-                        }
-                        let s = &src[sr as usize * w..(sr as usize + 1) * w];
-                        let s = &s[(c_lo as isize + off) as usize..(c_hi as isize + off) as usize];
-                        for (d, v) in plane[r * ow + c_lo..r * ow + c_hi].iter_mut().zip(s) {
-                            *d += *v;
-                        }
+                    let s = &src[sr as usize * w..(sr as usize + 1) * w];
+                    let s = &s[(c_lo as isize + off) as usize..(c_hi as isize + off) as usize];
+                    for (d, v) in plane[r * ow + c_lo..r * ow + c_hi].iter_mut().zip(s) {
+                        *d += *v;
                     }
                 }
             }
-            if relu {
-                plane.iter_mut().for_each(|v| *v = v.max(0.0));
-            }
         }
     }
-    tensor(out, [n, co, oh, ow], &device)
 }
 
 /// Pixel shuffle of sub-pixel phases with a crop and optional ReLU:
@@ -497,12 +499,13 @@ impl DenseBuffer {
     /// `y [n, kh·kw·co, h, w]` (see [`shift_sum`]) and bias.
     pub fn append_shifted(&mut self, y: Tensor<4>, k: [usize; 2], co: usize, bias: Tensor<1>) {
         let [h, w] = self.hw;
-        let out = shift_sum(y, k, co, (k[0] / 2, k[1] / 2), [h, w], bias, false);
-        let data = values(out);
-        let o = slice(&data);
+        let t = k[0] * k[1] * co;
+        let bias = values(bias);
+        let data = values(y);
+        let y = slice(&data);
         for b in 0..self.n {
-            self.v[(b * self.total + self.used) * h * w..][..co * h * w]
-                .copy_from_slice(&o[b * co * h * w..][..co * h * w]);
+            let dst = &mut self.v[(b * self.total + self.used) * h * w..][..co * h * w];
+            shift_sum_image(&y[b * t * h * w..][..t * h * w], [h, w], k, (k[0] / 2, k[1] / 2), w, slice(&bias), dst);
         }
         self.used += co;
     }

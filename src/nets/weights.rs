@@ -76,8 +76,10 @@ pub fn read_header(path: &Path) -> Result<Header, NetError> {
         serde_json::from_str(cfg).map_err(|e| werr(path, format!("bad net configuration: {e}")))?;
     let input = match meta.get(KEY_INPUT) {
         None => Input::Depth,
-        Some(s) => serde_json::from_value(serde_json::Value::String(s.clone()))
-            .map_err(|_| werr(path, format!("unknown input '{s}' (depth, rgb or rgbd)")))?,
+        Some(s) => [Input::Depth, Input::Rgb, Input::Rgbd]
+            .into_iter()
+            .find(|i| i.as_str() == s)
+            .ok_or_else(|| werr(path, format!("unknown input '{s}' (depth, rgb or rgbd)")))?,
     };
     Ok(Header { name, config: cfg, input })
 }

@@ -14,6 +14,7 @@ pub mod nets;
 pub mod robot;
 pub mod scene;
 pub mod scenes;
+pub mod sensor;
 pub mod setup;
 pub mod tools;
 pub mod training;

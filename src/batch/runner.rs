@@ -32,6 +32,7 @@ pub struct BatchConfig {
     pub open_loop: bool,
     pub move_object: bool,
     pub placement: crate::grasp::placement::Placement,
+    pub sensor: crate::sensor::cli::SensorArgs,
     pub weights_dir: PathBuf,
     pub random_weights: bool,
     pub shard: Shard,
@@ -54,6 +55,7 @@ impl BatchConfig {
             open_loop: false,
             move_object: false,
             placement: Default::default(),
+            sensor: Default::default(),
             weights_dir: PathBuf::from("weights"),
             random_weights: false,
             shard: Shard::ALL,
@@ -107,6 +109,7 @@ pub fn plan(cfg: &BatchConfig) -> Result<(Sweep, Vec<Weights>), String> {
         open_loop: cfg.open_loop,
         move_object: cfg.move_object,
         placement: cfg.placement,
+        sensor: cfg.sensor.identity()?,
     };
     Ok((sweep, weights))
 }
@@ -208,6 +211,7 @@ fn run_one(sweep: &Sweep, weights: &[Weights], t: &TrialId) -> String {
     args.open_loop = sweep.open_loop;
     args.move_object = sweep.move_object;
     args.placement = sweep.placement;
+    args.sensing.sensor = sweep.sensor_arg();
     let start = Instant::now();
     let outcome = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| trial(&args).map_err(|e| e.to_string())));
     let wall_s = start.elapsed().as_secs_f64();
@@ -232,6 +236,7 @@ fn failed_result(sweep: &Sweep, net: &str, seed: u64) -> TrialResult {
         open_loop: sweep.open_loop,
         move_object: sweep.move_object,
         placement: sweep.placement,
+        sensor: sweep.sensor.clone(),
         objects: 0,
         cleared: 0,
         attempts: Vec::new(),

@@ -9,7 +9,7 @@ use crate::grasp::placement::Placement;
 use crate::tools::Split;
 
 /// Bumped when the meaning of a sweep's fields or of its trial numbering changes.
-pub const SWEEP_VERSION: u32 = 2;
+pub const SWEEP_VERSION: u32 = 3;
 
 /// What identifies a sweep. Every JSONL line carries it, so resume and merge can tell lines
 /// of another sweep apart. Two sweeps are the same when these are equal.
@@ -36,10 +36,18 @@ pub struct Sweep {
     /// predicted).
     #[serde(default = "placement_before_v2")]
     pub placement: Placement,
+    /// The wrist sensor: a shipped sensor's name, or `FILE@fnv1a64:HASH` for a sensor file
+    /// (sweeps before version 3 had exact depth: `ideal`).
+    #[serde(default = "sensor_before_v3")]
+    pub sensor: String,
 }
 
 fn placement_before_v2() -> Placement {
     Placement::AsPredicted
+}
+
+fn sensor_before_v3() -> String {
+    "ideal".into()
 }
 
 /// One trial of a sweep.
@@ -53,6 +61,11 @@ pub struct TrialId {
 }
 
 impl Sweep {
+    /// What `--sensor` takes to run this sweep's sensor again.
+    pub fn sensor_arg(&self) -> String {
+        self.sensor.split_once("@fnv1a64:").map_or(self.sensor.clone(), |(file, _)| file.to_string())
+    }
+
     /// Number of trials in the whole sweep.
     pub fn len(&self) -> usize {
         self.trials * self.grasp.len()

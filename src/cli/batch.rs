@@ -43,6 +43,8 @@ pub struct BatchArgs {
     /// published).
     #[arg(long, value_enum, default_value_t = Placement::PadFit)]
     pub placement: Placement,
+    #[command(flatten)]
+    pub sensing: crate::sensor::cli::SensorArgs,
     /// Network NET uses DIR/NET.bpk; a missing file is an error unless --random-weights.
     #[arg(long, default_value = "weights")]
     pub weights_dir: PathBuf,
@@ -98,6 +100,7 @@ impl BatchArgs {
             open_loop: self.open_loop,
             move_object: self.move_object,
             placement: self.placement,
+            sensor: self.sensing.clone(),
             weights_dir: self.weights_dir.clone(),
             random_weights: self.random_weights,
             shard,

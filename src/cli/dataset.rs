@@ -33,6 +33,8 @@ pub struct DatasetArgs {
     /// Also write the colour image (`r.png`).
     #[arg(long)]
     pub rgb: bool,
+    #[command(flatten)]
+    pub sensing: crate::sensor::cli::SensorArgs,
     #[arg(long)]
     pub out: PathBuf,
 }
@@ -50,6 +52,7 @@ pub fn run(a: &DatasetArgs) -> CliResult {
         rgb: a.rgb,
         views: a.views,
         check_every: a.check_every,
+        sensor: a.sensing.spec()?,
     };
     let pb = super::progress::bar(a.count, "dataset");
     let t = std::time::Instant::now();

@@ -19,6 +19,8 @@ pub struct RenderArgs {
     /// Camera to render.
     #[arg(long, default_value = WRIST_CAMERA)]
     pub camera: String,
+    #[command(flatten)]
+    pub sensing: crate::sensor::cli::SensorArgs,
     /// Output directory.
     #[arg(long)]
     pub out: PathBuf,
@@ -28,9 +30,13 @@ pub fn run(args: &RenderArgs) -> CliResult {
     if args.size == 0 || args.size > 4096 {
         return Err(format!("--size {}: must be between 1 and 4096 pixels", args.size).into());
     }
+    let spec = args.sensing.spec()?;
     let mut world = World::open(&args.src)?;
+    let sensor = crate::sensor::Sensor::new(spec, &world.model);
     let mut renderer = Renderer::new(&world.model, args.size, args.size)?;
-    let frame = renderer.render(&mut world.data, &args.camera)?;
+    let exact = renderer.render(&mut world.data, &args.camera)?;
+    let ids = if sensor.needs_geom_ids() { Some(renderer.render_geom_ids(&mut world.data, &args.camera)?) } else { None };
+    let frame = sensor.observe(&exact, ids.as_deref(), crate::sensor::frame_seed(args.src.seed, 0));
     fs::create_dir_all(&args.out).map_err(|e| format!("{}: {e}", args.out.display()))?;
     images::save_depth_mm(&frame, &args.out.join("depth.png"))?;
     images::save_depth_preview(&frame, &args.out.join("depth_vis.png"))?;
@@ -39,7 +45,7 @@ pub fn run(args: &RenderArgs) -> CliResult {
     let pose = frame.pose.to_homogeneous();
     let rows: Vec<Vec<f64>> = (0..4).map(|r| (0..4).map(|c| pose[(r, c)]).collect()).collect();
     let camera = json!({
-        "camera": args.camera, "scene": args.src.scene, "seed": args.src.seed,
+        "camera": args.camera, "sensor": sensor.spec.name, "scene": args.src.scene, "seed": args.src.seed,
         "width": k.width, "height": k.height, "fx": k.fx, "fy": k.fy, "cx": k.cx, "cy": k.cy,
         "pose": rows,
         "depth_units": "millimetres in depth.png; 0 = no reading",

@@ -33,6 +33,8 @@ pub struct RunArgs {
     /// published).
     #[arg(long, value_enum, default_value_t = Placement::PadFit)]
     pub placement: Placement,
+    #[command(flatten)]
+    pub sensing: crate::sensor::cli::SensorArgs,
     /// Write one PNG per control step (depth, quality map, chosen grasp) into this directory.
     #[arg(long)]
     pub frames: Option<PathBuf>,
@@ -77,12 +79,13 @@ pub fn trial(args: &RunArgs) -> Result<TrialResult, Box<dyn std::error::Error>> 
     if let Some(dir) = &args.frames {
         std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
     }
+    let sensor = args.sensing.spec()?;
     let mut world = World::open(&args.src)?;
     let spec = TrialSpec {
         scene: &args.src.scene,
         seed: args.src.seed,
         clutter: world.objects.len() > 1,
-        attempt: AttemptConfig { open_loop: args.open_loop, move_object: args.move_object.then_some(args.src.seed), frames_dir: args.frames.clone(), placement: args.placement, ..Default::default() },
+        attempt: AttemptConfig { open_loop: args.open_loop, move_object: args.move_object.then_some(args.src.seed), frames_dir: args.frames.clone(), placement: args.placement, sensor, ..Default::default() },
     };
     Ok(run_trial(&mut world, source.as_mut(), &spec)?)
 }
@@ -98,6 +101,7 @@ impl RunArgs {
             open_loop: false,
             move_object: false,
             placement: Placement::default(),
+            sensing: Default::default(),
             frames: None,
             json: false,
             save: None,
@@ -107,10 +111,11 @@ impl RunArgs {
 
 pub fn print_summary(r: &TrialResult) {
     println!(
-        "{} seed {} with {}{}{}: cleared {}/{} in {} attempt(s)",
+        "{} seed {} with {} ({} sensor){}{}: cleared {}/{} in {} attempt(s)",
         r.scene,
         r.seed,
         r.grasp,
+        r.sensor,
         if r.open_loop { " (open loop)" } else { "" },
         if r.move_object { " (object moved)" } else { "" },
         r.cleared,

@@ -17,7 +17,7 @@ use super::cornell::{write_sample, Sample};
 use super::error::{file_err, DataError};
 use super::index::{CheckStats, ImageEntry, Index, ToolEntry, INDEX_FORMAT};
 use super::rect::GraspRect;
-use crate::camera::{Renderer, WRIST_CAMERA, WRIST_MIN_RANGE_M};
+use crate::camera::WRIST_CAMERA;
 use crate::grasp::maps::{GraspCandidate, GraspMaps};
 use crate::grasp::oracle::{GroundTruth, Oracle};
 use crate::grasp::source::{GraspSource, Observation};
@@ -25,6 +25,8 @@ use crate::kinematics::solve_ik;
 use crate::robot::{top_down_rotation, MAX_OPENING};
 use crate::scenes::cli::SceneSource;
 use crate::tools::Split;
+use crate::sensor::SensorSpec;
+use crate::trial::sensing::WristSensing;
 use crate::trial::{run_attempt, AttemptConfig, World};
 
 /// Side of the rendered images.
@@ -47,6 +49,8 @@ pub struct GenSpec {
     pub rgb: bool,
     pub views: usize,
     pub check_every: usize,
+    /// The sensor the images come from (labels always come from exact geometry).
+    pub sensor: SensorSpec,
 }
 
 /// One rendered, labelled view.
@@ -118,6 +122,7 @@ pub fn generate(spec: &GenSpec, out: &Path, progress: &(dyn Fn(usize) + Sync)) -
         views_per_scene: spec.views,
         skipped_scenes: skipped,
         check,
+        sensor: spec.sensor.name.clone(),
         images,
     };
     index.save(out)?;
@@ -150,7 +155,7 @@ fn scene_views(spec: &GenSpec, k: usize) -> Result<Vec<View>, SceneFailure> {
         e => SceneFailure::Fatal(DataError::Other(format!("scene {} seed {seed}: {e}", spec.scene))),
     })?;
     let sim_err = |_: crate::mujoco::MjError| SceneFailure::Unusable;
-    let mut renderer = Renderer::new(&world.model, SIDE, SIDE).map_err(sim_err)?;
+    let mut camera = WristSensing::new(&world, &spec.sensor, SIDE, seed).map_err(sim_err)?;
     let tools: Vec<ToolEntry> = world
         .objects
         .iter()
@@ -170,12 +175,11 @@ fn scene_views(spec: &GenSpec, k: usize) -> Result<Vec<View>, SceneFailure> {
             continue;
         }
         world.data.forward().map_err(sim_err)?;
-        let mut frame = renderer.render(&mut world.data, WRIST_CAMERA).map_err(sim_err)?;
-        frame.apply_min_range(WRIST_MIN_RANGE_M);
-        let ids = renderer.render_geom_ids(&mut world.data, WRIST_CAMERA).map_err(sim_err)?;
-        let labels = world.labels(&ids);
+        let capture = camera.capture(&mut world, true).map_err(sim_err)?;
+        let (frame, exact) = (&capture.frame, &capture.exact);
+        let labels = capture.labels.as_deref().expect("labels were asked for");
         let coms = world.coms();
-        let maps = Oracle.maps(&frame, &GroundTruth { labels: &labels, com: &coms });
+        let maps = Oracle.maps(exact, &GroundTruth { exact, labels, com: &coms });
         let (rects, cands) = sample_rects(&maps);
         if v == 0 {
             home_best = cands.first().copied();
@@ -205,7 +209,7 @@ fn scene_views(spec: &GenSpec, k: usize) -> Result<Vec<View>, SceneFailure> {
     if spec.check_every > 0 && k % spec.check_every == 0 {
         if let (Some(best), Some(home)) = (home_best, views.iter_mut().find(|v| v.entry.view == 0)) {
             home.entry.checked = true;
-            let outcome = physics_check(&mut world, &mut renderer, best);
+            let outcome = physics_check(&mut world, &mut camera, best, &spec.sensor);
             let failed = outcome.is_some();
             home.entry.check = Some(outcome.unwrap_or_else(|| "success".into()));
             if failed {
@@ -289,9 +293,9 @@ impl GraspSource for FixedGrasp {
 
 /// Executes a label from the home pose with the real robot: None when the tool is lifted and
 /// held, else why not.
-fn physics_check(world: &mut World, renderer: &mut Renderer, g: GraspCandidate) -> Option<String> {
-    let cfg = AttemptConfig { open_loop: true, ..Default::default() };
+fn physics_check(world: &mut World, camera: &mut WristSensing, g: GraspCandidate, sensor: &SensorSpec) -> Option<String> {
+    let cfg = AttemptConfig { open_loop: true, sensor: sensor.clone(), ..Default::default() };
     let mut frames = 0;
-    let a = run_attempt(world, renderer, &mut FixedGrasp(g), &cfg, &mut frames);
+    let a = run_attempt(world, camera, &mut FixedGrasp(g), &cfg, &mut frames);
     a.reason.map(|r| format!("{}: {}", r.as_str(), a.detail))
 }

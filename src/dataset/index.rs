@@ -59,7 +59,14 @@ pub struct Index {
     #[serde(default)]
     pub skipped_scenes: Vec<u64>,
     pub check: CheckStats,
+    /// The sensor the images come from (datasets made before the sensor model: `ideal`).
+    #[serde(default = "exact_depth")]
+    pub sensor: String,
     pub images: Vec<ImageEntry>,
+}
+
+fn exact_depth() -> String {
+    "ideal".into()
 }
 
 impl Index {

@@ -35,9 +35,10 @@ pub const COM_SCALE: f64 = 0.05;
 /// The grasped part must rise this far above the surface the pads come down to, metres.
 pub const MIN_PINCH: f32 = 0.0015;
 
-/// What the oracle may know about the scene: which object each pixel shows and where each
-/// object's centre of mass is.
+/// What the oracle may know about the scene: the exact depth (the sensor's range limits
+/// only), which object each pixel shows and where each object's centre of mass is.
 pub struct GroundTruth<'a> {
+    pub exact: &'a Frame,
     /// Per pixel: object index (into `com`), or -1 for table, robot and background.
     pub labels: &'a [i32],
     pub com: &'a [Point3<f64>],

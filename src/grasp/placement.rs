@@ -20,6 +20,17 @@
 //!   `RELAXED_PINCH` above it.
 //! The same check the oracle makes with segmentation, made here with depth a real wrist
 //! camera gives.
+//!
+//! With a real sensor (`DepthNoise` not exact) the depth is noisy, quantised and has holes, so
+//! the fit reads it robustly: the frame is median-filtered over valid readings first (which
+//! fills isolated holes and cuts the noise to ~0.42σ); "raised" means above the floor by
+//! more than one depth quantum's ¾ plus `NOISE_SIGMAS` filtered σ at that depth (never less
+//! than `RAISED`); a step across the pads with no reading is unseen, not an obstacle, and a
+//! landing strip is blocked only by a raised reading or when less than half of it is seen;
+//! the floor is the lowest step's median, and the pads stop at the mean of the unfiltered
+//! readings in their clear landing strips (hundreds of readings whose noise dithers the
+//! quantisation, so the mean lands within a fraction of a unit of the surface: the 0.3 mm
+//! pad clearance stays).
 use nalgebra::Vector3;
 
 use super::maps::GraspCandidate;
@@ -27,6 +38,7 @@ use super::oracle::{MIN_PINCH, OPENING_MARGIN, PAD_THICKNESS, PAD_WIDTH};
 use super::select::WorldGrasp;
 use crate::camera::Frame;
 use crate::robot::MAX_OPENING;
+use crate::sensor::spec::{Noise, SensorSpec};
 
 /// A reading this far above the floor is something the pads cannot pass, metres.
 pub const RAISED: f64 = 0.001;
@@ -34,6 +46,48 @@ pub const RAISED: f64 = 0.001;
 /// stands this far above it, metres (pads resting on a ring handle beside a shaft, its own
 /// height, get less and close over the shaft).
 pub const RELAXED_PINCH: f64 = 0.003;
+/// How many (median-filtered) standard deviations above the floor a reading must stand to be
+/// taken as raised: with ~500 readings per landing strip, 2.5σ keeps false obstacles rare.
+pub const NOISE_SIGMAS: f64 = 2.5;
+/// σ of a 3×3 median of Gaussian readings over σ of one reading (1.2533 / √9).
+const MEDIAN_GAIN: f64 = 0.42;
+
+/// What the placement knows of its depth sensor's errors (from its data sheet, the sensor
+/// file): the depth unit and the axial noise.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DepthNoise {
+    pub unit_m: f64,
+    pub noise: Noise,
+    /// Exact depth (the `ideal` sensor): the fit reads it as it is.
+    pub exact: bool,
+}
+
+impl DepthNoise {
+    pub const EXACT: DepthNoise = DepthNoise { unit_m: 0.0, noise: Noise::None, exact: true };
+
+    pub fn of(spec: &SensorSpec) -> DepthNoise {
+        DepthNoise { unit_m: spec.depth_unit_m, noise: spec.noise.clone(), exact: spec.is_ideal() }
+    }
+
+    /// σ of one reading at depth z, seen head on.
+    fn sigma(&self, z: f64) -> f64 {
+        SensorSpec::noise_sigma(&self.noise, z, 0.0)
+    }
+
+    /// Height above the floor a filtered reading must exceed to count as raised.
+    fn raised(&self, z: f64) -> f64 {
+        if self.exact {
+            return RAISED;
+        }
+        RAISED.max(0.75 * self.unit_m + NOISE_SIGMAS * MEDIAN_GAIN * self.sigma(z))
+    }
+}
+
+impl Default for DepthNoise {
+    fn default() -> Self {
+        DepthNoise::EXACT
+    }
+}
 
 /// How a pixel grasp is turned into a world grasp.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, serde::Serialize, serde::Deserialize, clap::ValueEnum)]
@@ -56,65 +110,153 @@ impl Placement {
     }
 }
 
-/// Heights (world z) along the closing axis through a pixel, one per pixel step from −reach
-/// to +reach, each the highest reading across the pads' width; +∞ where a step has no depth
-/// reading, None where it leaves the image.
+/// The readings across the pads' width at one step along the closing axis (world z).
+#[derive(Debug, Clone, Copy)]
+struct Step {
+    /// Highest reading; on exact depth a missing reading counts as +∞ (something nearer than
+    /// the camera's minimum range, or the gripper itself); on a real sensor it is skipped.
+    max: f64,
+    /// Median of the readings (exact depth: `max`).
+    median: f64,
+    /// Any reading at all (exact depth: always).
+    seen: bool,
+    /// The unfiltered readings' heights (a real sensor's; empty on exact depth).
+    raw_sum: f64,
+    raw_n: usize,
+}
+
+/// Steps along the closing axis through a pixel, one per pixel from −reach to +reach; None
+/// where a step leaves the image.
 struct Profile {
-    heights: Vec<Option<f64>>,
-    /// Index of the grasp centre in `heights`.
+    steps: Vec<Option<Step>>,
+    /// Index of the grasp centre in `steps`.
     mid: usize,
 }
 
 impl Profile {
-    fn along(frame: &Frame, col: f64, row: f64, axis: (f64, f64), reach_px: usize, half_width_px: f64) -> Profile {
+    /// `frame` is what the fit reads (on a real sensor, median-filtered); `raw`, the frame as
+    /// the sensor gave it, only feeds the floor's mean height.
+    fn along(frame: &Frame, raw: &Frame, exact: bool, centre: (f64, f64), axis: (f64, f64), reach_px: usize, half_width_px: f64) -> Profile {
         let across = (-axis.1, axis.0);
         let n_across = (2.0 * half_width_px).ceil().max(1.0) as usize;
-        let heights = (-(reach_px as i64)..=reach_px as i64)
+        let mut readings = Vec::with_capacity(n_across + 1);
+        let steps = (-(reach_px as i64)..=reach_px as i64)
             .map(|t| {
-                let mut top: Option<f64> = None;
+                readings.clear();
+                let (mut raw_sum, mut raw_n) = (0.0, 0);
                 for j in 0..=n_across {
                     let a = -half_width_px + 2.0 * half_width_px * j as f64 / n_across as f64;
-                    let u = col + t as f64 * axis.0 + a * across.0;
-                    let v = row + t as f64 * axis.1 + a * across.1;
+                    let u = centre.0 + t as f64 * axis.0 + a * across.0;
+                    let v = centre.1 + t as f64 * axis.1 + a * across.1;
                     let (ur, vr) = (u.round(), v.round());
                     if ur < 0.0 || vr < 0.0 || ur >= frame.width() as f64 || vr >= frame.height() as f64 {
                         return None;
                     }
-                    // No reading inside the image is something nearer than the camera's
-                    // minimum range (or the gripper itself): an obstacle, infinitely high.
-                    let z = frame.deproject(ur as usize, vr as usize).map_or(f64::INFINITY, |p| p.z);
-                    top = Some(top.map_or(z, |h: f64| h.max(z)));
+                    match frame.deproject(ur as usize, vr as usize) {
+                        Some(p) => readings.push(p.z),
+                        None if exact => readings.push(f64::INFINITY),
+                        None => {}
+                    }
+                    if !exact {
+                        if let Some(p) = raw.deproject(ur as usize, vr as usize) {
+                            raw_sum += p.z;
+                            raw_n += 1;
+                        }
+                    }
                 }
-                top
+                if readings.is_empty() {
+                    return Some(Step { max: f64::NEG_INFINITY, median: f64::NEG_INFINITY, seen: false, raw_sum, raw_n });
+                }
+                let max = readings.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+                let median = if exact {
+                    max
+                } else {
+                    readings.sort_by(f64::total_cmp);
+                    readings[readings.len() / 2]
+                };
+                Some(Step { max, median, seen: true, raw_sum, raw_n })
             })
             .collect();
-        Profile { heights, mid: reach_px }
+        Profile { steps, mid: reach_px }
     }
 
-    /// Height at signed offset `t` px from the centre.
-    fn at(&self, t: i64) -> Option<f64> {
+    /// The step at signed offset `t` px from the centre (None outside the image).
+    fn at(&self, t: i64) -> Option<Step> {
         let i = self.mid as i64 + t;
-        if i < 0 || i >= self.heights.len() as i64 {
+        if i < 0 || i >= self.steps.len() as i64 {
             return None;
         }
-        self.heights[i as usize]
+        self.steps[i as usize]
+    }
+
+    /// Highest seen reading at the centre (a real sensor's: within 2 px of it).
+    fn top(&self, exact: bool) -> Option<f64> {
+        let r = if exact { 0 } else { 2 };
+        (-r..=r).filter_map(|t| self.at(t)).filter(|s| s.seen && s.max.is_finite()).map(|s| s.max).reduce(f64::max)
+    }
+
+    /// The lowest step: its highest reading on exact depth, its median on a real sensor.
+    fn floor(&self) -> f64 {
+        self.steps.iter().flatten().filter(|s| s.seen).map(|s| s.median).fold(f64::INFINITY, f64::min)
     }
 }
 
 /// For piles, where every grasp's pads would land on another tool: the pad fit that lets the
 /// pads come down on what lies under the grasped part when it stands `RELAXED_PINCH` above it.
 /// The selector falls back to it when `to_world` places none of a frame's grasps.
-pub fn to_world_relaxed(frame: &Frame, g: &GraspCandidate) -> Option<WorldGrasp> {
-    pad_fit(frame, g, true)
+pub fn to_world_relaxed(view: &DepthView, g: &GraspCandidate, noise: &DepthNoise) -> Option<WorldGrasp> {
+    pad_fit(view.filtered, view.raw, g, true, noise)
+}
+
+/// A frame as the placement reads it: as the sensor gave it, and median-filtered (the same
+/// frame on exact depth).
+pub struct DepthView<'a> {
+    pub raw: &'a Frame,
+    pub filtered: &'a Frame,
+}
+
+impl<'a> DepthView<'a> {
+    pub fn exact(frame: &'a Frame) -> DepthView<'a> {
+        DepthView { raw: frame, filtered: frame }
+    }
 }
 
 /// The world grasp for a pixel grasp, or None where the frame has no depth to place it or, with
-/// `PadFit`, where the pads cannot close around the part.
-pub fn to_world(frame: &Frame, g: &GraspCandidate, placement: Placement) -> Option<WorldGrasp> {
+/// `PadFit`, where the pads cannot close around the part. On a real sensor `frame` is the
+/// median-filtered frame (`median_filtered`).
+pub fn to_world(view: &DepthView, g: &GraspCandidate, placement: Placement, noise: &DepthNoise) -> Option<WorldGrasp> {
     match placement {
-        Placement::PadFit => pad_fit(frame, g, false),
-        Placement::AsPredicted => as_predicted(frame, g),
+        Placement::PadFit => pad_fit(view.filtered, view.raw, g, false, noise),
+        Placement::AsPredicted => as_predicted(view.filtered, g, noise),
     }
+}
+
+/// The 3×3 median of each pixel's valid readings where at least 5 of the 9 are valid (so
+/// isolated holes are filled and larger ones kept), no reading elsewhere.
+pub fn median_filtered(frame: &Frame) -> Frame {
+    let (w, h) = (frame.width(), frame.height());
+    let mut depth = vec![0.0f32; w * h];
+    let mut window = [0.0f32; 9];
+    for row in 0..h {
+        for col in 0..w {
+            let mut n = 0;
+            for r in row.saturating_sub(1)..(row + 2).min(h) {
+                for c in col.saturating_sub(1)..(col + 2).min(w) {
+                    let z = frame.depth[r * w + c];
+                    if z > 0.0 {
+                        window[n] = z;
+                        n += 1;
+                    }
+                }
+            }
+            if n >= 5 {
+                let vals = &mut window[..n];
+                vals.sort_by(f32::total_cmp);
+                depth[row * w + col] = vals[n / 2];
+            }
+        }
+    }
+    Frame { intrinsics: frame.intrinsics, pose: frame.pose, depth, rgb: Vec::new() }
 }
 
 fn closing_axis(frame: &Frame, angle: f32) -> ((f64, f64), f64) {
@@ -129,13 +271,18 @@ struct Fit {
     /// Offset (px) from the pixel to the part's middle along the closing axis.
     shift: f64,
     opening: f64,
-    /// Highest reading in the pads' landing strips (+∞ where a strip leaves the image or has
-    /// no reading).
+    /// Highest level in the pads' landing strips: +∞ where a strip leaves the image (or, on a
+    /// real sensor, is mostly unseen); a step's highest reading where it is raised, its
+    /// median where it is not.
     landing: f64,
+    /// Mean unfiltered height of the landing strips' steps that are not raised (a real
+    /// sensor's; NaN on exact depth or when there are none): where the pads stop, to a
+    /// fraction of the depth unit, as the readings' noise dithers their quantisation.
+    landing_mean: f64,
 }
 
-fn fit_at(profile: &Profile, base: f64, limit: i64, px_per_m: f64) -> Option<Fit> {
-    let raised = |t: i64| profile.at(t).map(|h| h > base + RAISED);
+fn fit_at(profile: &Profile, base: f64, raise: f64, limit: i64, px_per_m: f64) -> Option<Fit> {
+    let raised = |t: i64| profile.at(t).map(|s| s.seen && s.max > base + raise);
     // The part's outer extent on each side within the predicted opening (gaps spanned).
     let extent = |side: i64| (1..=limit).filter(|&t| raised(side * t) == Some(true)).max().unwrap_or(0);
     let (plus, minus) = (extent(1), extent(-1));
@@ -149,54 +296,73 @@ fn fit_at(profile: &Profile, base: f64, limit: i64, px_per_m: f64) -> Option<Fit
     let half_open_px = 0.5 * opening * px_per_m;
     let pad_px = PAD_THICKNESS * px_per_m;
     let mut landing = f64::NEG_INFINITY;
+    let (mut sum, mut n) = (0.0, 0);
     for side in [-1.0, 1.0] {
         let from = (shift + side * (0.5 * chord_px + 1.0)).round() as i64;
         let to = (shift + side * (half_open_px + pad_px)).round() as i64;
+        let (mut seen, mut unseen) = (0, 0);
         // A strip the camera does not see (outside the image) counts as blocked: near the
         // image's edge the wrist camera, offset from the fingers, may never see it.
         for t in from.min(to)..=from.max(to) {
-            landing = landing.max(profile.at(t).unwrap_or(f64::INFINITY));
+            match profile.at(t) {
+                None => landing = f64::INFINITY,
+                Some(s) if !s.seen => unseen += 1,
+                Some(s) => {
+                    seen += 1;
+                    if s.max > base + raise {
+                        landing = landing.max(s.max);
+                    } else {
+                        landing = landing.max(s.median);
+                        sum += s.raw_sum;
+                        n += s.raw_n;
+                    }
+                }
+            }
+        }
+        if unseen > seen {
+            landing = f64::INFINITY;
         }
     }
-    Some(Fit { shift, opening, landing })
+    Some(Fit { shift, opening, landing, landing_mean: if n > 0 { sum / n as f64 } else { f64::NAN } })
 }
 
-fn pad_fit(frame: &Frame, g: &GraspCandidate, relaxed: bool) -> Option<WorldGrasp> {
-    let z_cam = frame.depth_at(g.col, g.row) as f64;
-    if z_cam <= 0.0 {
-        return None;
-    }
+fn pad_fit(frame: &Frame, raw: &Frame, g: &GraspCandidate, relaxed: bool, noise: &DepthNoise) -> Option<WorldGrasp> {
+    let z_cam = centre_depth(frame, g, noise)?;
     let px_per_m = frame.intrinsics.fx / z_cam;
     let (axis, yaw) = closing_axis(frame, g.angle);
     let reach_px = ((0.5 * MAX_OPENING + PAD_THICKNESS) * px_per_m).ceil() as usize + 2;
-    let profile = Profile::along(frame, g.col as f64, g.row as f64, axis, reach_px, 0.5 * PAD_WIDTH * px_per_m);
-    let top = profile.at(0).filter(|h| h.is_finite())?;
-    let floor = profile.heights.iter().flatten().copied().fold(f64::INFINITY, f64::min);
+    let centre = (g.col as f64, g.row as f64);
+    let profile = Profile::along(frame, raw, noise.exact, centre, axis, reach_px, 0.5 * PAD_WIDTH * px_per_m);
+    let top = profile.top(noise.exact)?;
+    let floor = profile.floor();
     if !floor.is_finite() {
         return None;
     }
-    if top - floor < MIN_PINCH as f64 {
+    let raise = noise.raised(z_cam);
+    if top - floor < (MIN_PINCH as f64).max(raise) {
         return None; // nothing to pinch here
     }
     let limit = ((0.5 * g.width_px as f64).round() as i64).clamp(1, reach_px as i64);
     // The level the pads stop at: the floor; in a pile (`relaxed`), raised to what the pads
     // would land on until the part and its landing strips agree.
     let mut base = floor;
-    let mut fit = fit_at(&profile, base, limit, px_per_m)?;
+    let mut fit = fit_at(&profile, base, raise, limit, px_per_m)?;
     for _ in 0..8 {
-        if fit.landing <= base + RAISED {
+        if fit.landing <= base + raise {
             break;
         }
         if !relaxed || top - fit.landing < RELAXED_PINCH {
             return None; // the pads would land on something
         }
         base = fit.landing;
-        fit = fit_at(&profile, base, limit, px_per_m)?;
+        fit = fit_at(&profile, base, raise, limit, px_per_m)?;
     }
-    if fit.landing > base + RAISED {
+    if fit.landing > base + raise {
         return None;
     }
-    let (shift, opening, landing) = (fit.shift, fit.opening, fit.landing);
+    // Where the strips are clear, the pads stop at their mean height (a real sensor's).
+    let landing = if fit.landing_mean.is_finite() && fit.landing <= base + raise { fit.landing_mean } else { fit.landing.max(base) };
+    let (shift, opening) = (fit.shift, fit.opening);
     let centre_px = (g.col as f64 + shift * axis.0, g.row as f64 + shift * axis.1);
     let centre_cam = frame.intrinsics.deproject(centre_px.0, centre_px.1, z_cam);
     let centre = frame.pose * centre_cam;
@@ -210,9 +376,29 @@ fn pad_fit(frame: &Frame, g: &GraspCandidate, relaxed: bool) -> Option<WorldGras
     })
 }
 
-fn as_predicted(frame: &Frame, g: &GraspCandidate) -> Option<WorldGrasp> {
-    let centre = frame.deproject(g.col, g.row)?;
+/// Depth at the grasp's pixel; on a real sensor, where that pixel has no reading, the median
+/// of the readings within 3 px.
+fn centre_depth(frame: &Frame, g: &GraspCandidate, noise: &DepthNoise) -> Option<f64> {
     let z = frame.depth_at(g.col, g.row) as f64;
+    if z > 0.0 || noise.exact {
+        return (z > 0.0).then_some(z);
+    }
+    let (w, h) = (frame.width(), frame.height());
+    let mut near: Vec<f32> = (g.row.saturating_sub(3)..(g.row + 4).min(h))
+        .flat_map(|r| (g.col.saturating_sub(3)..(g.col + 4).min(w)).map(move |c| (r, c)))
+        .map(|(r, c)| frame.depth_at(c, r))
+        .filter(|&z| z > 0.0)
+        .collect();
+    if near.is_empty() {
+        return None;
+    }
+    near.sort_by(f32::total_cmp);
+    Some(near[near.len() / 2] as f64)
+}
+
+fn as_predicted(frame: &Frame, g: &GraspCandidate, noise: &DepthNoise) -> Option<WorldGrasp> {
+    let z = centre_depth(frame, g, noise)?;
+    let centre = frame.pose * frame.intrinsics.deproject(g.col as f64, g.row as f64, z);
     let px_per_m = frame.intrinsics.fx / z;
     let ((c, ms), yaw) = closing_axis(frame, g.angle);
     let s = -ms;
@@ -287,7 +473,7 @@ mod tests {
     #[test]
     fn pad_fit_centres_on_the_part_and_sizes_the_opening_to_it() {
         let f = frame(&[147..=152]);
-        let g = to_world(&f, &candidate(148), Placement::PadFit).expect("a free bar is graspable");
+        let g = to_world(&DepthView::exact(&f), &candidate(148), Placement::PadFit, &DepthNoise::EXACT).expect("a free bar is graspable");
         let px_per_m = f.intrinsics.fx / (CAMERA_HEIGHT as f64 - 0.005);
         // Bar centre: column 149.5, the image centre, so world x = 0.
         assert!(g.position[0].abs() < 0.5 / px_per_m, "x {}", g.position[0]);
@@ -299,20 +485,20 @@ mod tests {
     fn pad_fit_refuses_pads_landing_on_another_part() {
         // A second part (a ring handle's side) where the pads come down.
         let f = frame(&[147..=152, 165..=170]);
-        assert!(to_world(&f, &candidate(148), Placement::PadFit).is_none());
+        assert!(to_world(&DepthView::exact(&f), &candidate(148), Placement::PadFit, &DepthNoise::EXACT).is_none());
         // As published, GG-CNN's placement takes it, with the pads stopping on that part.
-        let g = to_world(&f, &candidate(148), Placement::AsPredicted).expect("as predicted places it");
+        let g = to_world(&DepthView::exact(&f), &candidate(148), Placement::AsPredicted, &DepthNoise::EXACT).expect("as predicted places it");
         assert!(g.floor_z.is_finite());
         // Far enough out, the pads land on the table again.
         let f = frame(&[147..=152, 185..=190]);
-        assert!(to_world(&f, &candidate(148), Placement::PadFit).is_some());
+        assert!(to_world(&DepthView::exact(&f), &candidate(148), Placement::PadFit, &DepthNoise::EXACT).is_some());
     }
 
     #[test]
     fn pad_fit_refuses_pads_it_cannot_see_land() {
         // A bar at the image's edge: the far pad's strip is outside the view.
         let f = frame(&[290..=295]);
-        assert!(to_world(&f, &candidate(292), Placement::PadFit).is_none());
+        assert!(to_world(&DepthView::exact(&f), &candidate(292), Placement::PadFit, &DepthNoise::EXACT).is_none());
         // No depth where a pad comes down: something nearer than the camera's minimum range.
         let mut f = frame(&[147..=152]);
         for row in 0..300 {
@@ -320,7 +506,7 @@ mod tests {
                 f.depth[row * 300 + col] = 0.0;
             }
         }
-        assert!(to_world(&f, &candidate(148), Placement::PadFit).is_none());
+        assert!(to_world(&DepthView::exact(&f), &candidate(148), Placement::PadFit, &DepthNoise::EXACT).is_none());
     }
 
     #[test]
@@ -335,16 +521,16 @@ mod tests {
                 f.depth[row * 300 + col] = CAMERA_HEIGHT - 0.009;
             }
         }
-        assert!(to_world(&f, &candidate(148), Placement::PadFit).is_none());
-        let g = to_world_relaxed(&f, &candidate(148)).expect("the bar stands 4 mm above the tool under it");
+        assert!(to_world(&DepthView::exact(&f), &candidate(148), Placement::PadFit, &DepthNoise::EXACT).is_none());
+        let g = to_world_relaxed(&DepthView::exact(&f), &candidate(148), &DepthNoise::EXACT).expect("the bar stands 4 mm above the tool under it");
         assert!((g.floor_z - 0.005).abs() < 1e-6 && (g.position[2] - 0.009).abs() < 1e-6, "{g:?}");
         // A ring handle's side beside a shaft, both on the table, gives too little to pinch.
         let f = frame(&[147..=152, 165..=170]);
-        assert!(to_world_relaxed(&f, &candidate(148)).is_none());
+        assert!(to_world_relaxed(&DepthView::exact(&f), &candidate(148), &DepthNoise::EXACT).is_none());
     }
 
     #[test]
     fn pad_fit_refuses_a_grasp_on_the_bare_table() {
-        assert!(to_world(&frame(&[]), &candidate(148), Placement::PadFit).is_none());
+        assert!(to_world(&DepthView::exact(&frame(&[])), &candidate(148), Placement::PadFit, &DepthNoise::EXACT).is_none());
     }
 }

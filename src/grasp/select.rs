@@ -3,7 +3,7 @@
 use nalgebra::Point3;
 
 use super::maps::{find_grasps, gaussian_blur, GraspCandidate, GraspMaps, PeakParams};
-pub use super::placement::{to_world, to_world_relaxed, Placement};
+pub use super::placement::{median_filtered, to_world, to_world_relaxed, DepthNoise, DepthView, Placement};
 use crate::camera::Frame;
 use crate::control::nearest_gripper_yaw;
 
@@ -54,18 +54,28 @@ pub fn peaks(maps: &GraspMaps, params: &PeakParams) -> Vec<GraspCandidate> {
 pub struct Selector {
     pub alpha: f64,
     pub placement: Placement,
+    /// The depth sensor's errors, which the placement reads the frame with.
+    pub noise: DepthNoise,
     pub previous: Option<WorldGrasp>,
 }
 
 impl Selector {
-    pub fn new(placement: Placement) -> Self {
-        Selector { alpha: 0.25, placement, previous: None }
+    pub fn new(placement: Placement, noise: DepthNoise) -> Self {
+        Selector { alpha: 0.25, placement, noise, previous: None }
     }
 
     pub fn choose(&mut self, frame: &Frame, candidates: &[GraspCandidate], close: bool) -> Option<WorldGrasp> {
-        let mut world: Vec<WorldGrasp> = candidates.iter().filter_map(|g| to_world(frame, g, self.placement)).collect();
+        let filtered;
+        let view = if self.noise.exact {
+            DepthView::exact(frame)
+        } else {
+            filtered = median_filtered(frame);
+            DepthView { raw: frame, filtered: &filtered }
+        };
+        let noise = &self.noise;
+        let mut world: Vec<WorldGrasp> = candidates.iter().filter_map(|g| to_world(&view, g, self.placement, noise)).collect();
         if world.is_empty() && self.placement == Placement::PadFit {
-            world = candidates.iter().filter_map(|g| to_world_relaxed(frame, g)).collect();
+            world = candidates.iter().filter_map(|g| to_world_relaxed(&view, g, noise)).collect();
         }
         let pick = match (&self.previous, close) {
             (Some(prev), true) => world.iter().min_by(|a, b| dist(a, prev).total_cmp(&dist(b, prev))).copied(),

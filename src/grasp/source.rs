@@ -3,8 +3,8 @@ use super::maps::GraspMaps;
 use super::oracle::{GroundTruth, Oracle};
 use crate::camera::Frame;
 
-/// What a grasp source sees: the wrist camera's depth frame and, for the oracle only, the
-/// simulator's ground truth.
+/// What a grasp source sees: the wrist camera's frame as its sensor reports it and, for the
+/// oracle only, the simulator's ground truth (exact depth among it).
 pub struct Observation<'a> {
     pub frame: &'a Frame,
     pub truth: Option<GroundTruth<'a>>,
@@ -28,7 +28,7 @@ impl GraspSource for Oracle {
     }
     fn maps(&mut self, obs: &Observation) -> Result<GraspMaps, String> {
         let truth = obs.truth.as_ref().ok_or("the oracle needs ground truth")?;
-        Ok(Oracle::maps(self, obs.frame, truth))
+        Ok(Oracle::maps(self, truth.exact, truth))
     }
 }
 

@@ -150,6 +150,15 @@ impl Model {
         limited.then(|| (r[2 * act], r[2 * act + 1]))
     }
     /// Camera vertical field of view in degrees.
+    /// Reflectance of the geom's material (0 without one).
+    pub fn geom_reflectance(&self, geom: usize) -> f32 {
+        let mat = self.slice_i32(self.raw().geom_matid, self.ngeom())[geom];
+        if mat < 0 {
+            return 0.0;
+        }
+        // SAFETY: mat_reflectance has nmat entries and 0 <= mat < nmat for a geom's material.
+        unsafe { std::slice::from_raw_parts(self.raw().mat_reflectance, self.raw().nmat as usize)[mat as usize] }
+    }
     pub fn cam_fovy(&self, cam: usize) -> f64 { self.slice_f64(self.raw().cam_fovy, self.ncam())[cam] }
     /// The model's offscreen framebuffer size (`<visual><global offwidth offheight>`).
     pub fn offscreen_size(&self) -> (usize, usize) {

@@ -7,15 +7,17 @@ use rand::{Rng, SeedableRng};
 
 use super::frames::save_frame;
 use super::report::{Attempt, Reason, StepTimes};
+use super::sensing::WristSensing;
 use super::world::World;
-use crate::camera::{Frame, Renderer, WRIST_CAMERA, WRIST_MIN_RANGE_M};
+use crate::camera::Frame;
 use crate::control::{gripper_yaw, nearest_gripper_yaw, ControllerConfig, ResolvedRate, TopDownPose};
 use crate::grasp::maps::PeakParams;
 use crate::grasp::oracle::GroundTruth;
-use crate::grasp::select::{peaks, Placement, Selector, WorldGrasp};
+use crate::grasp::select::{peaks, DepthNoise, Placement, Selector, WorldGrasp};
 use crate::grasp::source::{GraspSource, Observation};
 use crate::mujoco::MjError;
 use crate::robot::MAX_OPENING;
+use crate::sensor::SensorSpec;
 
 /// TCP height above the floor under the pads when closing: the pads are 19 mm tall and the
 /// TCP is their centre, so their lower edges end 0.3 mm above the surface.
@@ -34,6 +36,8 @@ pub struct AttemptConfig {
     pub controller: ControllerConfig,
     pub peaks: PeakParams,
     pub placement: Placement,
+    /// The wrist camera's sensor model.
+    pub sensor: SensorSpec,
 }
 
 impl Default for AttemptConfig {
@@ -47,6 +51,7 @@ impl Default for AttemptConfig {
             controller: ControllerConfig::default(),
             peaks: PeakParams { min_distance: 10, threshold: 0.05, max_peaks: 10, exclude_border: false },
             placement: Placement::default(),
+            sensor: SensorSpec::resolve(crate::sensor::DEFAULT_SENSOR).expect("the shipped default sensor parses"),
         }
     }
 }
@@ -85,14 +90,14 @@ const PUSH_STEPS: usize = 25;
 /// Run one attempt from the arm's current pose. `frame_index` numbers the saved frames.
 pub fn run_attempt(
     world: &mut World,
-    renderer: &mut Renderer,
+    camera: &mut WristSensing,
     source: &mut dyn GraspSource,
     cfg: &AttemptConfig,
     frame_index: &mut usize,
 ) -> Attempt {
     let t_start = world.data.time();
     let mut clock = Clock { times: StepTimes::default(), steps: 0 };
-    let result = approach_and_grasp(world, renderer, source, cfg, frame_index, &mut clock);
+    let result = approach_and_grasp(world, camera, source, cfg, frame_index, &mut clock);
     let (tool, success, reason, grasp, detail) = match result {
         Ok(o) => (o.tool, o.reason.is_none(), o.reason, o.grasp, o.detail),
         Err(e) => {
@@ -122,7 +127,7 @@ fn fail(reason: Reason, tool: String, grasp: Option<WorldGrasp>, detail: impl In
 
 fn approach_and_grasp(
     world: &mut World,
-    renderer: &mut Renderer,
+    camera: &mut WristSensing,
     source: &mut dyn GraspSource,
     cfg: &AttemptConfig,
     frame_index: &mut usize,
@@ -130,7 +135,8 @@ fn approach_and_grasp(
 ) -> Result<Outcome, MjError> {
     let robot = world.robot.clone();
     let mut ctl = ResolvedRate::new(cfg.controller, &world.data, &robot);
-    let mut selector = Selector::new(cfg.placement);
+    let mut selector = Selector::new(cfg.placement, DepthNoise::of(&cfg.sensor));
+    let min_range = camera.sensor.min_range();
     let mut target: Option<WorldGrasp> = None;
     let mut target_object: Option<usize> = None;
     let mut frozen = false;
@@ -149,14 +155,8 @@ fn approach_and_grasp(
         clock.steps += 1;
         // Sense.
         let t = Instant::now();
-        let mut frame = renderer.render(&mut world.data, WRIST_CAMERA)?;
-        frame.apply_min_range(WRIST_MIN_RANGE_M);
-        let labels = if source.needs_truth() && !frozen {
-            let ids = renderer.render_geom_ids(&mut world.data, WRIST_CAMERA)?;
-            Some(world.labels(&ids))
-        } else {
-            None
-        };
+        let capture = camera.capture(world, source.needs_truth() && !frozen)?;
+        let (frame, labels) = (&capture.frame, capture.labels.as_deref());
         Clock::add(&mut clock.times.render_ms, t);
 
         // Perceive: regenerate the grasp (closed loop), or predict once (open loop).
@@ -165,15 +165,15 @@ fn approach_and_grasp(
         let mut shown = None;
         if update {
             let coms = world.coms();
-            let truth = labels.as_deref().map(|l| GroundTruth { labels: l, com: &coms });
-            let maps = source.maps(&Observation { frame: &frame, truth }).map_err(MjError::Invalid)?;
+            let truth = labels.map(|l| GroundTruth { exact: &capture.exact, labels: l, com: &coms });
+            let maps = source.maps(&Observation { frame, truth }).map_err(MjError::Invalid)?;
             let cands = peaks(&maps, &cfg.peaks);
-            let close = target.map_or(false, |g| camera_distance(&frame, &g) < 0.3);
-            match selector.choose(&frame, &cands, close) {
+            let close = target.map_or(false, |g| camera_distance(frame, &g) < 0.3);
+            match selector.choose(frame, &cands, close) {
                 Some(g) => {
                     target = Some(g);
                     no_grasp_steps = 0;
-                    if let Some(l) = &labels {
+                    if let Some(l) = labels {
                         let i = g.pixel.row * frame.width() + g.pixel.col;
                         if l[i] >= 0 {
                             target_object = Some(l[i] as usize);
@@ -191,13 +191,13 @@ fn approach_and_grasp(
             shown = Some(maps);
         }
         if let Some(g) = target {
-            if camera_distance(&frame, &g) < WRIST_MIN_RANGE_M as f64 + 0.02 {
+            if camera_distance(frame, &g) < min_range + 0.02 {
                 frozen = true;
             }
         }
         Clock::add(&mut clock.times.grasp_source_ms, t);
         if let Some(dir) = &cfg.frames_dir {
-            save_frame(dir, *frame_index, &frame, shown.as_ref(), target.map(|g| in_image(&frame, &g)));
+            save_frame(dir, *frame_index, frame, shown.as_ref(), target.map(|g| in_image(frame, &g)));
             *frame_index += 1;
         }
 

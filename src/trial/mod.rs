@@ -4,6 +4,7 @@ pub mod attempt;
 pub mod frames;
 pub mod report;
 pub mod run;
+pub mod sensing;
 pub mod world;
 
 pub use attempt::{run_attempt, AttemptConfig};

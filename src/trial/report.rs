@@ -65,6 +65,8 @@ pub struct TrialResult {
     pub open_loop: bool,
     pub move_object: bool,
     pub placement: crate::grasp::placement::Placement,
+    /// The wrist camera's sensor model (`ideal`: exact depth).
+    pub sensor: String,
     pub objects: usize,
     pub cleared: usize,
     pub attempts: Vec<Attempt>,

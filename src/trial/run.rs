@@ -4,8 +4,8 @@ use nalgebra::Point3;
 
 use super::attempt::{run_attempt, AttemptConfig};
 use super::report::TrialResult;
+use super::sensing::WristSensing;
 use super::world::World;
-use crate::camera::Renderer;
 use crate::control::{gripper_yaw, ResolvedRate, TopDownPose};
 use crate::grasp::source::GraspSource;
 use crate::motion::move_joints;
@@ -24,7 +24,7 @@ pub struct TrialSpec<'a> {
 }
 
 pub fn run_trial(world: &mut World, source: &mut dyn GraspSource, spec: &TrialSpec) -> Result<TrialResult, MjError> {
-    let mut renderer = Renderer::new(&world.model, spec.attempt.frame_size, spec.attempt.frame_size)?;
+    let mut camera = WristSensing::new(world, &spec.attempt.sensor, spec.attempt.frame_size, spec.seed)?;
     let on_table_at_start = (0..world.objects.len()).filter(|&i| world.on_table(i)).count();
     let mut attempts = Vec::new();
     let mut failures_in_row = 0;
@@ -37,7 +37,7 @@ pub fn run_trial(world: &mut World, source: &mut dyn GraspSource, spec: &TrialSp
         }
         let mut cfg = spec.attempt.clone();
         cfg.move_object = spec.attempt.move_object.map(|s| s.wrapping_mul(1000).wrapping_add(attempts.len() as u64));
-        let attempt = run_attempt(world, &mut renderer, source, &cfg, &mut frame_index);
+        let attempt = run_attempt(world, &mut camera, source, &cfg, &mut frame_index);
         let success = attempt.success;
         let unstable = attempt.reason == Some(super::Reason::Unstable);
         attempts.push(attempt);
@@ -79,6 +79,7 @@ pub fn run_trial(world: &mut World, source: &mut dyn GraspSource, spec: &TrialSp
         open_loop: spec.attempt.open_loop,
         move_object: spec.attempt.move_object.is_some(),
         placement: spec.attempt.placement,
+        sensor: spec.attempt.sensor.name.clone(),
         objects: on_table_at_start,
         cleared,
         attempts,

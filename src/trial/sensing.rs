@@ -1,0 +1,50 @@
+//! The wrist camera as a trial sees it: render exactly, then pass the frame through the
+//! sensor model; ground truth (exact depth, segmentation) only for sources that ask.
+use super::world::World;
+use crate::camera::{Frame, Renderer, WRIST_CAMERA};
+use crate::mujoco::MjError;
+use crate::sensor::{frame_seed, Sensor, SensorSpec};
+
+pub struct WristSensing {
+    renderer: Renderer,
+    pub sensor: Sensor,
+    seed: u64,
+    frames: u64,
+}
+
+/// One control step's view.
+pub struct Capture {
+    /// What the sensor reports.
+    pub frame: Frame,
+    /// Exact depth within the sensor's range (ground truth).
+    pub exact: Frame,
+    /// Per pixel: object index, or -1 (only when asked for).
+    pub labels: Option<Vec<i32>>,
+}
+
+impl WristSensing {
+    /// `seed` (the trial's) seeds every frame's draws, frame k of the trial with `frame_seed(seed, k)`.
+    pub fn new(world: &World, spec: &SensorSpec, size: usize, seed: u64) -> Result<WristSensing, MjError> {
+        let renderer = Renderer::new(&world.model, size, size)?;
+        Ok(WristSensing { renderer, sensor: Sensor::new(spec.clone(), &world.model), seed, frames: 0 })
+    }
+
+    pub fn capture(&mut self, world: &mut World, want_labels: bool) -> Result<Capture, MjError> {
+        let mut exact = self.renderer.render(&mut world.data, WRIST_CAMERA)?;
+        let ids = if want_labels || self.sensor.needs_geom_ids() {
+            Some(self.renderer.render_geom_ids(&mut world.data, WRIST_CAMERA)?)
+        } else {
+            None
+        };
+        let frame = self.sensor.observe(&exact, ids.as_deref(), frame_seed(self.seed, self.frames));
+        self.frames += 1;
+        let (lo, hi) = (self.sensor.spec.min_range_m as f32, self.sensor.spec.max_range_m as f32);
+        for z in &mut exact.depth {
+            if *z < lo || *z > hi {
+                *z = 0.0;
+            }
+        }
+        let labels = if want_labels { ids.map(|i| world.labels(&i)) } else { None };
+        Ok(Capture { frame, exact, labels })
+    }
+}

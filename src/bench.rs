@@ -15,11 +15,27 @@ pub struct CoreBench {
     pub real_time_factor: f64,
     pub frame_size: usize,
     pub ms_per_depth_rgb_frame: f64,
+    /// The sensor model benched (`sensor_ms`) and what it costs per frame on top of the render:
+    /// the segmentation render it needs for reflective surfaces, and the model itself.
+    pub sensor: String,
+    pub ms_per_segmentation_render: f64,
+    pub ms_per_sensor_model: f64,
+}
+
+fn median_ms(mut f: impl FnMut() -> Result<(), MjError>, n: usize) -> Result<f64, MjError> {
+    let mut times = (0..n)
+        .map(|_| {
+            let t = Instant::now();
+            f().map(|_| t.elapsed().as_secs_f64() * 1e3)
+        })
+        .collect::<Result<Vec<f64>, MjError>>()?;
+    times.sort_by(f64::total_cmp);
+    Ok(times[times.len() / 2])
 }
 
 /// Physics steps per second with the arm held at home by its servo, and milliseconds per
 /// depth+RGB frame from the wrist camera (median of `frames`).
-pub fn core(scene_name: &str, steps: usize, frame_size: usize, frames: usize) -> Result<CoreBench, SceneError> {
+pub fn core(scene_name: &str, steps: usize, frame_size: usize, frames: usize, sensor: &crate::sensor::SensorSpec) -> Result<CoreBench, SceneError> {
     let mut sim = setup::start(scene::load_scene(scene_name)?)?;
     let robot = sim.robot.clone();
     let t = Instant::now();
@@ -30,13 +46,20 @@ pub fn core(scene_name: &str, steps: usize, frame_size: usize, frames: usize) ->
     let physics_steps_per_s = steps as f64 / t.elapsed().as_secs_f64();
     let mut renderer = Renderer::new(&sim.model, frame_size, frame_size)?;
     renderer.render(&mut sim.data, WRIST_CAMERA)?; // warm-up: first frame compiles shaders
-    let mut times = (0..frames)
-        .map(|_| {
-            let t = Instant::now();
-            renderer.render(&mut sim.data, WRIST_CAMERA).map(|_| t.elapsed().as_secs_f64() * 1e3)
-        })
-        .collect::<Result<Vec<f64>, MjError>>()?;
-    times.sort_by(f64::total_cmp);
+    let render_ms = median_ms(|| renderer.render(&mut sim.data, WRIST_CAMERA).map(|_| ()), frames)?;
+    let seg_ms = median_ms(|| renderer.render_geom_ids(&mut sim.data, WRIST_CAMERA).map(|_| ()), frames)?;
+    let exact = renderer.render(&mut sim.data, WRIST_CAMERA)?;
+    let ids = renderer.render_geom_ids(&mut sim.data, WRIST_CAMERA)?;
+    let model = crate::sensor::Sensor::new(sensor.clone(), &sim.model);
+    let mut k = 0;
+    let sensor_ms = median_ms(
+        || {
+            k += 1;
+            std::hint::black_box(model.observe(&exact, Some(&ids), k));
+            Ok(())
+        },
+        frames,
+    )?;
     let timestep = sim.model.timestep();
     Ok(CoreBench {
         scene: scene_name.into(),
@@ -44,6 +67,9 @@ pub fn core(scene_name: &str, steps: usize, frame_size: usize, frames: usize) ->
         physics_steps_per_s,
         real_time_factor: physics_steps_per_s * timestep,
         frame_size,
-        ms_per_depth_rgb_frame: times[times.len() / 2],
+        ms_per_depth_rgb_frame: render_ms,
+        sensor: sensor.name.clone(),
+        ms_per_segmentation_render: seg_ms,
+        ms_per_sensor_model: sensor_ms,
     })
 }

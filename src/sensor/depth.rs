@@ -26,57 +26,62 @@ pub fn observe(spec: &SensorSpec, input: &DepthInput, draws: &Draws) -> Vec<f32>
         Edges::None => {}
         Edges::StereoShadow { baseline_m, second_imager, jump_m, edge_dropout } => {
             stereo_shadow(&z0, &mut out, w, h, k.fx * baseline_m, *second_imager);
+            let edge = draws.stream(Stream::Edge);
             for (i, jump) in jumps(&z0, w, h, *jump_m as f32).into_iter().enumerate() {
-                if jump.is_some() && draws.uniform(Stream::Edge, i) < *edge_dropout {
+                if jump.is_some() && edge.uniform(i) < *edge_dropout {
                     out[i] = 0.0;
                 }
             }
         }
         Edges::FlyingPixels { jump_m, probability } => {
+            let (edge, mixing) = (draws.stream(Stream::Edge), draws.stream(Stream::Flying));
             for (i, jump) in jumps(&z0, w, h, *jump_m as f32).into_iter().enumerate() {
                 if let Some(other) = jump {
-                    if draws.uniform(Stream::Edge, i) < *probability {
-                        let t = draws.uniform(Stream::Flying, i) as f32;
+                    if edge.uniform(i) < *probability {
+                        let t = mixing.uniform(i) as f32;
                         out[i] = z0[i] + t * (other - z0[i]);
                     }
                 }
             }
         }
     }
-    let cos_theta = incidence_cosines(&z0, k);
     if let (Some(refl), true) = (input.reflectance, spec.needs_materials()) {
         let s = &spec.specular;
         let b = s.block_px;
         let blocks_per_row = w.div_ceil(b);
+        let glints = draws.stream(Stream::Specular);
         for i in 0..w * h {
             if out[i] <= 0.0 || refl[i] <= 0.0 {
                 continue;
             }
-            let theta = cos_theta[i].clamp(0.0, 1.0).acos().to_degrees();
+            let theta = incidence_cos(&z0, k, i).clamp(0.0, 1.0).acos().to_degrees();
             let glint = s.peak * (-0.5 * (theta / s.cone_deg).powi(2)).exp();
             let dark = if theta >= s.grazing_deg { s.grazing * (theta - s.grazing_deg) / (90.0 - s.grazing_deg).max(1e-9) } else { 0.0 };
             let p = (glint + dark).min(1.0) * (refl[i] as f64 / s.reference_reflectance).min(1.0);
             let block = (i / w / b) * blocks_per_row + (i % w) / b;
-            if draws.uniform(Stream::Specular, block) < p {
+            if glints.uniform(block) < p {
                 out[i] = 0.0;
             }
         }
     }
     if spec.random_dropout > 0.0 {
+        let holes = draws.stream(Stream::Dropout);
         for (i, z) in out.iter_mut().enumerate() {
-            if draws.uniform(Stream::Dropout, i) < spec.random_dropout {
+            if holes.uniform(i) < spec.random_dropout {
                 *z = 0.0;
             }
         }
     }
     let unit = spec.depth_unit_m;
+    let by_angle = matches!(spec.noise, super::spec::Noise::Tof { .. });
+    let noise = draws.stream(Stream::Noise);
     for (i, z) in out.iter_mut().enumerate() {
         if *z <= 0.0 {
             continue;
         }
-        let theta = cos_theta[i].clamp(0.0, 1.0).acos();
+        let theta = if by_angle { incidence_cos(&z0, k, i).clamp(0.0, 1.0).acos() } else { 0.0 };
         let sigma = spec.axial_sigma(*z as f64, theta);
-        let mut v = *z as f64 + sigma * draws.normal(Stream::NoiseA, Stream::NoiseB, i);
+        let mut v = *z as f64 + sigma * noise.normal(i);
         if unit > 0.0 {
             v = (v / unit).round() * unit;
         }
@@ -162,43 +167,36 @@ fn jumps(z0: &[f32], w: usize, h: usize, jump: f32) -> Vec<Option<f32>> {
     out
 }
 
-/// |cos| of the angle between each pixel's surface normal (from the exact depth, using the
+/// |cos| of the angle between pixel i's surface normal (from the exact depth, using the
 /// smoother side at edges) and its view ray; 1 where it cannot be told.
-fn incidence_cosines(z0: &[f32], k: &Intrinsics) -> Vec<f64> {
+fn incidence_cos(z0: &[f32], k: &Intrinsics, i: usize) -> f64 {
     let (w, h) = (k.width, k.height);
-    let point = |col: usize, row: usize| {
-        let z = z0[row * w + col] as f64;
-        nalgebra::Vector3::new((col as f64 - k.cx) / k.fx * z, (row as f64 - k.cy) / k.fy * z, z)
-    };
-    let mut out = vec![1.0; w * h];
-    for row in 1..h.saturating_sub(1) {
-        for col in 1..w.saturating_sub(1) {
-            let i = row * w + col;
-            if z0[i] <= 0.0 {
-                continue;
-            }
-            let side = |a: usize, b: usize| {
-                let (za, zb) = (z0[a], z0[b]);
-                let ok = |z: f32| z > 0.0;
-                match (ok(za), ok(zb)) {
-                    (true, true) => Some(if (za - z0[i]).abs() <= (zb - z0[i]).abs() { a } else { b }),
-                    (true, false) => Some(a),
-                    (false, true) => Some(b),
-                    _ => None,
-                }
-            };
-            let (Some(jx), Some(jy)) = (side(i - 1, i + 1), side(i - w, i + w)) else { continue };
-            let p = point(col, row);
-            let dx = point(jx % w, jx / w) - p;
-            let dy = point(jy % w, jy / w) - p;
-            let n = dx.cross(&dy);
-            let norm = n.norm() * p.norm();
-            if norm > 0.0 {
-                out[i] = (n.dot(&p) / norm).abs();
-            }
-        }
+    let (row, col) = (i / w, i % w);
+    if row == 0 || col == 0 || row + 1 >= h || col + 1 >= w || z0[i] <= 0.0 {
+        return 1.0;
     }
-    out
+    let point = |j: usize| {
+        let z = z0[j] as f64;
+        nalgebra::Vector3::new(((j % w) as f64 - k.cx) / k.fx * z, ((j / w) as f64 - k.cy) / k.fy * z, z)
+    };
+    let side = |a: usize, b: usize| {
+        let (za, zb) = (z0[a], z0[b]);
+        match (za > 0.0, zb > 0.0) {
+            (true, true) => Some(if (za - z0[i]).abs() <= (zb - z0[i]).abs() { a } else { b }),
+            (true, false) => Some(a),
+            (false, true) => Some(b),
+            _ => None,
+        }
+    };
+    let (Some(jx), Some(jy)) = (side(i - 1, i + 1), side(i - w, i + w)) else { return 1.0 };
+    let p = point(i);
+    let n = (point(jx) - p).cross(&(point(jy) - p));
+    let norm = n.norm() * p.norm();
+    if norm > 0.0 {
+        (n.dot(&p) / norm).abs()
+    } else {
+        1.0
+    }
 }
 
 #[cfg(test)]

@@ -27,12 +27,10 @@ pub enum Stream {
     Edge = 1,
     Specular = 2,
     Dropout = 3,
-    NoiseA = 4,
-    NoiseB = 5,
-    Flying = 6,
-    RgbA = 7,
-    RgbB = 8,
-    Exposure = 9,
+    Noise = 4,
+    Flying = 5,
+    Rgb = 6,
+    Exposure = 7,
 }
 
 impl Draws {
@@ -40,17 +38,35 @@ impl Draws {
         Draws { seed: frame_seed }
     }
 
-    /// Uniform in [0, 1).
-    pub fn uniform(&self, stream: Stream, i: usize) -> f64 {
-        let h = mix(self.seed ^ mix((stream as u64) << 40 ^ i as u64));
-        (h >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
+    /// The draws of one stream.
+    pub fn stream(&self, stream: Stream) -> StreamDraws {
+        StreamDraws { key: mix(self.seed ^ (stream as u64) << 56) }
+    }
+}
+
+/// One stream's draws, indexed by pixel (or block): one hash each.
+#[derive(Debug, Clone, Copy)]
+pub struct StreamDraws {
+    key: u64,
+}
+
+impl StreamDraws {
+    fn hash(&self, i: usize) -> u64 {
+        mix(self.key ^ (i as u64).wrapping_mul(0xd6e8_feb8_6659_fd93))
     }
 
-    /// Standard normal (Box–Muller on two streams).
-    pub fn normal(&self, a: Stream, b: Stream, i: usize) -> f64 {
-        let u1 = self.uniform(a, i).max(1e-300);
-        let u2 = self.uniform(b, i);
-        (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
+    /// Uniform in [0, 1).
+    pub fn uniform(&self, i: usize) -> f64 {
+        (self.hash(i) >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
+    }
+
+    /// Approximately standard normal: the sum of four 16-bit uniforms from one hash, scaled
+    /// to unit variance (Irwin–Hall; bounded at ±3.46σ, which sensor noise can spare).
+    pub fn normal(&self, i: usize) -> f64 {
+        let h = self.hash(i);
+        let sum = (h & 0xffff) + (h >> 16 & 0xffff) + (h >> 32 & 0xffff) + (h >> 48);
+        // Each lane is uniform on [0, 65535]: mean 32767.5, variance (65536² − 1) / 12.
+        (sum as f64 - 4.0 * 32767.5) * (3.0f64.sqrt() / 65536.0)
     }
 }
 
@@ -62,9 +78,9 @@ mod tests {
     fn draws_are_uniform_and_normal() {
         let d = Draws::new(frame_seed(7, 3));
         let n = 20_000;
-        let mean_u: f64 = (0..n).map(|i| d.uniform(Stream::Dropout, i)).sum::<f64>() / n as f64;
+        let mean_u: f64 = (0..n).map(|i| d.stream(Stream::Dropout).uniform(i)).sum::<f64>() / n as f64;
         assert!((mean_u - 0.5).abs() < 0.01, "{mean_u}");
-        let xs: Vec<f64> = (0..n).map(|i| d.normal(Stream::NoiseA, Stream::NoiseB, i)).collect();
+        let xs: Vec<f64> = (0..n).map(|i| d.stream(Stream::Noise).normal(i)).collect();
         let m = xs.iter().sum::<f64>() / n as f64;
         let v = xs.iter().map(|x| (x - m).powi(2)).sum::<f64>() / n as f64;
         assert!(m.abs() < 0.03 && (v - 1.0).abs() < 0.04, "{m} {v}");

@@ -205,13 +205,13 @@ mod tests {
 
     #[test]
     fn a_nearer_block_shadows_the_background_on_the_far_side_from_the_second_imager() {
-        let k = Intrinsics::from_fovy(40, 1, 45.0);
+        let fx = 362.1;
         let mut z0 = vec![0.45f32; 40];
         for z in &mut z0[20..30] {
             *z = 0.40;
         }
         let mut out = z0.clone();
-        stereo_shadow(&z0, &mut out, 40, 1, k.fx * 0.05, Side::Right);
+        stereo_shadow(&z0, &mut out, 40, 1, fx * 0.05, Side::Right);
         // Band ≈ f·B·(1/0.40 − 1/0.45) ≈ 4.8 px, just left of the block.
         let holes: Vec<usize> = (0..40).filter(|&u| out[u] == 0.0).collect();
         assert!(!holes.is_empty() && holes.iter().all(|&u| (15..20).contains(&u)), "{holes:?}");

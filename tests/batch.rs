@@ -181,7 +181,7 @@ fn merged_shards_equal_the_unsharded_sweep_and_overlaps_are_refused() {
 fn hand_line(trial: usize, trials: usize, tool_type: &str, success: bool) -> String {
     let reason = if success { Value::Null } else { Value::from("missed") };
     serde_json::json!({
-        "sweep": {"version": 2, "scene": "single", "seed": 0, "trials": trials, "split": "seen", "grasp": ["oracle"], "placement": "pad-fit",
+        "sweep": {"version": 2, "scene": "single", "seed": 0, "trials": trials, "split": "seen", "grasp": ["oracle"], "placement": "pad-fit", "sensor": "d435",
                   "weights": ["none"], "open_loop": false, "move_object": false},
         "trial": trial, "scene": "single", "seed": trial, "grasp": "oracle", "split": "seen", "open_loop": false,
         "move_object": false, "objects": 1, "cleared": success as usize,

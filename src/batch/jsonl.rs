@@ -10,6 +10,7 @@ use std::sync::Mutex;
 use serde::{Deserialize, Serialize};
 
 use super::sweep::Sweep;
+use crate::trial::latency::Latency;
 use crate::trial::{StepTimes, TrialResult};
 
 /// A line as written: the sweep, the trial index, `sim run --json`'s fields, the weights used,
@@ -59,6 +60,12 @@ pub struct AttemptRecord {
     pub reason: Option<String>,
     pub control_steps: usize,
     pub step_times: StepTimes,
+    /// What stopped an unreachable attempt's arm (lines before it have none).
+    #[serde(default)]
+    pub cause: Option<String>,
+    /// Per-step time histograms (lines before them have none).
+    #[serde(default)]
+    pub latency: Option<Latency>,
 }
 
 /// A parsed line with where it came from and its exact text.

@@ -57,15 +57,15 @@ fn csv_field(s: &str) -> String {
 }
 
 pub fn success_csv(s: &Summary) -> String {
-    let mut o = String::from("net,scene,split,tool_type,successes,attempts,rate,ci95_lo,ci95_hi\n");
+    let mut o = String::from("net,scene,split,settings,tool_type,successes,attempts,rate,ci95_lo,ci95_hi\n");
     for r in &s.success {
-        let (net, scene, split) = &r.key;
         writeln!(
             o,
-            "{},{},{},{},{},{},{:.6},{:.6},{:.6}",
-            csv_field(net),
-            csv_field(scene),
-            csv_field(split),
+            "{},{},{},{},{},{},{},{:.6},{:.6},{:.6}",
+            csv_field(&r.key.net),
+            csv_field(&r.key.scene),
+            csv_field(&r.key.split),
+            csv_field(&s.settings_field(&r.key)),
             csv_field(&r.tool_type),
             r.rate.k,
             r.rate.n,
@@ -79,15 +79,15 @@ pub fn success_csv(s: &Summary) -> String {
 }
 
 pub fn clutter_csv(s: &Summary) -> String {
-    let mut o = String::from("net,scene,split,trials,objects,cleared,clearance,ci95_lo,ci95_hi,attempts,attempts_per_object\n");
+    let mut o = String::from("net,scene,split,settings,trials,objects,cleared,clearance,ci95_lo,ci95_hi,attempts,attempts_per_object\n");
     for c in &s.clutter {
-        let (net, scene, split) = &c.key;
         writeln!(
             o,
-            "{},{},{},{},{},{},{:.6},{:.6},{:.6},{},{:.6}",
-            csv_field(net),
-            csv_field(scene),
-            csv_field(split),
+            "{},{},{},{},{},{},{},{:.6},{:.6},{:.6},{},{:.6}",
+            csv_field(&c.key.net),
+            csv_field(&c.key.scene),
+            csv_field(&c.key.split),
+            csv_field(&s.settings_field(&c.key)),
             c.trials,
             c.clearance.n,
             c.clearance.k,
@@ -103,31 +103,41 @@ pub fn clutter_csv(s: &Summary) -> String {
 }
 
 pub fn failures_csv(s: &Summary) -> String {
-    let mut o = String::from("net,scene,split,reason,count\n");
-    for ((net, scene, split), reasons) in &s.failures {
+    let mut o = String::from("net,scene,split,settings,reason,count\n");
+    for (k, reasons) in &s.failures {
         for (reason, n) in reasons {
-            writeln!(o, "{},{},{},{},{n}", csv_field(net), csv_field(scene), csv_field(split), csv_field(reason)).unwrap();
+            let (net, scene, split, settings) = (csv_field(&k.net), csv_field(&k.scene), csv_field(&k.split), csv_field(&s.settings_field(k)));
+            writeln!(o, "{net},{scene},{split},{settings},{},{n}", csv_field(reason)).unwrap();
         }
     }
     o
 }
 
 pub fn timing_csv(s: &Summary) -> String {
-    let mut o = String::from("net,scene,split,control_steps,step_ms,render_ms,grasp_source_ms,control_ms,physics_ms\n");
+    let mut o = String::from(
+        "net,scene,split,settings,control_steps,step_ms,render_ms,grasp_source_ms,control_ms,physics_ms,\
+         approach_steps,step_p50_ms,step_p95_ms,step_max_ms,source_steps,source_p50_ms,source_p95_ms,source_max_ms\n",
+    );
+    let dist = |p: Option<crate::trial::latency::Percentiles>| match p {
+        Some(p) => format!("{},{:.4},{:.4},{:.4}", p.count, p.p50, p.p95, p.max),
+        None => ",,,".into(),
+    };
     for t in &s.timing {
-        let (net, scene, split) = &t.key;
         writeln!(
             o,
-            "{},{},{},{},{:.4},{:.4},{:.4},{:.4},{:.4}",
-            csv_field(net),
-            csv_field(scene),
-            csv_field(split),
+            "{},{},{},{},{},{:.4},{:.4},{:.4},{:.4},{:.4},{},{}",
+            csv_field(&t.key.net),
+            csv_field(&t.key.scene),
+            csv_field(&t.key.split),
+            csv_field(&s.settings_field(&t.key)),
             t.control_steps,
             t.total_ms(),
             t.render_ms,
             t.grasp_source_ms,
             t.control_ms,
-            t.physics_ms
+            t.physics_ms,
+            dist(t.step),
+            dist(t.source)
         )
         .unwrap();
     }
@@ -135,49 +145,86 @@ pub fn timing_csv(s: &Summary) -> String {
 }
 
 pub fn markdown(s: &Summary, sources: &[String], chart_name: &str) -> String {
-    let mut o = String::from("# Batch trial report\n\n");
+    markdown_with(s, sources, chart_name, "# Batch trial report\n\n")
+}
+
+/// The markdown report after `preamble` (a title and whatever the caller adds).
+pub fn markdown_with(s: &Summary, sources: &[String], chart_name: &str, preamble: &str) -> String {
+    let mut o = String::from(preamble);
     writeln!(o, "Results: {}. {} trials, {} could not run.\n", sources.join(", "), s.trials, s.errors).unwrap();
+    let common = s.common_settings();
+    if !common.is_empty() {
+        writeln!(o, "Settings of every row: {}.\n", common.join(", ")).unwrap();
+    }
     writeln!(o, "![success per tool type per net]({chart_name})\n").unwrap();
     o.push_str("## Success per attempt (Wilson 95% interval)\n\n| net | scene | split | tool type | successes / attempts | rate | 95% CI |\n|---|---|---|---|---|---|---|\n");
     for r in &s.success {
-        let (net, scene, split) = &r.key;
         let ty = if r.tool_type == "all" { "**all**".to_string() } else { r.tool_type.clone() };
-        writeln!(o, "| {net} | {scene} | {split} | {ty} | {}/{} | {:.3} | [{:.3}, {:.3}] |", r.rate.k, r.rate.n, r.rate.rate, r.rate.lo, r.rate.hi)
-            .unwrap();
+        writeln!(
+            o,
+            "| {} | {} | {} | {ty} | {}/{} | {:.3} | [{:.3}, {:.3}] |",
+            s.label(&r.key),
+            r.key.scene,
+            r.key.split,
+            r.rate.k,
+            r.rate.n,
+            r.rate.rate,
+            r.rate.lo,
+            r.rate.hi
+        )
+        .unwrap();
     }
     if !s.clutter.is_empty() {
         o.push_str("\n## Clutter\n\n| net | split | trials | cleared / tools | clearance | 95% CI | attempts | attempts per object |\n|---|---|---|---|---|---|---|---|\n");
         for c in &s.clutter {
-            let (net, _, split) = &c.key;
             writeln!(
                 o,
-                "| {net} | {split} | {} | {}/{} | {:.3} | [{:.3}, {:.3}] | {} | {:.2} |",
-                c.trials, c.clearance.k, c.clearance.n, c.clearance.rate, c.clearance.lo, c.clearance.hi, c.attempts, c.attempts_per_object
+                "| {} | {} | {} | {}/{} | {:.3} | [{:.3}, {:.3}] | {} | {:.2} |",
+                s.label(&c.key),
+                c.key.split,
+                c.trials,
+                c.clearance.k,
+                c.clearance.n,
+                c.clearance.rate,
+                c.clearance.lo,
+                c.clearance.hi,
+                c.attempts,
+                c.attempts_per_object
             )
             .unwrap();
         }
     }
     o.push_str("\n## Failure reasons\n\n| net | scene | split | reason | count |\n|---|---|---|---|---|\n");
-    for ((net, scene, split), reasons) in &s.failures {
+    for (k, reasons) in &s.failures {
+        let net = s.label(k);
         if reasons.is_empty() {
-            writeln!(o, "| {net} | {scene} | {split} | none | 0 |").unwrap();
+            writeln!(o, "| {net} | {} | {} | none | 0 |", k.scene, k.split).unwrap();
         }
         for (reason, n) in reasons {
-            writeln!(o, "| {net} | {scene} | {split} | {reason} | {n} |").unwrap();
+            writeln!(o, "| {net} | {} | {} | {reason} | {n} |", k.scene, k.split).unwrap();
         }
     }
-    o.push_str("\n## Mean control step (wall clock, ms)\n\n| net | scene | split | steps | total | render | grasp source | control | physics |\n|---|---|---|---|---|---|---|---|---|\n");
+    o.push_str(
+        "\n## Control step (wall clock, ms)\n\nMean over all control steps and its parts; p50 / p95 / max over the approach \
+         steps (which sense, perceive and act), and of the grasp source's time on the steps that ran it.\n\n\
+         | net | scene | split | steps | mean | render | grasp source | control | physics | approach step p50 / p95 / max | grasp source p50 / p95 / max |\n\
+         |---|---|---|---|---|---|---|---|---|---|---|\n",
+    );
     for t in &s.timing {
-        let (net, scene, split) = &t.key;
         writeln!(
             o,
-            "| {net} | {scene} | {split} | {} | {:.2} | {:.2} | {:.2} | {:.3} | {:.2} |",
+            "| {} | {} | {} | {} | {:.2} | {:.2} | {:.2} | {:.3} | {:.2} | {} | {} |",
+            s.label(&t.key),
+            t.key.scene,
+            t.key.split,
             t.control_steps,
             t.total_ms(),
             t.render_ms,
             t.grasp_source_ms,
             t.control_ms,
-            t.physics_ms
+            t.physics_ms,
+            super::summary::show_percentiles(t.step),
+            super::summary::show_percentiles(t.source)
         )
         .unwrap();
     }
@@ -209,8 +256,8 @@ pub fn chart(s: &Summary) -> RgbImage {
             types.push(r.tool_type.clone());
         }
     }
-    let multi = series.iter().any(|k| (&k.1, &k.2) != (&series[0].1, &series[0].2));
-    let label = |k: &Key| if multi { format!("{} {}/{}", k.0, k.1, k.2) } else { k.0.clone() };
+    let multi = series.iter().any(|k| (&k.scene, &k.split) != (&series[0].scene, &series[0].split));
+    let label = |k: &Key| if multi { format!("{} {}/{}", s.label(k), k.scene, k.split) } else { s.label(k) };
     let n_series = series.len().max(1) as i64;
     let bar_w = 14i64;
     let group_w = (n_series * bar_w + 16).max(128);
@@ -219,7 +266,7 @@ pub fn chart(s: &Summary) -> RgbImage {
     let title = if multi {
         "success per tool type".to_string()
     } else {
-        format!("success per tool type, {} {}", series.first().map_or("", |k| &k.1), series.first().map_or("", |k| &k.2))
+        format!("success per tool type, {} {}", series.first().map_or("", |k| &k.scene), series.first().map_or("", |k| &k.split))
     };
     let width = (left + group_w * types.len() as i64 + right).max(left + text_width(&title, 2) as i64 + right);
     let height = top + plot_h + bottom;
@@ -271,13 +318,18 @@ pub fn chart(s: &Summary) -> RgbImage {
 
 /// Write the CSV tables, the markdown report and the chart; returns the files written.
 pub fn write_all(s: &Summary, sources: &[String], paths: &ReportPaths) -> Result<Vec<PathBuf>, String> {
+    write_all_with(s, sources, paths, "# Batch trial report\n\n")
+}
+
+/// `write_all` with the markdown report starting with `preamble`.
+pub fn write_all_with(s: &Summary, sources: &[String], paths: &ReportPaths, preamble: &str) -> Result<Vec<PathBuf>, String> {
     let chart_name = paths.chart.file_name().map_or("chart.png".into(), |n| n.to_string_lossy().into_owned());
     let write = |p: &Path, text: String| std::fs::write(p, text).map_err(|e| format!("{}: {e}", p.display()));
     write(&paths.success_csv, success_csv(s))?;
     write(&paths.clutter_csv, clutter_csv(s))?;
     write(&paths.failures_csv, failures_csv(s))?;
     write(&paths.timing_csv, timing_csv(s))?;
-    write(&paths.markdown, markdown(s, sources, &chart_name))?;
+    write(&paths.markdown, markdown_with(s, sources, &chart_name, preamble))?;
     chart(s).save(&paths.chart).map_err(|e| format!("{}: {e}", paths.chart.display()))?;
     Ok(paths.all().iter().map(|p| p.to_path_buf()).collect())
 }

@@ -6,7 +6,8 @@ use nalgebra::{Point3, UnitQuaternion, Vector3};
 use rand::{Rng, SeedableRng};
 
 use super::frames::save_frame;
-use super::report::{Attempt, Reason, StepTimes};
+use super::latency::Latency;
+use super::report::{Attempt, Cause, Reason, StepTimes};
 use super::world::World;
 use crate::camera::{Frame, Renderer, WRIST_CAMERA, WRIST_MIN_RANGE_M};
 use crate::control::{gripper_yaw, nearest_gripper_yaw, ControllerConfig, ResolvedRate, TopDownPose};
@@ -54,9 +55,25 @@ impl Default for AttemptConfig {
 struct Clock {
     times: StepTimes,
     steps: usize,
+    latency: Latency,
+    /// When the approach step under way began.
+    step_start: Option<Instant>,
 }
 
 impl Clock {
+    fn new() -> Clock {
+        Clock { times: StepTimes::default(), steps: 0, latency: Latency::default(), step_start: None }
+    }
+    /// Record the approach step under way, if any, and start timing the next one.
+    fn next_step(&mut self) {
+        self.end_step();
+        self.step_start = Some(Instant::now());
+    }
+    fn end_step(&mut self) {
+        if let Some(t) = self.step_start.take() {
+            self.latency.step.add_since(t);
+        }
+    }
     fn add(t: &mut f64, since: Instant) {
         *t += since.elapsed().as_secs_f64() * 1e3;
     }
@@ -91,14 +108,14 @@ pub fn run_attempt(
     frame_index: &mut usize,
 ) -> Attempt {
     let t_start = world.data.time();
-    let mut clock = Clock { times: StepTimes::default(), steps: 0 };
+    let mut clock = Clock::new();
     let result = approach_and_grasp(world, renderer, source, cfg, frame_index, &mut clock);
-    let (tool, success, reason, grasp, detail) = match result {
-        Ok(o) => (o.tool, o.reason.is_none(), o.reason, o.grasp, o.detail),
+    let (tool, success, reason, cause, grasp, detail) = match result {
+        Ok(o) => (o.tool, o.reason.is_none(), o.reason, o.cause, o.grasp, o.detail),
         Err(e) => {
             // Every MuJoCo error inside a trial (instability, full buffers, engine errors) ends
             // the attempt as unstable; the message says which.
-            (String::new(), false, Some(Reason::Unstable), None, e.to_string())
+            (String::new(), false, Some(Reason::Unstable), None, None, e.to_string())
         }
     };
     let tool_type = match world.objects.iter().find(|o| o.name == tool) {
@@ -106,18 +123,25 @@ pub fn run_attempt(
         None if world.objects.len() == 1 => world.objects[0].tool_type.clone(),
         None => String::new(),
     };
-    Attempt { tool, tool_type, success, reason, sim_time_s: world.data.time() - t_start, control_steps: clock.steps, step_times: clock.mean(), grasp, detail }
+    let sim_time_s = world.data.time() - t_start;
+    let (control_steps, step_times, latency) = (clock.steps, clock.mean(), clock.latency);
+    Attempt { tool, tool_type, success, reason, cause, sim_time_s, control_steps, step_times, latency, grasp, detail }
 }
 
 struct Outcome {
     tool: String,
     reason: Option<Reason>,
+    cause: Option<Cause>,
     grasp: Option<WorldGrasp>,
     detail: String,
 }
 
 fn fail(reason: Reason, tool: String, grasp: Option<WorldGrasp>, detail: impl Into<String>) -> Result<Outcome, MjError> {
-    Ok(Outcome { tool, reason: Some(reason), grasp, detail: detail.into() })
+    Ok(Outcome { tool, reason: Some(reason), cause: None, grasp, detail: detail.into() })
+}
+
+fn unreachable(cause: Cause, tool: String, grasp: WorldGrasp, detail: impl Into<String>) -> Result<Outcome, MjError> {
+    Ok(Outcome { tool, reason: Some(Reason::Unreachable), cause: Some(cause), grasp: Some(grasp), detail: detail.into() })
 }
 
 fn approach_and_grasp(
@@ -142,6 +166,7 @@ fn approach_and_grasp(
     let mut stalled_steps = 0;
 
     loop {
+        clock.next_step();
         if world.data.time() > t_end {
             let tool = name_of(world, target_object);
             return fail(Reason::Timeout, tool, target, "approach did not reach the grasp in time");
@@ -196,6 +221,9 @@ fn approach_and_grasp(
             }
         }
         Clock::add(&mut clock.times.grasp_source_ms, t);
+        if update {
+            clock.latency.source.add_since(t);
+        }
         if let Some(dir) = &cfg.frames_dir {
             save_frame(dir, *frame_index, &frame, shown.as_ref(), target.map(|g| in_image(&frame, &g)));
             *frame_index += 1;
@@ -218,7 +246,7 @@ fn approach_and_grasp(
             if let Err(e) = reachable(world, &g) {
                 let r = (g.position[0].powi(2) + g.position[1].powi(2)).sqrt();
                 let why = format!("no arm pose reaches the grasp {r:.3} m from the base axis (IK off by {:.1} mm, {:.1}°)", e.pos_err_mm, e.rot_err_deg);
-                return fail(Reason::Unreachable, name_of(world, target_object), Some(g), why);
+                return unreachable(Cause::IkResidual, name_of(world, target_object), g, why);
             }
         }
         let tcp = robot.tcp_position(&world.data);
@@ -259,7 +287,13 @@ fn approach_and_grasp(
         } else {
             stalled_steps += 1;
             if stalled_steps > 100 {
-                return fail(Reason::Unreachable, name_of(world, target_object), Some(g), "the arm stopped short of the grasp (joint limits)");
+                let cause = stall_cause(world, cfg.controller.limit_margin);
+                let why = match cause {
+                    Cause::FingerContact => "the arm stopped short of the grasp: a finger or pad pressed on something",
+                    Cause::JointLimit => "the arm stopped short of the grasp: a joint at its limit",
+                    _ => "the arm stopped short of the grasp",
+                };
+                return unreachable(cause, name_of(world, target_object), g, why);
             }
         }
     }
@@ -292,6 +326,7 @@ fn apply_push(world: &mut World, p: &mut Push) {
 }
 
 fn close_lift_check(world: &mut World, ctl: &mut ResolvedRate, g: WorldGrasp, target_object: Option<usize>, clock: &mut Clock) -> Result<Outcome, MjError> {
+    clock.end_step();
     let robot = world.robot.clone();
     // Hold exactly at the grasp height (the approach stops within a fraction of a millimetre).
     let here = Point3::new(g.position[0], g.position[1], g.floor_z + GRASP_TCP_ABOVE_FLOOR);
@@ -330,7 +365,7 @@ fn close_lift_check(world: &mut World, ctl: &mut ResolvedRate, g: WorldGrasp, ta
     let rise = world.object_com(obj).z - z0;
     let held = held_object(world) == Some(obj);
     if rise >= SUCCESS_HEIGHT && held {
-        Ok(Outcome { tool, reason: None, grasp: Some(g), detail: format!("lifted {:.0} mm", rise * 1e3) })
+        Ok(Outcome { tool, reason: None, cause: None, grasp: Some(g), detail: format!("lifted {:.0} mm", rise * 1e3) })
     } else if max_rise > 0.03 {
         fail(Reason::Slipped, tool, Some(g), format!("rose {:.0} mm, then slipped", max_rise * 1e3))
     } else {
@@ -347,6 +382,27 @@ fn reachable(world: &mut World, g: &WorldGrasp) -> Result<(), crate::kinematics:
     let yaw = nearest_gripper_yaw(g.yaw, gripper_yaw(&world.robot, &world.data));
     let rot = crate::robot::top_down_rotation(yaw);
     crate::kinematics::solve_ik(&mut world.scratch, &world.robot, world.robot.tcp_site, &goal, &rot, &q).map(|_| ())
+}
+
+/// Why a stalled approach stalled: a finger or pad pressing on something that is not the robot
+/// (more than 1 N), else an arm joint within twice the controller's blocking margin of a limit.
+fn stall_cause(world: &World, limit_margin: f64) -> Cause {
+    let robot = &world.robot;
+    let finger = |g: usize| robot.pad_geoms.contains(&g) || robot.finger_bodies.contains(&world.model.geom_body(g));
+    let foreign = |g: usize| !robot.owns_body(world.model.geom_body(g));
+    let pressing = world.data.contacts().iter().any(|c| {
+        c.force[0] > 1.0 && ((finger(c.geom1) && foreign(c.geom2)) || (finger(c.geom2) && foreign(c.geom1)))
+    });
+    if pressing {
+        return Cause::FingerContact;
+    }
+    let q = robot.arm_q(&world.data);
+    let at_limit = q.iter().zip(robot.limits).any(|(&q, (lo, hi))| q - lo < 2.0 * limit_margin || hi - q < 2.0 * limit_margin);
+    if at_limit {
+        Cause::JointLimit
+    } else {
+        Cause::Other
+    }
 }
 
 /// The object both pads touch, if any.

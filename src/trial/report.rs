@@ -29,6 +29,32 @@ impl Reason {
     }
 }
 
+/// What stopped an arm short of its grasp (`unreachable` attempts).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Cause {
+    /// Inverse kinematics found no arm pose within tolerance of the grasp.
+    IkResidual,
+    /// The approach stalled with an arm joint at its limit.
+    JointLimit,
+    /// The approach stalled with a finger or pad pressing on something before closing (in
+    /// clutter, usually a neighbouring tool).
+    FingerContact,
+    /// The approach stalled for another reason.
+    Other,
+}
+
+impl Cause {
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Cause::IkResidual => "ik_residual",
+            Cause::JointLimit => "joint_limit",
+            Cause::FingerContact => "finger_contact",
+            Cause::Other => "other",
+        }
+    }
+}
+
 /// Mean wall-clock milliseconds per control step.
 #[derive(Debug, Clone, Copy, Default, Serialize, Deserialize)]
 pub struct StepTimes {
@@ -47,9 +73,14 @@ pub struct Attempt {
     pub tool_type: String,
     pub success: bool,
     pub reason: Option<Reason>,
+    /// For `unreachable`: what stopped the arm.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub cause: Option<Cause>,
     pub sim_time_s: f64,
     pub control_steps: usize,
     pub step_times: StepTimes,
+    /// Per-step wall-clock times as histograms (percentiles across trials).
+    pub latency: super::latency::Latency,
     pub grasp: Option<WorldGrasp>,
     pub detail: String,
 }

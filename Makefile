@@ -39,3 +39,17 @@ bench: build
 
 clean:
 	rm -rf $(OUT)
+
+# The benchmark (benchmarks/standard.json, docs/benchmark.md) on its test seeds for the
+# shipped nets and the oracle, resumable, into results/standard/; then the tables.
+JOBS ?= 2
+BENCH_NETS ?= oracle,hggcnn-s,ggcnn,ggcnn2
+
+.PHONY: benchmark tables
+benchmark: build
+	$(SIM) benchmark --suite standard --grasp $(BENCH_NETS) --jobs $(JOBS) --out results/standard
+	$(SIM) tables
+
+# Rewrite the README's and docs' `<!-- table: … -->` blocks from the committed results.
+tables: build
+	$(SIM) tables

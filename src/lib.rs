@@ -1,6 +1,7 @@
 //! graspsim: a MuJoCo-native closed-loop robotic grasp simulator.
 pub mod batch;
 pub mod bench;
+pub mod benchmark;
 pub mod camera;
 pub mod cli;
 pub mod control;

@@ -30,6 +30,10 @@ enum Cmd {
     Report(cli::batch::ReportArgs),
     /// Combine the shards of a batch sweep into one results file.
     Merge(cli::batch::MergeArgs),
+    /// Run a benchmark suite (benchmarks/NAME.json) on its test seeds, one results file per scenario, and report.
+    Benchmark(cli::benchmark::BenchmarkArgs),
+    /// Regenerate the `<!-- table: … -->` blocks of the README and docs from committed results.
+    Tables(cli::benchmark::TablesArgs),
     /// Measure physics and rendering speed.
     Bench(cli::bench::BenchArgs),
     /// The grasp networks: parameters and MACs, a forward pass, PyTorch weight import.
@@ -54,6 +58,8 @@ fn main() -> ExitCode {
         Cmd::Batch(args) => cli::batch::run_batch(&args),
         Cmd::Report(args) => cli::batch::run_report(&args),
         Cmd::Merge(args) => cli::batch::run_merge(&args),
+        Cmd::Benchmark(args) => cli::benchmark::run_benchmark(&args),
+        Cmd::Tables(args) => cli::benchmark::run_tables(&args),
         Cmd::Nets(args) => graspsim::nets::cli::run(&args).map_err(Into::into),
         Cmd::Tools(args) => graspsim::tools::cli::run(&args).map_err(Into::into),
         Cmd::Scene(args) => graspsim::scenes::cli::run_scene(&args).map(|s| print!("{s}")).map_err(Into::into),

@@ -179,8 +179,13 @@ fn merged_shards_equal_the_unsharded_sweep_and_overlaps_are_refused() {
 
 /// A hand-made results line of a sweep of `trials` single-tool oracle trials.
 fn hand_line(trial: usize, trials: usize, tool_type: &str, success: bool) -> String {
+    hand_line_with(trial, trials, tool_type, success, |_| {})
+}
+
+/// `hand_line`, its JSON changed by `edit` first.
+fn hand_line_with(trial: usize, trials: usize, tool_type: &str, success: bool, edit: impl Fn(&mut Value)) -> String {
     let reason = if success { Value::Null } else { Value::from("missed") };
-    serde_json::json!({
+    let v = serde_json::json!({
         "sweep": {"version": 2, "scene": "single", "seed": 0, "trials": trials, "split": "seen", "grasp": ["oracle"], "placement": "pad-fit",
                   "weights": ["none"], "open_loop": false, "move_object": false},
         "trial": trial, "scene": "single", "seed": trial, "grasp": "oracle", "split": "seen", "open_loop": false,
@@ -190,8 +195,10 @@ fn hand_line(trial: usize, trials: usize, tool_type: &str, success: bool) -> Str
                       "step_times": {"render_ms": 2.0, "grasp_source_ms": 10.0, "control_ms": 0.5, "physics_ms": 1.5},
                       "grasp": null, "detail": ""}],
         "weights": null, "wall_s": 1.0
-    })
-    .to_string()
+    });
+    let mut v = v;
+    edit(&mut v);
+    v.to_string()
 }
 
 #[test]
@@ -217,8 +224,8 @@ fn summary_intervals_match_hand_computed_wilson_intervals() {
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let csv = std::fs::read_to_string(dir.join("hand.csv")).unwrap();
     let row = |ty: &str| -> Vec<f64> {
-        let l = csv.lines().find(|l| l.split(',').nth(3) == Some(ty)).unwrap_or_else(|| panic!("no {ty} row in {csv}"));
-        l.split(',').skip(4).map(|x| x.parse().unwrap()).collect()
+        let l = csv.lines().find(|l| l.split(',').nth(4) == Some(ty)).unwrap_or_else(|| panic!("no {ty} row in {csv}"));
+        l.split(',').skip(5).map(|x| x.parse().unwrap()).collect()
     };
     let close = |got: &[f64], want: [f64; 5]| {
         for (g, w) in got.iter().zip(want) {
@@ -230,9 +237,10 @@ fn summary_intervals_match_hand_computed_wilson_intervals() {
     close(&row("scalpel"), [5.0, 5.0, 1.0, 0.5655, 1.0]);
     close(&row("all"), [13.0, 20.0, 0.65, 0.4329, 0.8188]);
     let failures = std::fs::read_to_string(dir.join("hand_failures.csv")).unwrap();
-    assert!(failures.contains("oracle,single,seen,missed,7"), "{failures}");
+    assert!(failures.contains("oracle,single,seen,,missed,7"), "{failures}");
     let timing = std::fs::read_to_string(dir.join("hand_timing.csv")).unwrap();
-    assert!(timing.contains("oracle,single,seen,2000,14.0000,2.0000,10.0000,0.5000,1.5000"), "{timing}");
+    // Lines without latency histograms: means only, the percentile columns empty.
+    assert!(timing.contains("oracle,single,seen,,2000,14.0000,2.0000,10.0000,0.5000,1.5000,,,,,,,,\n"), "{timing}");
     let md = std::fs::read_to_string(dir.join("hand.md")).unwrap();
     assert!(md.contains("| oracle | single | seen | hemostat | 8/10 | 0.800 | [0.490, 0.943] |"), "{md}");
     let png = image::open(dir.join("hand.png")).unwrap();
@@ -280,4 +288,78 @@ fn bad_input_is_a_one_line_error() {
     let err = one_line_error(&with(&["--grasp", "oracle", "--scene", "bar"]));
     assert!(err.contains("--scene 'bar'"), "{err}");
     assert!(!dir.join("n.jsonl").exists());
+}
+
+#[test]
+fn reports_keep_experiments_apart_and_break_failures_out() {
+    let dir = tmp_dir("groups");
+    // Static and moved-object sweeps of the same split: two rows, never one.
+    let still: Vec<String> = (0..4).map(|i| hand_line(i, 4, "probe", i < 3)).collect();
+    let moved: Vec<String> = (0..4)
+        .map(|i| {
+            hand_line_with(i, 4, "probe", i < 1, |v| {
+                v["sweep"]["move_object"] = true.into();
+                v["move_object"] = true.into();
+                if i >= 1 {
+                    v["attempts"][0]["reason"] = "unreachable".into();
+                    v["attempts"][0]["cause"] = if i == 1 { "ik_residual" } else { "finger_contact" }.into();
+                }
+            })
+        })
+        .collect();
+    std::fs::write(dir.join("still.jsonl"), still.join("\n") + "\n").unwrap();
+    std::fs::write(dir.join("moved.jsonl"), moved.join("\n") + "\n").unwrap();
+    let out = sim(&["report", "still.jsonl", "moved.jsonl", "--out", "both"], &dir);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let csv = std::fs::read_to_string(dir.join("both.csv")).unwrap();
+    assert!(csv.contains("oracle,single,seen,move_object=false,all,3,4,"), "{csv}");
+    assert!(csv.contains("oracle,single,seen,move_object=true,all,1,4,"), "{csv}");
+    let md = std::fs::read_to_string(dir.join("both.md")).unwrap();
+    assert!(md.contains("| oracle (move_object) | single | seen | **all** | 1/4 |"), "{md}");
+    assert!(md.contains("| oracle (no move_object) | single | seen | **all** | 3/4 |"), "{md}");
+    let failures = std::fs::read_to_string(dir.join("both_failures.csv")).unwrap();
+    assert!(failures.contains("oracle,single,seen,move_object=true,unreachable: finger_contact,2"), "{failures}");
+    assert!(failures.contains("oracle,single,seen,move_object=true,unreachable: ik_residual,1"), "{failures}");
+
+    // Another split, or weights with another hash for the same net, are other experiments too;
+    // a sweep that names the default object count is the same as one that leaves it out.
+    let summary_of = |lines: Vec<String>| {
+        let path = dir.join("x.jsonl");
+        std::fs::write(&path, lines.join("\n") + "\n").unwrap();
+        let records: Vec<_> = batch::jsonl::read(&path, None).unwrap().lines.into_iter().map(|l| l.record).collect();
+        batch::summarize(&records)
+    };
+    let net = |hash: &'static str| {
+        move |v: &mut Value| {
+            v["sweep"]["grasp"] = serde_json::json!(["ggcnn"]);
+            v["sweep"]["weights"] = serde_json::json!([format!("ggcnn.bpk@fnv1a64:{hash}")]);
+            v["grasp"] = "ggcnn".into();
+        }
+    };
+    let s = summary_of(vec![hand_line_with(0, 1, "probe", true, net("00000000aaaaaaaa"))]);
+    let t = summary_of(vec![hand_line_with(0, 1, "probe", true, net("00000000bbbbbbbb"))]);
+    let all: Vec<_> = [s, t].iter().flat_map(|s| s.success.iter().map(|r| r.key.clone())).collect();
+    assert_ne!(all[0], all[1]);
+
+    // In clutter, an attempt that found no grasp aimed at no tool: its own row, not a type.
+    let clutter = hand_line_with(0, 1, "", false, |v| {
+        v["sweep"]["scene"] = "clutter".into();
+        v["scene"] = "clutter".into();
+        v["objects"] = 6.into();
+        v["attempts"][0]["tool"] = "".into();
+        v["attempts"][0]["reason"] = "no_grasp".into();
+    });
+    let named = hand_line_with(0, 1, "", false, |v| {
+        v["sweep"]["scene"] = "clutter".into();
+        v["sweep"]["objects"] = 6.into();
+        v["scene"] = "clutter".into();
+        v["objects"] = 6.into();
+        v["attempts"][0]["tool"] = "".into();
+        v["attempts"][0]["reason"] = "no_grasp".into();
+    });
+    let s = summary_of(vec![clutter]);
+    let types: Vec<&str> = s.success.iter().map(|r| r.tool_type.as_str()).collect();
+    assert_eq!(types, ["all", "(no target)"]);
+    let t = summary_of(vec![named]);
+    assert_eq!(s.success[0].key, t.success[0].key, "objects 6 named or left to the default");
 }

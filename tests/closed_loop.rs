@@ -1,5 +1,10 @@
-//! Closed-loop grasping with the oracle: success rates over seeded trials (floors, not the
-//! measured numbers), the dynamic experiment, determinism and failure reporting.
+//! Closed-loop grasping with the oracle and the shipped `hggcnn-s`: success rates over seeded
+//! trials, the dynamic experiment, determinism and failure reporting.
+//!
+//! Every floor sits more than two binomial standard deviations (σ = √(n·p·(1−p)) at the
+//! measured rate p) below what was measured on the same seeds, so float-level changes that
+//! reshuffle a few chaotic trials pass and a real regression does not. The seeds are
+//! development seeds (docs/benchmark.md): tuning may look at them.
 use graspsim::cli::run::{trial, RunArgs};
 use graspsim::trial::{Reason, TrialResult};
 
@@ -8,6 +13,10 @@ fn successes(results: &[TrialResult]) -> usize {
 }
 
 fn run_many(seeds: std::ops::Range<u64>, f: impl Fn(&mut RunArgs) + Sync) -> Vec<TrialResult> {
+    run_many_in("single", "oracle", seeds, f)
+}
+
+fn run_many_in(scene: &str, grasp: &str, seeds: std::ops::Range<u64>, f: impl Fn(&mut RunArgs) + Sync) -> Vec<TrialResult> {
     // Two worker threads, each with its own renderer: the test machine has two cores.
     let seeds: Vec<u64> = seeds.collect();
     let chunks: Vec<Vec<u64>> = seeds.chunks(seeds.len().div_ceil(2)).map(|c| c.to_vec()).collect();
@@ -20,7 +29,7 @@ fn run_many(seeds: std::ops::Range<u64>, f: impl Fn(&mut RunArgs) + Sync) -> Vec
                     chunk
                         .iter()
                         .map(|&seed| {
-                            let mut args = RunArgs::new("single", seed, "oracle");
+                            let mut args = RunArgs::new(scene, seed, grasp);
                             f(&mut args);
                             trial(&args).unwrap_or_else(|e| panic!("seed {seed}: {e}"))
                         })
@@ -32,11 +41,13 @@ fn run_many(seeds: std::ops::Range<u64>, f: impl Fn(&mut RunArgs) + Sync) -> Vec
     })
 }
 
+/// Measured 54/60 (seeds 1-60; failures: no_grasp 4, missed 2): p 0.90, σ 2.3 trials, so the
+/// floor of 49 is 2.2σ below; a drop to 75 % (45 expected) fails.
 #[test]
-fn oracle_single_seen_tools_succeed_at_least_90_percent() {
-    let results = run_many(1..31, |_| {});
+fn oracle_single_seen_tools_succeed_at_least_80_percent() {
+    let results = run_many(1..61, |_| {});
     let ok = successes(&results);
-    assert!(ok >= 27, "{ok}/30 single-tool trials succeeded");
+    assert!(ok >= 49, "{ok}/60 single-tool trials succeeded (measured 54/60)");
     for r in &results {
         let a = &r.attempts[0];
         assert!(a.sim_time_s > 0.0 && a.control_steps > 0);
@@ -46,11 +57,31 @@ fn oracle_single_seen_tools_succeed_at_least_90_percent() {
     }
 }
 
+/// Measured 13/18 tools cleared over seeds 3-5 (6/6, 1/6, 6/6): p 0.72, σ 1.9 tools, floor 9
+/// is 2.1σ below (tools of one pile do not fail independently, so the real spread is wider and
+/// this floor looser still); losing half the tools fails.
 #[test]
-fn oracle_clutter_clears_at_least_four_of_six() {
-    let r = trial(&RunArgs::new("clutter", 3, "oracle")).unwrap();
-    assert_eq!(r.objects, 6);
-    assert!(r.cleared >= 4, "cleared {}/6: {:?}", r.cleared, r.attempts.iter().map(|a| (a.tool.clone(), a.reason)).collect::<Vec<_>>());
+fn oracle_clutter_clears_at_least_half_of_three_piles() {
+    let results = run_many_in("clutter", "oracle", 3..6, |_| {});
+    assert!(results.iter().all(|r| r.objects == 6));
+    let cleared: usize = results.iter().map(|r| r.cleared).sum();
+    let why: Vec<_> = results.iter().map(|r| (r.seed, r.attempts.iter().map(|a| (a.tool.clone(), a.reason)).collect::<Vec<_>>())).collect();
+    assert!(cleared >= 9, "cleared {cleared}/18 (measured 13/18): {why:?}");
+}
+
+/// The shipped `hggcnn-s` on unseen tools, seeds 0-15: measured 16/16 (and 100/100 on seeds
+/// 0-99, README). At the 100-trial Wilson lower bound p 0.963, 16 trials expect 15.4 with σ
+/// 0.75, so the floor of 13 is 3σ below; at 70 % (11 expected) it usually fails.
+#[test]
+fn shipped_hggcnn_s_grasps_unseen_single_tools() {
+    let weights = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("weights/hggcnn-s.bpk");
+    let results = run_many_in("single", "hggcnn-s", 0..16, |a| {
+        a.src.split = Some(graspsim::tools::Split::Unseen);
+        a.weights = Some(weights.clone());
+    });
+    let ok = successes(&results);
+    let failed: Vec<_> = results.iter().filter(|r| !r.attempts[0].success).map(|r| (r.seed, r.attempts[0].reason)).collect();
+    assert!(ok >= 13, "{ok}/16 succeeded (measured 16/16): {failed:?}");
 }
 
 #[test]
@@ -60,7 +91,9 @@ fn closed_loop_beats_open_loop_when_the_object_moves() {
         a.move_object = true;
         a.open_loop = true;
     }));
-    assert!(closed >= 16, "closed loop with moving object: {closed}/20");
+    // Measured closed 17/20 (σ 1.6: floor 13 is 2.5σ below) and open 1/20; the measured gap of
+    // 16 has σ 1.9, so requiring 6 leaves 5σ.
+    assert!(closed >= 13, "closed loop with moving object: {closed}/20 (measured 17/20)");
     assert!(closed >= open + 6, "closed {closed}/20 vs open {open}/20: not 30 points better");
 }
 

@@ -69,6 +69,10 @@ pub struct ReportArgs {
     /// results.csv, results.md, results.png).
     #[arg(long)]
     pub out: Option<PathBuf>,
+    /// Print only the closed-loop table that goes between a document's `<!-- table: PATH… -->`
+    /// markers (results files, directories of them, or a benchmark results directory).
+    #[arg(long)]
+    pub markdown_table: bool,
 }
 
 #[derive(Args, Debug)]
@@ -126,6 +130,10 @@ pub fn run_batch(args: &BatchArgs) -> CliResult {
 }
 
 pub fn run_report(args: &ReportArgs) -> CliResult {
+    if args.markdown_table {
+        emit(&crate::benchmark::tables::block(&args.results)?);
+        return Ok(());
+    }
     let mut records = Vec::new();
     for path in &args.results {
         let contents = batch::jsonl::read(path, None)?;

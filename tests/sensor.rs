@@ -150,3 +150,28 @@ fn a_bad_sensor_name_or_file_is_a_one_line_error() {
     assert_eq!(out.status.code(), Some(1), "{err}");
     assert!(err.contains("broken.json") && err.trim().lines().count() == 1, "{err}");
 }
+
+#[test]
+fn colour_segmentation_recovers_the_tool_masks() {
+    use graspsim::grasp::colour_seg::{segmented_depth, tool_mask};
+    use graspsim::trial::sensing::WristSensing;
+    // Single tools and a pile, through the d435 model's colour noise and exposure.
+    for (scene, seed) in [("single", 3u64), ("single", 11), ("clutter", 4)] {
+        let src = graspsim::scenes::cli::SceneSource { scene: scene.into(), seed, objects: None, tool: None, split: None, load: None };
+        let mut world = graspsim::trial::World::open(&src).unwrap();
+        let mut camera = WristSensing::new(&world, &SensorSpec::resolve("d435").unwrap(), 300, seed).unwrap();
+        let cap = camera.capture(&mut world, true).unwrap();
+        let labels = cap.labels.unwrap();
+        let mask = tool_mask(&cap.frame.rgb, 300, 300);
+        let inter = (0..300 * 300).filter(|&i| mask[i] && labels[i] >= 0).count() as f64;
+        let union = (0..300 * 300).filter(|&i| mask[i] || labels[i] >= 0).count() as f64;
+        assert!(union > 0.0 && inter / union >= 0.9, "{scene} seed {seed}: IoU {:.3}", inter / union);
+        // The segmented depth: the tools stand above the table plane it fits.
+        let seg = segmented_depth(&cap.frame).expect("enough table to fit");
+        let tool_px = (0..300 * 300).find(|&i| mask[i] && labels[i] >= 0).unwrap();
+        let table_px = (0..300 * 300).find(|&i| labels[i] < 0 && !mask[i]).unwrap();
+        let (t, b) = (cap.exact.depth[tool_px], cap.exact.depth[table_px]);
+        assert!((seg.depth[table_px] - b).abs() < 0.002, "table {} vs exact {b}", seg.depth[table_px]);
+        assert!(seg.depth[tool_px] < seg.depth[table_px] && (seg.depth[tool_px] - t).abs() < 0.004, "tool {} vs exact {t}", seg.depth[tool_px]);
+    }
+}

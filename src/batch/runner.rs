@@ -33,6 +33,7 @@ pub struct BatchConfig {
     pub move_object: bool,
     pub placement: crate::grasp::placement::Placement,
     pub sensor: crate::sensor::cli::SensorArgs,
+    pub height: crate::grasp::colour_seg::HeightSource,
     pub weights_dir: PathBuf,
     pub random_weights: bool,
     pub shard: Shard,
@@ -56,6 +57,7 @@ impl BatchConfig {
             move_object: false,
             placement: Default::default(),
             sensor: Default::default(),
+            height: Default::default(),
             weights_dir: PathBuf::from("weights"),
             random_weights: false,
             shard: Shard::ALL,
@@ -110,6 +112,7 @@ pub fn plan(cfg: &BatchConfig) -> Result<(Sweep, Vec<Weights>), String> {
         move_object: cfg.move_object,
         placement: cfg.placement,
         sensor: cfg.sensor.identity()?,
+        height: cfg.height,
     };
     Ok((sweep, weights))
 }
@@ -212,6 +215,7 @@ fn run_one(sweep: &Sweep, weights: &[Weights], t: &TrialId) -> String {
     args.move_object = sweep.move_object;
     args.placement = sweep.placement;
     args.sensing.sensor = sweep.sensor_arg();
+    args.height = sweep.height;
     let start = Instant::now();
     let outcome = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| trial(&args).map_err(|e| e.to_string())));
     let wall_s = start.elapsed().as_secs_f64();
@@ -237,6 +241,7 @@ fn failed_result(sweep: &Sweep, net: &str, seed: u64) -> TrialResult {
         move_object: sweep.move_object,
         placement: sweep.placement,
         sensor: sweep.sensor.clone(),
+        height: sweep.height,
         objects: 0,
         cleared: 0,
         attempts: Vec::new(),

@@ -40,6 +40,13 @@ pub struct Sweep {
     /// (sweeps before version 3 had exact depth: `ideal`).
     #[serde(default = "sensor_before_v3")]
     pub sensor: String,
+    /// Where grasp heights come from (depth unless `--height colour-seg`).
+    #[serde(default, skip_serializing_if = "is_depth")]
+    pub height: crate::grasp::colour_seg::HeightSource,
+}
+
+fn is_depth(h: &crate::grasp::colour_seg::HeightSource) -> bool {
+    *h == crate::grasp::colour_seg::HeightSource::Depth
 }
 
 fn placement_before_v2() -> Placement {

@@ -27,6 +27,8 @@ pub struct BenchmarkConfig {
     pub weights_dir: PathBuf,
     pub out: PathBuf,
     pub progress: bool,
+    pub sensor: crate::sensor::cli::SensorArgs,
+    pub height: crate::grasp::colour_seg::HeightSource,
 }
 
 impl BenchmarkConfig {
@@ -42,6 +44,8 @@ impl BenchmarkConfig {
             weights_dir: PathBuf::from("weights"),
             out: out.into(),
             progress: true,
+            sensor: Default::default(),
+            height: Default::default(),
         }
     }
 
@@ -63,6 +67,8 @@ impl BenchmarkConfig {
         b.shard = self.shard;
         b.weights_dir = self.weights_dir.clone();
         b.progress = self.progress;
+        b.sensor = self.sensor.clone();
+        b.height = self.height;
         b
     }
 }

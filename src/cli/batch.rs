@@ -45,6 +45,9 @@ pub struct BatchArgs {
     pub placement: Placement,
     #[command(flatten)]
     pub sensing: crate::sensor::cli::SensorArgs,
+    /// Grasp heights from the depth image, or from colour segmentation (see `sim run --height`).
+    #[arg(long, value_enum, default_value_t = crate::grasp::colour_seg::HeightSource::Depth)]
+    pub height: crate::grasp::colour_seg::HeightSource,
     /// Network NET uses DIR/NET.bpk; a missing file is an error unless --random-weights.
     #[arg(long, default_value = "weights")]
     pub weights_dir: PathBuf,
@@ -105,6 +108,7 @@ impl BatchArgs {
             move_object: self.move_object,
             placement: self.placement,
             sensor: self.sensing.clone(),
+            height: self.height,
             weights_dir: self.weights_dir.clone(),
             random_weights: self.random_weights,
             shard,

@@ -36,6 +36,11 @@ pub struct BenchmarkArgs {
     /// Results directory (default results/SUITE, or results/SUITE-dev with --dev).
     #[arg(long)]
     pub out: Option<PathBuf>,
+    #[command(flatten)]
+    pub sensing: crate::sensor::cli::SensorArgs,
+    /// Grasp heights from the depth image, or from colour segmentation (see `sim run --height`).
+    #[arg(long, value_enum, default_value_t = crate::grasp::colour_seg::HeightSource::Depth)]
+    pub height: crate::grasp::colour_seg::HeightSource,
     /// No progress bars.
     #[arg(long)]
     pub quiet: bool,
@@ -69,6 +74,8 @@ impl BenchmarkArgs {
         cfg.max_trials = self.max_trials;
         cfg.weights_dir = self.weights_dir.clone();
         cfg.progress = !self.quiet;
+        cfg.sensor = self.sensing.clone();
+        cfg.height = self.height;
         Ok(cfg)
     }
 }

@@ -4,6 +4,7 @@ use clap::Args;
 
 use super::CliResult;
 use crate::grasp::oracle::Oracle;
+use crate::grasp::colour_seg::HeightSource;
 use crate::grasp::placement::Placement;
 use crate::grasp::source::GraspSource;
 use crate::trial::{run_trial, AttemptConfig, TrialResult, TrialSpec, World};
@@ -35,6 +36,10 @@ pub struct RunArgs {
     pub placement: Placement,
     #[command(flatten)]
     pub sensing: crate::sensor::cli::SensorArgs,
+    /// Grasp heights from the depth image, or from colour segmentation and the segment's average
+    /// depth (the surgical-tool paper's pipeline; works with RGB-input nets as with depth nets).
+    #[arg(long, value_enum, default_value_t = HeightSource::Depth)]
+    pub height: HeightSource,
     /// Write one PNG per control step (depth, quality map, chosen grasp) into this directory.
     #[arg(long)]
     pub frames: Option<PathBuf>,
@@ -85,7 +90,7 @@ pub fn trial(args: &RunArgs) -> Result<TrialResult, Box<dyn std::error::Error>> 
         scene: &args.src.scene,
         seed: args.src.seed,
         clutter: world.objects.len() > 1,
-        attempt: AttemptConfig { open_loop: args.open_loop, move_object: args.move_object.then_some(args.src.seed), frames_dir: args.frames.clone(), placement: args.placement, sensor, ..Default::default() },
+        attempt: AttemptConfig { open_loop: args.open_loop, move_object: args.move_object.then_some(args.src.seed), frames_dir: args.frames.clone(), placement: args.placement, sensor, height: args.height, ..Default::default() },
     };
     Ok(run_trial(&mut world, source.as_mut(), &spec)?)
 }
@@ -102,6 +107,7 @@ impl RunArgs {
             move_object: false,
             placement: Placement::default(),
             sensing: Default::default(),
+            height: HeightSource::Depth,
             frames: None,
             json: false,
             save: None,

@@ -2,6 +2,7 @@
 //! them across frames (their world placement is in `placement`).
 use nalgebra::Point3;
 
+use super::colour_seg::{segmented_depth, HeightSource};
 use super::maps::{find_grasps, gaussian_blur, GraspCandidate, GraspMaps, PeakParams};
 pub use super::placement::{median_filtered, to_world, to_world_relaxed, DepthNoise, DepthView, Placement};
 use crate::camera::Frame;
@@ -56,23 +57,35 @@ pub struct Selector {
     pub placement: Placement,
     /// The depth sensor's errors, which the placement reads the frame with.
     pub noise: DepthNoise,
+    /// Where grasp heights come from: the depth image, or colour segmentation.
+    pub height: HeightSource,
     pub previous: Option<WorldGrasp>,
 }
 
 impl Selector {
     pub fn new(placement: Placement, noise: DepthNoise) -> Self {
-        Selector { alpha: 0.25, placement, noise, previous: None }
+        Selector { alpha: 0.25, placement, noise, height: HeightSource::Depth, previous: None }
+    }
+
+    pub fn with_height(self, height: HeightSource) -> Self {
+        Selector { height, ..self }
     }
 
     pub fn choose(&mut self, frame: &Frame, candidates: &[GraspCandidate], close: bool) -> Option<WorldGrasp> {
         let filtered;
-        let view = if self.noise.exact {
-            DepthView::exact(frame)
+        let segmented = match self.height {
+            HeightSource::ColourSeg => segmented_depth(frame),
+            HeightSource::Depth => None,
+        };
+        // Segmented depth is clean (the table plane, one depth per tool): read it as exact.
+        let (view, noise) = if let Some(seg) = &segmented {
+            (DepthView::exact(seg), &DepthNoise::EXACT)
+        } else if self.noise.exact {
+            (DepthView::exact(frame), &self.noise)
         } else {
             filtered = median_filtered(frame);
-            DepthView { raw: frame, filtered: &filtered }
+            (DepthView { raw: frame, filtered: &filtered }, &self.noise)
         };
-        let noise = &self.noise;
         let mut world: Vec<WorldGrasp> = candidates.iter().filter_map(|g| to_world(&view, g, self.placement, noise)).collect();
         if world.is_empty() && self.placement == Placement::PadFit {
             world = candidates.iter().filter_map(|g| to_world_relaxed(&view, g, noise)).collect();

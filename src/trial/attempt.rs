@@ -12,6 +12,7 @@ use super::sensing::WristSensing;
 use super::world::World;
 use crate::camera::Frame;
 use crate::control::{gripper_yaw, nearest_gripper_yaw, ControllerConfig, ResolvedRate, TopDownPose};
+use crate::grasp::colour_seg::HeightSource;
 use crate::grasp::maps::PeakParams;
 use crate::grasp::oracle::GroundTruth;
 use crate::grasp::select::{peaks, DepthNoise, Placement, Selector, WorldGrasp};
@@ -39,6 +40,8 @@ pub struct AttemptConfig {
     pub placement: Placement,
     /// The wrist camera's sensor model.
     pub sensor: SensorSpec,
+    /// Where grasp heights come from.
+    pub height: HeightSource,
 }
 
 impl Default for AttemptConfig {
@@ -53,6 +56,7 @@ impl Default for AttemptConfig {
             peaks: PeakParams { min_distance: 10, threshold: 0.05, max_peaks: 10, exclude_border: false },
             placement: Placement::default(),
             sensor: SensorSpec::resolve(crate::sensor::DEFAULT_SENSOR).expect("the shipped default sensor parses"),
+            height: HeightSource::Depth,
         }
     }
 }
@@ -159,7 +163,7 @@ fn approach_and_grasp(
 ) -> Result<Outcome, MjError> {
     let robot = world.robot.clone();
     let mut ctl = ResolvedRate::new(cfg.controller, &world.data, &robot);
-    let mut selector = Selector::new(cfg.placement, DepthNoise::of(&cfg.sensor));
+    let mut selector = Selector::new(cfg.placement, DepthNoise::of(&cfg.sensor)).with_height(cfg.height);
     let min_range = camera.sensor.min_range();
     let mut target: Option<WorldGrasp> = None;
     let mut target_object: Option<usize> = None;

@@ -98,6 +98,9 @@ pub struct TrialResult {
     pub placement: crate::grasp::placement::Placement,
     /// The wrist camera's sensor model (`ideal`: exact depth).
     pub sensor: String,
+    /// Where grasp heights came from (`depth`, or `colour-seg`).
+    #[serde(default)]
+    pub height: crate::grasp::colour_seg::HeightSource,
     pub objects: usize,
     pub cleared: usize,
     pub attempts: Vec<Attempt>,

@@ -80,6 +80,7 @@ pub fn run_trial(world: &mut World, source: &mut dyn GraspSource, spec: &TrialSp
         move_object: spec.attempt.move_object.is_some(),
         placement: spec.attempt.placement,
         sensor: spec.attempt.sensor.name.clone(),
+        height: spec.attempt.height,
         objects: on_table_at_start,
         cleared,
         attempts,

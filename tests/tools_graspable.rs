@@ -37,7 +37,7 @@ fn scripted_pick(world: &mut World, x: f64, y: f64, yaw: f64, opening: f64) -> b
 fn every_tool_type_is_graspable_by_the_2f85() {
     let mut failed = Vec::new();
     for tool in graspsim::tools::catalog().into_iter().filter(|t| t.name.ends_with("_s01")) {
-        let src = SceneSource { scene: "single".into(), seed: 1, objects: None, tool: Some(tool.name.clone()), split: None, load: None };
+        let src = SceneSource { scene: "single".into(), seed: 1, objects: None, tool: Some(tool.name.clone()), split: None, load: None, randomise: false };
         let start = World::open(&src).unwrap();
         let body = start.objects[0].body;
         let p = &start.data.xpos()[3 * body..3 * body + 3];

@@ -34,6 +34,7 @@ pub struct BatchConfig {
     pub placement: crate::grasp::placement::Placement,
     pub sensor: crate::sensor::cli::SensorArgs,
     pub height: crate::grasp::colour_seg::HeightSource,
+    pub randomise: bool,
     pub weights_dir: PathBuf,
     pub random_weights: bool,
     pub shard: Shard,
@@ -58,6 +59,7 @@ impl BatchConfig {
             placement: Default::default(),
             sensor: Default::default(),
             height: Default::default(),
+            randomise: false,
             weights_dir: PathBuf::from("weights"),
             random_weights: false,
             shard: Shard::ALL,
@@ -92,7 +94,7 @@ pub fn plan(cfg: &BatchConfig) -> Result<(Sweep, Vec<Weights>), String> {
     let weights: Vec<Weights> =
         cfg.grasp.iter().map(|g| Weights::resolve(g, &cfg.weights_dir, cfg.random_weights)).collect::<Result<_, _>>()?;
     // Catch bad scene options and weight files now, not once per trial.
-    let opts = crate::scenes::SceneOptions { objects: cfg.objects, tool: None, split: Some(cfg.split) };
+    let opts = crate::scenes::SceneOptions { objects: cfg.objects, tool: None, split: Some(cfg.split), randomise: cfg.randomise };
     crate::scenes::layout(&cfg.scene, cfg.seed, &opts).map_err(|e| e.to_string())?;
     for (g, w) in cfg.grasp.iter().zip(&weights) {
         if let Weights::File(p) = w {
@@ -113,6 +115,7 @@ pub fn plan(cfg: &BatchConfig) -> Result<(Sweep, Vec<Weights>), String> {
         placement: cfg.placement,
         sensor: cfg.sensor.identity()?,
         height: cfg.height,
+        randomise: cfg.randomise,
     };
     Ok((sweep, weights))
 }
@@ -216,6 +219,7 @@ fn run_one(sweep: &Sweep, weights: &[Weights], t: &TrialId) -> String {
     args.placement = sweep.placement;
     args.sensing.sensor = sweep.sensor_arg();
     args.height = sweep.height;
+    args.src.randomise = sweep.randomise;
     let start = Instant::now();
     let outcome = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| trial(&args).map_err(|e| e.to_string())));
     let wall_s = start.elapsed().as_secs_f64();
@@ -242,6 +246,7 @@ fn failed_result(sweep: &Sweep, net: &str, seed: u64) -> TrialResult {
         placement: sweep.placement,
         sensor: sweep.sensor.clone(),
         height: sweep.height,
+        randomisation: None,
         objects: 0,
         cleared: 0,
         attempts: Vec::new(),

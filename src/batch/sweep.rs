@@ -43,6 +43,9 @@ pub struct Sweep {
     /// Where grasp heights come from (depth unless `--height colour-seg`).
     #[serde(default, skip_serializing_if = "is_depth")]
     pub height: crate::grasp::colour_seg::HeightSource,
+    /// Domain randomisation (`--randomise`), drawn from each trial's seed.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub randomise: bool,
 }
 
 fn is_depth(h: &crate::grasp::colour_seg::HeightSource) -> bool {

@@ -29,6 +29,7 @@ pub struct BenchmarkConfig {
     pub progress: bool,
     pub sensor: crate::sensor::cli::SensorArgs,
     pub height: crate::grasp::colour_seg::HeightSource,
+    pub randomise: bool,
 }
 
 impl BenchmarkConfig {
@@ -46,6 +47,7 @@ impl BenchmarkConfig {
             progress: true,
             sensor: Default::default(),
             height: Default::default(),
+            randomise: false,
         }
     }
 
@@ -69,6 +71,7 @@ impl BenchmarkConfig {
         b.progress = self.progress;
         b.sensor = self.sensor.clone();
         b.height = self.height;
+        b.randomise = self.randomise;
         b
     }
 }

@@ -48,6 +48,9 @@ pub struct BatchArgs {
     /// Grasp heights from the depth image, or from colour segmentation (see `sim run --height`).
     #[arg(long, value_enum, default_value_t = crate::grasp::colour_seg::HeightSource::Depth)]
     pub height: crate::grasp::colour_seg::HeightSource,
+    /// Domain randomisation drawn from each trial's seed (see `sim run --randomise`).
+    #[arg(long)]
+    pub randomise: bool,
     /// Network NET uses DIR/NET.bpk; a missing file is an error unless --random-weights.
     #[arg(long, default_value = "weights")]
     pub weights_dir: PathBuf,
@@ -109,6 +112,7 @@ impl BatchArgs {
             placement: self.placement,
             sensor: self.sensing.clone(),
             height: self.height,
+            randomise: self.randomise,
             weights_dir: self.weights_dir.clone(),
             random_weights: self.random_weights,
             shard,

@@ -41,6 +41,9 @@ pub struct BenchmarkArgs {
     /// Grasp heights from the depth image, or from colour segmentation (see `sim run --height`).
     #[arg(long, value_enum, default_value_t = crate::grasp::colour_seg::HeightSource::Depth)]
     pub height: crate::grasp::colour_seg::HeightSource,
+    /// Domain randomisation drawn from each trial's seed (see `sim run --randomise`).
+    #[arg(long)]
+    pub randomise: bool,
     /// No progress bars.
     #[arg(long)]
     pub quiet: bool,
@@ -76,6 +79,7 @@ impl BenchmarkArgs {
         cfg.progress = !self.quiet;
         cfg.sensor = self.sensing.clone();
         cfg.height = self.height;
+        cfg.randomise = self.randomise;
         Ok(cfg)
     }
 }

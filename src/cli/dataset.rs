@@ -35,6 +35,9 @@ pub struct DatasetArgs {
     pub rgb: bool,
     #[command(flatten)]
     pub sensing: crate::sensor::cli::SensorArgs,
+    /// Domain randomisation per scene (see `sim run --randomise`).
+    #[arg(long)]
+    pub randomise: bool,
     #[arg(long)]
     pub out: PathBuf,
 }
@@ -53,6 +56,7 @@ pub fn run(a: &DatasetArgs) -> CliResult {
         views: a.views,
         check_every: a.check_every,
         sensor: a.sensing.spec()?,
+        randomise: a.randomise,
     };
     let pb = super::progress::bar(a.count, "dataset");
     let t = std::time::Instant::now();

@@ -36,7 +36,10 @@ pub fn run(args: &RenderArgs) -> CliResult {
     let mut renderer = Renderer::new(&world.model, args.size, args.size)?;
     let exact = renderer.render(&mut world.data, &args.camera)?;
     let ids = if sensor.needs_geom_ids() { Some(renderer.render_geom_ids(&mut world.data, &args.camera)?) } else { None };
-    let frame = sensor.observe(&exact, ids.as_deref(), crate::sensor::frame_seed(args.src.seed, 0));
+    let mut frame = sensor.observe(&exact, ids.as_deref(), crate::sensor::frame_seed(args.src.seed, 0));
+    if let Some(r) = &world.randomisation {
+        frame.pose *= r.camera_error().inverse(); // the pose the robot believes
+    }
     fs::create_dir_all(&args.out).map_err(|e| format!("{}: {e}", args.out.display()))?;
     images::save_depth_mm(&frame, &args.out.join("depth.png"))?;
     images::save_depth_preview(&frame, &args.out.join("depth_vis.png"))?;

@@ -99,7 +99,7 @@ impl RunArgs {
     /// A trial of `scene` with `seed` and the given grasp source, everything else default.
     pub fn new(scene: &str, seed: u64, grasp: &str) -> RunArgs {
         RunArgs {
-            src: crate::scenes::cli::SceneSource { scene: scene.into(), seed, objects: None, tool: None, split: None, load: None },
+            src: crate::scenes::cli::SceneSource { scene: scene.into(), seed, objects: None, tool: None, split: None, load: None, randomise: false },
             grasp: grasp.into(),
             weights: None,
             backend: "cpu".into(),

@@ -166,6 +166,57 @@ impl Model {
         (g.offwidth as usize, g.offheight as usize)
     }
 
+    pub fn nlight(&self) -> usize { self.raw().nlight as usize }
+    pub fn nmat(&self) -> usize { self.raw().nmat as usize }
+    pub fn geom_matid(&self, geom: usize) -> i32 { self.slice_i32(self.raw().geom_matid, self.ngeom())[geom] }
+
+    // Mutable views of the model fields domain randomisation changes. `&mut self`: only a
+    // model not yet shared with a Data or renderer can be changed.
+    /// Light directions, 3 per light.
+    pub fn light_dir_mut(&mut self) -> &mut [f64] {
+        let n = 3 * self.nlight();
+        // SAFETY: light_dir holds 3·nlight doubles; &mut self gives exclusive access.
+        unsafe { std::slice::from_raw_parts_mut(self.raw_mut().light_dir, n) }
+    }
+    /// Light diffuse colours, 3 per light.
+    pub fn light_diffuse_mut(&mut self) -> &mut [f32] {
+        let n = 3 * self.nlight();
+        // SAFETY: light_diffuse holds 3·nlight floats.
+        unsafe { std::slice::from_raw_parts_mut(self.raw_mut().light_diffuse, n) }
+    }
+    /// Material colours, 4 (RGBA) per material.
+    pub fn mat_rgba_mut(&mut self) -> &mut [f32] {
+        let n = 4 * self.nmat();
+        // SAFETY: mat_rgba holds 4·nmat floats.
+        unsafe { std::slice::from_raw_parts_mut(self.raw_mut().mat_rgba, n) }
+    }
+    /// Material reflectances, 1 per material.
+    pub fn mat_reflectance_mut(&mut self) -> &mut [f32] {
+        let n = self.nmat();
+        // SAFETY: mat_reflectance holds nmat floats.
+        unsafe { std::slice::from_raw_parts_mut(self.raw_mut().mat_reflectance, n) }
+    }
+    /// Geom friction (sliding, torsional, rolling), 3 per geom.
+    pub fn geom_friction_mut(&mut self) -> &mut [f64] {
+        let n = 3 * self.ngeom();
+        // SAFETY: geom_friction holds 3·ngeom doubles.
+        unsafe { std::slice::from_raw_parts_mut(self.raw_mut().geom_friction, n) }
+    }
+    /// Body masses, 1 per body, and principal inertias, 3 per body.
+    pub fn body_mass_inertia_mut(&mut self) -> (&mut [f64], &mut [f64]) {
+        let n = self.nbody();
+        let m = self.raw_mut();
+        // SAFETY: body_mass holds nbody doubles and body_inertia 3·nbody; they do not overlap.
+        unsafe { (std::slice::from_raw_parts_mut(m.body_mass, n), std::slice::from_raw_parts_mut(m.body_inertia, 3 * n)) }
+    }
+    /// Camera positions (3 per camera) and orientations (4 per camera, w x y z) in their body.
+    pub fn cam_pose_mut(&mut self) -> (&mut [f64], &mut [f64]) {
+        let n = self.ncam();
+        let m = self.raw_mut();
+        // SAFETY: cam_pos holds 3·ncam doubles and cam_quat 4·ncam; they do not overlap.
+        unsafe { (std::slice::from_raw_parts_mut(m.cam_pos, 3 * n), std::slice::from_raw_parts_mut(m.cam_quat, 4 * n)) }
+    }
+
     fn slice_i32(&self, p: *const i32, n: usize) -> &[i32] {
         // SAFETY: callers pass a model array together with its documented length.
         unsafe { std::slice::from_raw_parts(p, n) }

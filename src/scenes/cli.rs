@@ -31,6 +31,10 @@ pub struct SceneSource {
     /// Restore a state saved with --save instead of generating.
     #[arg(long)]
     pub load: Option<PathBuf>,
+    /// Domain randomisation drawn from the seed: lights, tool and table colours, tool
+    /// reflectance, the wrist camera's mounting, tool friction and mass (recorded in results).
+    #[arg(long)]
+    pub randomise: bool,
 }
 
 #[derive(Debug, Args, Clone)]
@@ -78,7 +82,7 @@ pub fn open(src: &SceneSource) -> Result<Scene, ScenesError> {
         known.extend(crate::scene::scene_names());
         return Err(ScenesError::UnknownScene(src.scene.clone(), known.join(", ")));
     }
-    let opts = SceneOptions { objects: src.objects, tool: src.tool.clone(), split: src.split };
+    let opts = SceneOptions { objects: src.objects, tool: src.tool.clone(), split: src.split, randomise: src.randomise };
     Scene::generate(&src.scene, src.seed, &opts)
 }
 

@@ -6,6 +6,7 @@
 //! layout comes from `ChaCha8Rng::seed_from_u64(seed)`, the MJCF text is a pure function of
 //! the layout, and MuJoCo's single-threaded stepping is deterministic.
 pub mod cli;
+pub mod randomise;
 
 use std::fmt::Write;
 use std::path::Path;
@@ -203,6 +204,9 @@ pub struct SceneSpec {
     pub seed: u64,
     pub split: Split,
     pub objects: Vec<Placement>,
+    /// Seed of the domain randomisation applied to the compiled model, if any.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub randomise: Option<u64>,
 }
 
 /// Options for generating a scene (the CLI flags).
@@ -211,6 +215,8 @@ pub struct SceneOptions {
     pub objects: Option<usize>,
     pub tool: Option<String>,
     pub split: Option<Split>,
+    /// Domain randomisation drawn from the seed.
+    pub randomise: bool,
 }
 
 fn pool(split: Split) -> Vec<Tool> {
@@ -303,7 +309,7 @@ pub fn layout(kind: &str, seed: u64, opts: &SceneOptions) -> Result<SceneSpec, S
             quat: [round9(qc[3]), round9(qc[0]), round9(qc[1]), round9(qc[2])],
         });
     }
-    Ok(SceneSpec { scene: kind.into(), seed, split, objects })
+    Ok(SceneSpec { scene: kind.into(), seed, split, objects, randomise: opts.randomise.then_some(seed) })
 }
 
 /// The scene's MJCF text (includes by absolute path, so it compiles from a string).
@@ -373,6 +379,8 @@ pub struct Scene {
     pub data: Data,
     pub objects: Vec<SceneObject>,
     pub report: Option<SettleReport>,
+    /// What domain randomisation drew, if it was asked for.
+    pub randomisation: Option<randomise::Randomisation>,
     hold: Vec<(usize, usize, f64)>,
     settle_cfg: SettleCfg,
 }
@@ -382,7 +390,10 @@ impl Scene {
     pub fn build(spec: SceneSpec) -> Result<Scene, ScenesError> {
         let cfg = config(&spec.scene)?;
         let xml = compose(&spec)?;
-        let model = Arc::new(Model::from_xml_str(&xml, &format!("{} seed {}", spec.scene, spec.seed))?);
+        let mut model = Model::from_xml_str(&xml, &format!("{} seed {}", spec.scene, spec.seed))?;
+        let tool_bodies = spec.objects.iter().map(|o| model.id(ObjKind::Body, &o.instance)).collect::<Result<Vec<_>, _>>()?;
+        let randomisation = spec.randomise.map(|seed| randomise::apply(&mut model, seed, &tool_bodies));
+        let model = Arc::new(model);
         let mut objects = Vec::new();
         for o in &spec.objects {
             let body = model.id(ObjKind::Body, &o.instance)?;
@@ -406,7 +417,7 @@ impl Scene {
             }
         }
         let data = Data::new(model.clone())?;
-        let mut scene = Scene { spec, xml, model, data, objects, report: None, hold, settle_cfg: cfg.settle };
+        let mut scene = Scene { spec, xml, model, data, objects, report: None, randomisation, hold, settle_cfg: cfg.settle };
         scene.apply_hold();
         scene.set_hold_ctrl();
         scene.data.forward()?;

@@ -101,6 +101,9 @@ pub struct TrialResult {
     /// Where grasp heights came from (`depth`, or `colour-seg`).
     #[serde(default)]
     pub height: crate::grasp::colour_seg::HeightSource,
+    /// What domain randomisation drew (absent without `--randomise`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub randomisation: Option<crate::scenes::randomise::Randomisation>,
     pub objects: usize,
     pub cleared: usize,
     pub attempts: Vec<Attempt>,

@@ -81,6 +81,7 @@ pub fn run_trial(world: &mut World, source: &mut dyn GraspSource, spec: &TrialSp
         placement: spec.attempt.placement,
         sensor: spec.attempt.sensor.name.clone(),
         height: spec.attempt.height,
+        randomisation: world.randomisation.clone(),
         objects: on_table_at_start,
         cleared,
         attempts,

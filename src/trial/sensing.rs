@@ -10,6 +10,8 @@ pub struct WristSensing {
     pub sensor: Sensor,
     seed: u64,
     frames: u64,
+    /// The camera's true pose relative to the one the robot believes (a randomised mounting).
+    mount_error: Option<nalgebra::Isometry3<f64>>,
 }
 
 /// One control step's view.
@@ -26,7 +28,8 @@ impl WristSensing {
     /// `seed` (the trial's) seeds every frame's draws, frame k of the trial with `frame_seed(seed, k)`.
     pub fn new(world: &World, spec: &SensorSpec, size: usize, seed: u64) -> Result<WristSensing, MjError> {
         let renderer = Renderer::new(&world.model, size, size)?;
-        Ok(WristSensing { renderer, sensor: Sensor::new(spec.clone(), &world.model), seed, frames: 0 })
+        let mount_error = world.randomisation.as_ref().map(|r| r.camera_error());
+        Ok(WristSensing { renderer, sensor: Sensor::new(spec.clone(), &world.model), seed, frames: 0, mount_error })
     }
 
     pub fn capture(&mut self, world: &mut World, want_labels: bool) -> Result<Capture, MjError> {
@@ -36,7 +39,11 @@ impl WristSensing {
         } else {
             None
         };
-        let frame = self.sensor.observe(&exact, ids.as_deref(), frame_seed(self.seed, self.frames));
+        let mut frame = self.sensor.observe(&exact, ids.as_deref(), frame_seed(self.seed, self.frames));
+        if let Some(e) = self.mount_error {
+            // The robot places grasps with the nominal mounting: true pose · error⁻¹.
+            frame.pose *= e.inverse();
+        }
         self.frames += 1;
         let (lo, hi) = (self.sensor.spec.min_range_m as f32, self.sensor.spec.max_range_m as f32);
         for z in &mut exact.depth {

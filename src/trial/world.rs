@@ -33,6 +33,8 @@ pub struct World {
     pub scratch: Data,
     /// The tool split a generated scene drew from (None for file scenes).
     pub split: Option<crate::tools::Split>,
+    /// What domain randomisation drew (None without `--randomise`).
+    pub randomisation: Option<crate::scenes::randomise::Randomisation>,
 }
 
 impl World {
@@ -58,7 +60,7 @@ impl World {
         robot.set_opening(&mut data, MAX_OPENING);
         data.forward()?;
         let scratch = Data::new(model.clone())?;
-        Ok(World { model, data, robot, objects, geom_object, drop_xy, scratch, split: None })
+        Ok(World { model, data, robot, objects, geom_object, drop_xy, scratch, split: None, randomisation: None })
     }
 
     pub fn object_com(&self, i: usize) -> Point3<f64> {
@@ -107,6 +109,7 @@ impl World {
                 })
                 .collect();
             let split = scene.spec.split;
+            let randomisation = scene.randomisation.clone();
             let model = scene.model.clone();
             let mut data = scene.data;
             let drop_xy = match model.id(ObjKind::Site, "bin_drop") {
@@ -118,6 +121,7 @@ impl World {
             };
             let mut world = World::new(model, data, objects, drop_xy)?;
             world.split = Some(split);
+            world.randomisation = randomisation;
             return Ok(world);
         }
         let model = Arc::new(crate::scene::load_scene(&src.scene)?);

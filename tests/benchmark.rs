@@ -151,7 +151,7 @@ fn a_smoke_run_reports_what_it_was_and_resumes() {
     dev.push("--dev");
     let err = one_line_error(&sim(&dev, &dir));
     assert!(err.contains("r/benchmark.json") && err.contains("`seeds`"), "{err}");
-    let err = one_line_error(&sim(&args[..args.len() - 4].iter().chain(&["--out", "r"]).copied().collect::<Vec<_>>(), &dir));
+    let err = one_line_error(&sim(&["benchmark", "--scenario", "single-seen", "--grasp", "oracle", "--quiet", "--out", "r"], &dir));
     assert!(err.contains("`max_trials`"), "{err}");
     // Development seeds in their own directory, and a report that says so.
     *dev.iter_mut().find(|a| **a == "r").unwrap() = "d";

@@ -27,6 +27,7 @@ fn results(path: &Path) -> Vec<Value> {
             v.as_object_mut().unwrap().remove("wall_s");
             for a in v["attempts"].as_array_mut().unwrap() {
                 a.as_object_mut().unwrap().remove("step_times");
+                a.as_object_mut().unwrap().remove("latency");
             }
             v
         })
@@ -338,8 +339,7 @@ fn reports_keep_experiments_apart_and_break_failures_out() {
     };
     let s = summary_of(vec![hand_line_with(0, 1, "probe", true, net("00000000aaaaaaaa"))]);
     let t = summary_of(vec![hand_line_with(0, 1, "probe", true, net("00000000bbbbbbbb"))]);
-    let all: Vec<_> = [s, t].iter().flat_map(|s| s.success.iter().map(|r| r.key.clone())).collect();
-    assert_ne!(all[0], all[1]);
+    assert_ne!(s.success[0].key, t.success[0].key);
 
     // In clutter, an attempt that found no grasp aimed at no tool: its own row, not a type.
     let clutter = hand_line_with(0, 1, "", false, |v| {

@@ -101,6 +101,7 @@ fn without_timings(r: &TrialResult) -> serde_json::Value {
     let mut v = serde_json::to_value(r).unwrap();
     for a in v["attempts"].as_array_mut().unwrap() {
         a.as_object_mut().unwrap().remove("step_times");
+        a.as_object_mut().unwrap().remove("latency");
     }
     v
 }

@@ -146,6 +146,7 @@ fn a_tool_out_of_reach_ends_as_unreachable() {
     let spec = TrialSpec { scene: "bar-far", seed: 0, clutter: false, attempt: AttemptConfig::default() };
     let r = run_trial(&mut world, &mut Oracle, &spec).unwrap();
     assert_eq!(r.attempts[0].reason, Some(Reason::Unreachable), "{:?}", r.attempts[0]);
+    assert_eq!(r.attempts[0].cause, Some(graspsim::trial::report::Cause::IkResidual), "{:?}", r.attempts[0]);
 }
 
 #[test]

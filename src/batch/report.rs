@@ -252,7 +252,8 @@ pub fn chart(s: &Summary) -> RgbImage {
         if !series.contains(&r.key) {
             series.push(r.key.clone());
         }
-        if !types.contains(&r.tool_type) {
+        // Attempts that aimed at no tool are not a tool type: the tables list them, the chart not.
+        if !types.contains(&r.tool_type) && r.tool_type != super::summary::NO_TARGET {
             types.push(r.tool_type.clone());
         }
     }

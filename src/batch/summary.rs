@@ -278,16 +278,16 @@ fn distinguishing<'a>(keys: impl Iterator<Item = &'a Key>) -> Vec<String> {
 }
 
 /// How a label shows a setting: `field value`, a true flag as its name, a false one as `no
-/// field`, a weight file as its name and the hash's first 8 digits.
+/// field`, a hashed file (`FILE@fnv1a64:HASH`: weights, a sensor file) as its name and the
+/// hash's first 8 digits.
 fn show_setting(field: &str, value: &str) -> String {
     match value {
         "true" => field.to_string(),
         "false" => format!("no {field}"),
-        _ if field == "weights" => match value.split_once("@fnv1a64:") {
-            Some((file, hash)) => format!("weights {file}@{}", &hash[..hash.len().min(8)]),
-            None => format!("weights {value}"),
+        _ => match value.split_once("@fnv1a64:") {
+            Some((file, hash)) => format!("{field} {file}@{}", &hash[..hash.len().min(8)]),
+            None => format!("{field} {value}"),
         },
-        _ => format!("{field} {value}"),
     }
 }
 

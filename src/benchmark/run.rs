@@ -138,19 +138,28 @@ pub fn scenario_records(suite: &Suite, dir: &Path) -> Result<Vec<(String, Vec<Re
 /// Write `DIR/report.{md,csv,png,…}`: what was run where, the scenario table, then the full
 /// batch report over every scenario.
 pub fn write_report(suite: &Suite, dir: &Path) -> Result<Vec<PathBuf>, String> {
-    let manifest = Manifest::read(dir)?.ok_or_else(|| format!("{}: no {} (not a benchmark results directory)", dir.display(), results::MANIFEST))?;
+    let manifest = Manifest::read(dir)?
+        .ok_or_else(|| format!("{}: no {} (not a benchmark results directory)", dir.display(), results::MANIFEST))?;
     let by_scenario = scenario_records(suite, dir)?;
     let all: Vec<&Record> = by_scenario.iter().flat_map(|(_, r)| r).collect();
     let summary = batch::summarize(all.iter().copied());
     let mut o = String::new();
     if manifest.is_dev() {
         writeln!(o, "# Benchmark `{}` — DEVELOPMENT SEEDS, NOT FOR REPORTING\n", suite.name).unwrap();
-        o.push_str("> **These are development seeds (tuning only).** Numbers here were tuned on and must not be cited; the benchmark's results are its test seeds' (`sim benchmark` without `--dev`).\n\n");
+        o.push_str(
+            "> **These are development seeds (tuning only).** Numbers here were tuned on and must not be cited; \
+             the benchmark's results are its test seeds' (`sim benchmark` without `--dev`).\n\n",
+        );
     } else {
         writeln!(o, "# Benchmark `{}`: test seeds\n", suite.name).unwrap();
     }
     if let Some(m) = manifest.max_trials {
-        writeln!(o, "> **Smoke run:** at most {m} trials per scenario and grasp source (`--max-trials {m}`); the suite asks for more. Not the benchmark.\n").unwrap();
+        writeln!(
+            o,
+            "> **Smoke run:** at most {m} trials per scenario and grasp source (`--max-trials {m}`); \
+             the suite asks for more. Not the benchmark.\n"
+        )
+        .unwrap();
     }
     writeln!(o, "| | |\n|---|---|").unwrap();
     let root = crate::scene::asset_root();

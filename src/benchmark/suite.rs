@@ -134,7 +134,9 @@ impl Suite {
             }
         }
         let field = |name: &str| obj.get(name).ok_or_else(|| format!("{file}: missing field `{name}`"));
-        let string = |name: &str| field(name)?.as_str().map(str::to_string).ok_or_else(|| format!("{file}: `{name}` is not a string"));
+        let string = |name: &str| {
+            field(name)?.as_str().map(str::to_string).ok_or_else(|| format!("{file}: `{name}` is not a string"))
+        };
         let range = |name: &str| -> Result<SeedRange, String> {
             let r: SeedRange = serde_json::from_value(field(name)?.clone()).map_err(|e| format!("{file}: `{name}`: {e}"))?;
             if r.start >= r.end {
@@ -208,7 +210,8 @@ impl Suite {
                 [("test_seed", s.seeds(false), test, "test_seeds"), ("development_seed", s.seeds(true), dev, "development_seeds")]
             {
                 if !range.contains(seeds) {
-                    return Err(format!("{at}.{field}: its {} trials use seeds {seeds}, outside `{range_name}` {range}", s.trials));
+                    let n = s.trials;
+                    return Err(format!("{at}.{field}: its {n} trials use seeds {seeds}, outside `{range_name}` {range}"));
                 }
             }
         }

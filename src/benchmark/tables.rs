@@ -33,7 +33,8 @@ pub fn scenario_table(by_scenario: &[(String, Vec<Record>)]) -> String {
                 None => ("—".into(), "—".into()),
             };
             let clearance = s.clutter.iter().find(|c| &c.key == key).map_or("—".to_string(), |c| {
-                format!("{}/{} ({:.1} %), {:.2} attempts per tool", c.clearance.k, c.clearance.n, 100.0 * c.clearance.rate, c.attempts_per_object)
+                let (k, n, rate) = (c.clearance.k, c.clearance.n, 100.0 * c.clearance.rate);
+                format!("{k}/{n} ({rate:.1} %), {:.2} attempts per tool", c.attempts_per_object)
             });
             let failures: Vec<String> = reasons.iter().map(|(r, n)| format!("{r} {n}")).collect();
             let failures = if failures.is_empty() { "none".to_string() } else { failures.join(", ") };

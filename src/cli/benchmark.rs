@@ -95,7 +95,8 @@ pub fn run_benchmark(args: &BenchmarkArgs) -> CliResult {
 fn default_docs() -> Vec<PathBuf> {
     let mut docs = vec![PathBuf::from("README.md")];
     if let Ok(d) = std::fs::read_dir("docs") {
-        let mut md: Vec<PathBuf> = d.filter_map(|e| e.ok().map(|e| e.path())).filter(|p| p.extension().is_some_and(|x| x == "md")).collect();
+        let mut md: Vec<PathBuf> =
+            d.filter_map(|e| e.ok().map(|e| e.path())).filter(|p| p.extension().is_some_and(|x| x == "md")).collect();
         md.sort();
         docs.extend(md);
     }

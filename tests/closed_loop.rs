@@ -120,6 +120,7 @@ fn without_timings(r: &TrialResult) -> serde_json::Value {
     let mut v = serde_json::to_value(r).unwrap();
     for a in v["attempts"].as_array_mut().unwrap() {
         a.as_object_mut().unwrap().remove("step_times");
+        a.as_object_mut().unwrap().remove("latency");
     }
     v
 }
@@ -164,6 +165,7 @@ fn a_tool_out_of_reach_ends_as_unreachable() {
     let spec = TrialSpec { scene: "bar-far", seed: 0, clutter: false, attempt: AttemptConfig::default() };
     let r = run_trial(&mut world, &mut Oracle, &spec).unwrap();
     assert_eq!(r.attempts[0].reason, Some(Reason::Unreachable), "{:?}", r.attempts[0]);
+    assert_eq!(r.attempts[0].cause, Some(graspsim::trial::report::Cause::IkResidual), "{:?}", r.attempts[0]);
 }
 
 #[test]

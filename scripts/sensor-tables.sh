@@ -1,20 +1,36 @@
 #!/usr/bin/env bash
-# The sensor comparison behind README's "Sensor" table: 100 unseen single tools (test seeds
-# 510000-510099 of benchmarks/standard.json's single-unseen) and 10 clutter scenes of 6 unseen
-# tools (530000-530009, clutter-6-unseen) under the ideal and the d435 sensor. Resumable.
+# The sensor comparison behind README's "Wrist sensor" tables, on the benchmark's test seeds
+# (benchmarks/standard.json): 100 unseen single tools (single-unseen, from 510000) and 10
+# clutter scenes of 6 unseen tools (clutter-6-unseen, from 530000), under the ideal sensor, the
+# d435, the d435 with --randomise, and the d435 with --height colour-seg. Resumable: rerun to
+# finish; CONFIGS, NETS and CLUTTER_NETS pick a part.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 SIM=${SIM:-${CARGO_TARGET_DIR:-$HOME/.cache/graspsim-target}/release/sim}
 JOBS=${JOBS:-2}
 NETS=${NETS:-oracle,hggcnn-s,ggcnn,ggcnn2}
-CLUTTER_NETS=${CLUTTER_NETS:-oracle,hggcnn-s}
+CLUTTER_NETS=${CLUTTER_NETS:-oracle,hggcnn-s,ggcnn,ggcnn2}
+CONFIGS=${CONFIGS:-d435 ideal d435-randomise d435-colour-seg}
+flags() {
+  case "$1" in
+    d435) echo "--sensor d435" ;;
+    ideal) echo "--sensor ideal" ;;
+    d435-randomise) echo "--sensor d435 --randomise" ;;
+    d435-colour-seg) echo "--sensor d435 --height colour-seg" ;;
+    *) echo "unknown config '$1'" >&2; exit 1 ;;
+  esac
+}
 mkdir -p results/sensor
-for sensor in d435 ideal; do
-  "$SIM" batch --scene single --split unseen --trials 100 --seed 510000 --grasp "$NETS" --sensor "$sensor" \
-    --jobs "$JOBS" --quiet --out "results/sensor/single-unseen-$sensor.jsonl" > /dev/null
+for c in $CONFIGS; do
+  # shellcheck disable=SC2046
+  "$SIM" batch --scene single --split unseen --trials 100 --seed 510000 --grasp "$NETS" $(flags "$c") \
+    --jobs "$JOBS" --quiet --out "results/sensor/single-unseen-$c.jsonl" > /dev/null
 done
-for sensor in d435 ideal; do
-  "$SIM" batch --scene clutter --split unseen --objects 6 --trials 10 --seed 530000 --grasp "$CLUTTER_NETS" \
-    --sensor "$sensor" --jobs "$JOBS" --quiet --out "results/sensor/clutter-6-unseen-$sensor.jsonl" > /dev/null
-done
-"$SIM" report results/sensor/*.jsonl --out results/sensor/report
+if [ "${CLUTTER:-1}" = 1 ]; then
+  for c in $CONFIGS; do
+    # shellcheck disable=SC2046
+    "$SIM" batch --scene clutter --split unseen --objects 6 --trials 10 --seed 530000 --grasp "$CLUTTER_NETS" \
+      $(flags "$c") --jobs "$JOBS" --quiet --out "results/sensor/clutter-6-unseen-$c.jsonl" > /dev/null
+  done
+fi
+"$SIM" tables

@@ -17,7 +17,7 @@ fn settle_chunk(chunk: usize) {
     }
     // The clutter kind's contact buffers (nconmax 2000): flat tools touch the table with
     // many box faces.
-    let spec = SceneSpec { scene: "clutter".into(), seed: 0, split: Split::Seen, objects };
+    let spec = SceneSpec { scene: "clutter".into(), seed: 0, split: Split::Seen, objects, randomise: None };
     let mut s = Scene::build(spec).unwrap();
     let steps = (2.0 / s.model.timestep()).round() as usize;
     for _ in 0..steps {
@@ -69,6 +69,7 @@ fn depth_camera_sees_thickness_of_every_type() {
             seed: 0,
             split: Split::Seen,
             objects: vec![Placement::flat("tool", &t, [0.5, 0.0], 0.3, false, 0.001)],
+            randomise: None,
         };
         let mut s = Scene::build(spec).unwrap();
         assert!(s.settle().unwrap().settled, "{} did not settle", t.name);

@@ -6,10 +6,9 @@ use serde::Serialize;
 
 use crate::mujoco::{Data, GlRenderer, MjError, Model, ObjKind};
 
-/// The wrist camera, modelled on a RealSense-class depth sensor. Its field of view (45°) is set
-/// in models/ur5_2f85.xml; the minimum range is applied here, on top of exact rendering.
+/// The wrist camera. Its field of view (45°) is set in models/ur5_2f85.xml; what its depth
+/// sensor reports of the exact render (range, noise, holes) is `crate::sensor`'s.
 pub const WRIST_CAMERA: &str = "wrist_cam";
-pub const WRIST_MIN_RANGE_M: f32 = 0.15;
 pub const DEFAULT_SIZE: usize = 300;
 
 /// Pinhole intrinsics in OpenCV convention: pixel (u, v) has its centre at integer
@@ -74,16 +73,6 @@ impl Frame {
     /// Pixel where a world point appears.
     pub fn project(&self, world: &Point3<f64>) -> Option<(f64, f64)> {
         self.intrinsics.project(&(self.pose.inverse() * world))
-    }
-
-    /// Mark readings closer than the sensor's minimum range as invalid (0), as a real depth
-    /// camera returns no data there.
-    pub fn apply_min_range(&mut self, min_range: f32) {
-        for z in &mut self.depth {
-            if *z < min_range {
-                *z = 0.0;
-            }
-        }
     }
 }
 

@@ -44,13 +44,7 @@ pub struct BatchArgs {
     #[arg(long, value_enum, default_value_t = Placement::PadFit)]
     pub placement: Placement,
     #[command(flatten)]
-    pub sensing: crate::sensor::cli::SensorArgs,
-    /// Grasp heights from the depth image, or from colour segmentation (see `sim run --height`).
-    #[arg(long, value_enum, default_value_t = crate::grasp::colour_seg::HeightSource::Depth)]
-    pub height: crate::grasp::colour_seg::HeightSource,
-    /// Domain randomisation drawn from each trial's seed (see `sim run --randomise`).
-    #[arg(long)]
-    pub randomise: bool,
+    pub conditions: crate::sensor::cli::SweepConditions,
     /// Network NET uses DIR/NET.bpk; a missing file is an error unless --random-weights.
     #[arg(long, default_value = "weights")]
     pub weights_dir: PathBuf,
@@ -110,9 +104,9 @@ impl BatchArgs {
             open_loop: self.open_loop,
             move_object: self.move_object,
             placement: self.placement,
-            sensor: self.sensing.clone(),
-            height: self.height,
-            randomise: self.randomise,
+            sensor: self.conditions.sensing.clone(),
+            height: self.conditions.height,
+            randomise: self.conditions.randomise,
             weights_dir: self.weights_dir.clone(),
             random_weights: self.random_weights,
             shard,

@@ -37,13 +37,7 @@ pub struct BenchmarkArgs {
     #[arg(long)]
     pub out: Option<PathBuf>,
     #[command(flatten)]
-    pub sensing: crate::sensor::cli::SensorArgs,
-    /// Grasp heights from the depth image, or from colour segmentation (see `sim run --height`).
-    #[arg(long, value_enum, default_value_t = crate::grasp::colour_seg::HeightSource::Depth)]
-    pub height: crate::grasp::colour_seg::HeightSource,
-    /// Domain randomisation drawn from each trial's seed (see `sim run --randomise`).
-    #[arg(long)]
-    pub randomise: bool,
+    pub conditions: crate::sensor::cli::SweepConditions,
     /// No progress bars.
     #[arg(long)]
     pub quiet: bool,
@@ -77,9 +71,9 @@ impl BenchmarkArgs {
         cfg.max_trials = self.max_trials;
         cfg.weights_dir = self.weights_dir.clone();
         cfg.progress = !self.quiet;
-        cfg.sensor = self.sensing.clone();
-        cfg.height = self.height;
-        cfg.randomise = self.randomise;
+        cfg.sensor = self.conditions.sensing.clone();
+        cfg.height = self.conditions.height;
+        cfg.randomise = self.conditions.randomise;
         Ok(cfg)
     }
 }

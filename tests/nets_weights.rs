@@ -67,7 +67,7 @@ fn wrong_shapes_name_the_tensor_and_both_shapes() {
     let small = build("hggcnn-s", &d, 0).unwrap();
     let cfg_m = registry::config("hggcnn-m").unwrap();
     let p = tmp("shapes.bpk");
-    weights::save_tagged(&small.model, "hggcnn-m", &cfg_m, graspsim::nets::Input::Depth, &p).unwrap();
+    weights::save_tagged(&small.model, "hggcnn-m", &cfg_m, graspsim::nets::Input::Depth, None, &p).unwrap();
     let e = weights::load("hggcnn-m", &p, &d).err().unwrap();
     match &e {
         NetError::ShapeMismatch { tensor, expected, found, .. } => {

@@ -105,7 +105,10 @@ fn colour_input_trains_and_runs_and_needs_colour_images() {
     let losses: Vec<f64> = o.state.history.iter().map(|e| e.loss).collect();
     eprintln!("rgbd losses {losses:?}");
     assert!(losses[4] < 0.85 * losses[0], "loss did not fall: {losses:?}");
-    assert_eq!(weights::read_header(&out).unwrap().input, Input::Rgbd);
+    let header = weights::read_header(&out).unwrap();
+    assert_eq!(header.input, Input::Rgbd);
+    // The weights say which sensor the training images came from.
+    assert_eq!(header.trained_on.as_deref(), Some("d435"));
 
     // The weights bring their input with them: a grasp source built from them wants colour.
     let mut src = NetGraspSource::new("ggcnn", Some(&out), Backend::Cpu).unwrap();

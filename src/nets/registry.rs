@@ -121,6 +121,9 @@ pub struct Net {
     pub config: NetConfig,
     pub input: Input,
     pub model: AnyNet,
+    /// The sensor(s) its training images came from (`ideal`, `d435`, … or `external` for
+    /// datasets not made by graspsim), as its weight file records; None when unknown.
+    pub trained_on: Option<String>,
 }
 
 /// Builds the named net for depth input with seeded random weights on `device`.
@@ -132,7 +135,7 @@ pub fn build(name: &str, device: &Device, seed: u64) -> Result<Net, NetError> {
 pub fn build_for(name: &str, input: Input, device: &Device, seed: u64) -> Result<Net, NetError> {
     let config = config(name)?;
     let model = AnyNet::from_config(&config, input, device, seed);
-    Ok(Net { name: name.to_string(), config, input, model })
+    Ok(Net { name: name.to_string(), config, input, model, trained_on: None })
 }
 
 /// One row of `sim nets`.

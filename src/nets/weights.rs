@@ -17,6 +17,8 @@ const KEY_NET: &str = "graspsim_net";
 const KEY_CONFIG: &str = "graspsim_config";
 /// The input modality; files without it (all before it existed) are depth nets.
 const KEY_INPUT: &str = "graspsim_input";
+/// The sensor(s) the training images came from; absent in files written before the sensor model.
+const KEY_TRAINED_ON: &str = "graspsim_trained_on";
 
 fn werr(path: &Path, msg: impl Into<String>) -> NetError {
     NetError::Weights { path: path.to_path_buf(), msg: msg.into() }
@@ -24,12 +26,12 @@ fn werr(path: &Path, msg: impl Into<String>) -> NetError {
 
 /// Writes `net` to `path` (overwriting), tagged with its name, configuration and format version.
 pub fn save(net: &Net, path: &Path) -> Result<(), NetError> {
-    save_tagged(&net.model, &net.name, &net.config, net.input, path)
+    save_tagged(&net.model, &net.name, &net.config, net.input, net.trained_on.as_deref(), path)
 }
 
 /// Writes `model` tagged as net `name` with configuration `config` and input `input` (which
 /// should describe it).
-pub fn save_tagged(model: &AnyNet, name: &str, config: &NetConfig, input: Input, path: &Path) -> Result<(), NetError> {
+pub fn save_tagged(model: &AnyNet, name: &str, config: &NetConfig, input: Input, trained_on: Option<&str>, path: &Path) -> Result<(), NetError> {
     let config = serde_json::to_string(config).expect("NetConfig serialises");
     let mut store = BurnpackStore::from_file(path)
         .auto_extension(false)
@@ -38,6 +40,9 @@ pub fn save_tagged(model: &AnyNet, name: &str, config: &NetConfig, input: Input,
         .metadata(KEY_NET, name)
         .metadata(KEY_CONFIG, config)
         .metadata(KEY_INPUT, input.as_str());
+    if let Some(s) = trained_on {
+        store = store.metadata(KEY_TRAINED_ON, s);
+    }
     let r = match model {
         AnyNet::Ggcnn(m) => m.save_into(&mut store),
         AnyNet::Ggcnn2(m) => m.save_into(&mut store),
@@ -52,6 +57,7 @@ pub struct Header {
     pub name: String,
     pub config: NetConfig,
     pub input: Input,
+    pub trained_on: Option<String>,
 }
 
 /// Name, configuration and input stored in a weight file.
@@ -81,7 +87,7 @@ pub fn read_header(path: &Path) -> Result<Header, NetError> {
             .find(|i| i.as_str() == s)
             .ok_or_else(|| werr(path, format!("unknown input '{s}' (depth, rgb or rgbd)")))?,
     };
-    Ok(Header { name, config: cfg, input })
+    Ok(Header { name, config: cfg, input, trained_on: meta.get(KEY_TRAINED_ON).cloned() })
 }
 
 /// Turns an apply result into an error naming the first problem, if any.
@@ -155,7 +161,7 @@ fn apply(model: &mut AnyNet, store: &mut BurnpackStore, path: &Path) -> Result<(
 /// net takes the input the file records.
 pub fn load(name: &str, path: &Path, device: &Device) -> Result<Net, NetError> {
     let expected_cfg = registry::config(name)?;
-    let Header { name: found, config: cfg, input } = read_header(path)?;
+    let Header { name: found, config: cfg, input, trained_on } = read_header(path)?;
     if found != name {
         return Err(NetError::WrongNet { path: path.to_path_buf(), expected: name.into(), found });
     }
@@ -166,6 +172,7 @@ pub fn load(name: &str, path: &Path, device: &Device) -> Result<Net, NetError> {
     check_shapes(&net.model, path)?;
     let mut store = BurnpackStore::from_file(path).auto_extension(false).validate(true);
     apply(&mut net.model, &mut store, path)?;
+    net.trained_on = trained_on;
     Ok(net)
 }
 

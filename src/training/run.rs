@@ -125,6 +125,7 @@ pub fn train(spec: &TrainSpec, progress: &mut dyn Progress) -> Result<Outcome, T
         }
         None => registry::build_for(&spec.net, spec.input, &ad, spec.seed)?,
     };
+    net.trained_on = Some(trained_on(&sets));
     let mut optim = AdamConfig::new().init();
     let ck = Checkpoint::for_output(&spec.out);
     let fingerprint = spec.fingerprint();
@@ -139,6 +140,7 @@ pub fn train(spec: &TrainSpec, progress: &mut dyn Progress) -> Result<Outcome, T
             ));
         }
         net = weights::load(&spec.net, &ck.model_path(), &ad)?;
+        net.trained_on = Some(trained_on(&sets));
         optim = ck.load_optimizer(optim)?;
         resumed_from = Some(saved.epochs_done);
         state = saved;
@@ -200,6 +202,15 @@ pub fn train(spec: &TrainSpec, progress: &mut dyn Progress) -> Result<Outcome, T
 }
 
 /// Rectangle-metric accuracy of the current weights on the validation images.
+/// The sensors the datasets' images came from, as weight files record them: graspsim datasets
+/// name theirs in their index; others (Cornell, Jacquard) are `external`.
+fn trained_on(sets: &[Dataset]) -> String {
+    let mut names: Vec<String> = sets.iter().map(|d| d.index.as_ref().map_or("external".to_string(), |i| i.sensor.clone())).collect();
+    names.sort();
+    names.dedup();
+    names.join(",")
+}
+
 fn validate(net: &Net, device: &burn::tensor::Device, sets: &[Dataset], ids: &[(usize, usize)]) -> f64 {
     let model = net.model.valid();
     let (mut n, mut ok) = (0usize, 0usize);

@@ -13,11 +13,12 @@
 //!   that strip must be free (nothing above the floor by more than `RAISED`), or the pads
 //!   would land on another part of the tool — a ring handle, the other arm — and close over
 //!   the part instead of around it. Such grasps are refused, and the next peak is tried; so
-//!   are strips outside the image or without a reading (an unseen strip taken as clear cost
-//!   whole clutter scenes: the arm stalled on tools it never saw).
+//!   are strips outside the image or, on exact depth, without a reading (an unseen strip
+//!   taken as clear cost whole clutter scenes: the arm stalled on tools it never saw).
 //! - in a pile no grasp may pass that; `to_world_relaxed`, the selector's fallback, lets the
 //!   pads come down on the tool under the grasped one when the grasped one stands
 //!   `RELAXED_PINCH` above it.
+//!
 //! The same check the oracle makes with segmentation, made here with depth a real wrist
 //! camera gives.
 //!

@@ -145,7 +145,7 @@ fn jumps(z0: &[f32], w: usize, h: usize, jump: f32) -> Vec<Option<f32>> {
             let mut best: Option<f32> = None;
             let mut consider = |j: usize| {
                 let o = z0[j];
-                if o > 0.0 && (o - z).abs() > jump && best.map_or(true, |b| (o - z).abs() > (b - z).abs()) {
+                if o > 0.0 && (o - z).abs() > jump && best.is_none_or(|b| (o - z).abs() > (b - z).abs()) {
                     best = Some(o);
                 }
             };

@@ -1,11 +1,15 @@
 #!/usr/bin/env bash
 # How the shipped weights in weights/ were made (on 2 CPU cores): datasets, then training.
 # Usage: scripts/train-shipped.sh [DATA_DIR]   (default: data/)
+# The shipped weights were trained on exact depth (SENSOR=ideal, the default here, so this
+# reproduces them); SENSOR=d435 makes the same datasets through the realistic sensor model
+# (labels stay exact) for nets that learn to read it.
 set -euo pipefail
 SIM=${SIM:-${CARGO_TARGET_DIR:-$HOME/.cache/graspsim-target}/release/sim}
 DATA=${1:-data}
+SENSOR=${SENSOR:-ideal}
 mkdir -p "$DATA" weights
-gen() { [ -f "$DATA/$1/index.json" ] || "$SIM" dataset "${@:2}" --out "$DATA/$1"; }
+gen() { [ -f "$DATA/$1/index.json" ] || "$SIM" dataset "${@:2}" --sensor "$SENSOR" --out "$DATA/$1"; }
 gen single-seen    --scene single  --count 2400 --views 4 --seed 1000000
 gen clutter-seen   --scene clutter --count 900  --views 6 --seed 3000000
 gen single-unseen  --scene single  --count 400  --views 4 --seed 2000000 --split unseen

@@ -42,7 +42,7 @@ fn a_stale_block_is_found_and_rewritten_to_what_sim_report_prints() {
     let dir = std::env::temp_dir().join(format!("graspsim-tables-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let doc = dir.join("doc.md");
-    std::fs::write(&doc, "# t\n\n<!-- table: results/standard -->\n| old | table |\n<!-- /table -->\ntail\n").unwrap();
+    std::fs::write(&doc, "# t\n\n<!-- table: results/standard-smoke -->\n| old | table |\n<!-- /table -->\ntail\n").unwrap();
     let b = tables::refresh(&doc, false).unwrap();
     assert!(b.len() == 1 && b[0].stale && b[0].line == 3, "{b:?}");
     let check = Command::new(SIM).args(["tables", "--check"]).arg(&doc).output().unwrap();
@@ -52,13 +52,13 @@ fn a_stale_block_is_found_and_rewritten_to_what_sim_report_prints() {
 
     let out = Command::new(SIM).args(["tables"]).arg(&doc).output().unwrap();
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    let printed = Command::new(SIM).args(["report", "--markdown-table", "results/standard"]).output().unwrap();
+    let printed = Command::new(SIM).args(["report", "--markdown-table", "results/standard-smoke"]).output().unwrap();
     assert!(printed.status.success(), "{}", String::from_utf8_lossy(&printed.stderr));
-    let want = format!("# t\n\n<!-- table: results/standard -->\n{}<!-- /table -->\ntail\n", String::from_utf8_lossy(&printed.stdout));
+    let want = format!("# t\n\n<!-- table: results/standard-smoke -->\n{}<!-- /table -->\ntail\n", String::from_utf8_lossy(&printed.stdout));
     assert_eq!(std::fs::read_to_string(&doc).unwrap(), want);
     assert!(tables::refresh(&doc, false).unwrap().iter().all(|b| !b.stale));
 
-    std::fs::write(&doc, "<!-- table: results/standard -->\nno end\n").unwrap();
+    std::fs::write(&doc, "<!-- table: results/standard-smoke -->\nno end\n").unwrap();
     let e = tables::refresh(&doc, false).unwrap_err();
     assert!(e.contains("doc.md:1") && e.contains("<!-- /table -->"), "{e}");
 }

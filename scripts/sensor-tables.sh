@@ -9,7 +9,9 @@ cd "$(dirname "$0")/.."
 SIM=${SIM:-${CARGO_TARGET_DIR:-$HOME/.cache/graspsim-target}/release/sim}
 JOBS=${JOBS:-2}
 NETS=${NETS:-oracle,hggcnn-s,ggcnn,ggcnn2}
-CLUTTER_NETS=${CLUTTER_NETS:-oracle,hggcnn-s,ggcnn,ggcnn2}
+# Clutter is the expensive part: all four sources on the d435, the oracle and hggcnn-s elsewhere
+# (as committed in results/sensor/).
+clutter_nets() { if [ -n "${CLUTTER_NETS:-}" ]; then echo "$CLUTTER_NETS"; elif [ "$1" = d435 ]; then echo "oracle,hggcnn-s,ggcnn,ggcnn2"; else echo "oracle,hggcnn-s"; fi; }
 CONFIGS=${CONFIGS:-d435 ideal d435-randomise d435-colour-seg}
 flags() {
   case "$1" in
@@ -29,7 +31,7 @@ done
 if [ "${CLUTTER:-1}" = 1 ]; then
   for c in $CONFIGS; do
     # shellcheck disable=SC2046
-    "$SIM" batch --scene clutter --split unseen --objects 6 --trials 10 --seed 530000 --grasp "$CLUTTER_NETS" \
+    "$SIM" batch --scene clutter --split unseen --objects 6 --trials 10 --seed 530000 --grasp "$(clutter_nets "$c")" \
       $(flags "$c") --jobs "$JOBS" --quiet --out "results/sensor/clutter-6-unseen-$c.jsonl" > /dev/null
   done
 fi

@@ -8,6 +8,10 @@ use std::time::{Duration, Instant};
 use graspsim::batch::{self, BatchConfig, Shard};
 use serde_json::Value;
 
+mod common;
+
+use common::{one_line_error, sim};
+
 const SIM: &str = env!("CARGO_BIN_EXE_sim");
 
 fn tmp_dir(name: &str) -> PathBuf {
@@ -61,17 +65,6 @@ fn reference() -> &'static Vec<Value> {
     })
 }
 
-fn sim(args: &[&str], dir: &Path) -> std::process::Output {
-    Command::new(SIM).args(args).current_dir(dir).output().unwrap()
-}
-
-fn one_line_error(out: &std::process::Output) -> String {
-    assert!(!out.status.success(), "expected failure, stdout: {}", String::from_utf8_lossy(&out.stdout));
-    let err = String::from_utf8_lossy(&out.stderr).trim().to_string();
-    assert_eq!(err.lines().count(), 1, "not one line: {err}");
-    assert!(err.starts_with("error: "), "{err}");
-    err
-}
 
 #[test]
 fn jobs_1_and_jobs_2_give_identical_results_with_oracle_and_a_net() {

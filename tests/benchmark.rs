@@ -1,13 +1,15 @@
 //! `sim benchmark`: the standard suite's seed rules, bad suites and results directories as
 //! one-line errors, a smoke run's report and resume, and the latency histograms.
 use std::path::{Path, PathBuf};
-use std::process::Command;
 
 use graspsim::benchmark::suite::{SeedRange, Suite, DATASET_SEEDS};
 use graspsim::trial::latency::Histogram;
 use serde_json::Value;
 
-const SIM: &str = env!("CARGO_BIN_EXE_sim");
+mod common;
+
+use common::{one_line_error, sim};
+
 
 fn tmp_dir(name: &str) -> PathBuf {
     let d = std::env::temp_dir().join(format!("graspsim-benchmark-{}-{name}", std::process::id()));
@@ -16,17 +18,6 @@ fn tmp_dir(name: &str) -> PathBuf {
     d
 }
 
-fn sim(args: &[&str], dir: &Path) -> std::process::Output {
-    Command::new(SIM).args(args).current_dir(dir).output().unwrap()
-}
-
-fn one_line_error(out: &std::process::Output) -> String {
-    assert!(!out.status.success(), "expected failure, stdout: {}", String::from_utf8_lossy(&out.stdout));
-    let err = String::from_utf8_lossy(&out.stderr).trim().to_string();
-    assert_eq!(err.lines().count(), 1, "not one line: {err}");
-    assert!(err.starts_with("error: ") && !err.contains("panicked"), "{err}");
-    err
-}
 
 fn standard() -> Suite {
     Suite::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("benchmarks/standard.json")).unwrap_or_else(|e| panic!("{e}"))

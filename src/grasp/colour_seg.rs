@@ -26,15 +26,6 @@ pub enum HeightSource {
     ColourSeg,
 }
 
-impl HeightSource {
-    pub fn as_str(self) -> &'static str {
-        match self {
-            HeightSource::Depth => "depth",
-            HeightSource::ColourSeg => "colour-seg",
-        }
-    }
-}
-
 /// Per pixel: is it a tool, by colour?
 pub fn tool_mask(rgb: &[u8], width: usize, height: usize) -> Vec<bool> {
     (0..width * height)

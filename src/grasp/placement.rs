@@ -84,12 +84,6 @@ impl DepthNoise {
     }
 }
 
-impl Default for DepthNoise {
-    fn default() -> Self {
-        DepthNoise::EXACT
-    }
-}
-
 /// How a pixel grasp is turned into a world grasp.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, serde::Serialize, serde::Deserialize, clap::ValueEnum)]
 #[serde(rename_all = "kebab-case")]

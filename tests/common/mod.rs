@@ -23,3 +23,17 @@ pub fn body_pos(d: &Data, b: usize) -> nalgebra::Point3<f64> {
     let p = &d.xpos()[3 * b..3 * b + 3];
     nalgebra::Point3::new(p[0], p[1], p[2])
 }
+
+/// Runs the `sim` binary of the test's build in `dir`.
+pub fn sim(args: &[&str], dir: &std::path::Path) -> std::process::Output {
+    std::process::Command::new(env!("CARGO_BIN_EXE_sim")).args(args).current_dir(dir).output().unwrap()
+}
+
+/// The one-line `error: …` a failed `sim` printed (asserting it failed, in one line, without a panic).
+pub fn one_line_error(out: &std::process::Output) -> String {
+    assert!(!out.status.success(), "expected failure, stdout: {}", String::from_utf8_lossy(&out.stdout));
+    let err = String::from_utf8_lossy(&out.stderr).trim().to_string();
+    assert_eq!(err.lines().count(), 1, "not one line: {err}");
+    assert!(err.starts_with("error: ") && !err.contains("panicked"), "{err}");
+    err
+}

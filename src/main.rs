@@ -47,6 +47,7 @@ enum Cmd {
 }
 
 fn main() -> ExitCode {
+    graspsim::os::signals::file_size_limit_is_an_error();
     let result = match Cli::parse().cmd {
         Cmd::Render(args) => cli::render::run(&args),
         Cmd::Info(args) => cli::info::run(&args),

@@ -67,7 +67,7 @@ fn training_lowers_the_loss_and_resumes_exactly() {
     let part = root.join("part.bpk");
     train(&spec(data.clone(), part.clone(), 2), &mut Quiet).unwrap();
     let ck = Checkpoint::for_output(&part);
-    assert!(ck.model_path().exists());
+    assert!(ck.model_path(&ck.load_state().unwrap()).exists());
     assert_eq!(ck.load_state().unwrap().epochs_done, 2);
     let resumed = train(&spec(data.clone(), part.clone(), 3), &mut Quiet).unwrap();
     assert_eq!(resumed.resumed_from, Some(2));
@@ -80,7 +80,7 @@ fn training_lowers_the_loss_and_resumes_exactly() {
     // Fine-tuning (at a lower rate) starts from the given weights: its first epoch ends well
     // below the fresh run's first two.
     let mut ft = spec(data.clone(), root.join("ft.bpk"), 1);
-    ft.init = Some(Checkpoint::for_output(&full).model_path()); // the last epoch's weights
+    ft.init = { let c = Checkpoint::for_output(&full); Some(c.model_path(&c.load_state().unwrap())) }; // the last epoch's weights
     ft.lr = 3e-4;
     let tuned = train(&ft, &mut Quiet).unwrap();
     assert!(tuned.state.history[0].loss < 0.9 * losses[1], "fine-tuning {:?} vs fresh {losses:?}", tuned.state.history[0].loss);

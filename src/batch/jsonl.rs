@@ -94,6 +94,9 @@ fn at(path: &Path, line_no: usize, msg: impl std::fmt::Display) -> String {
 /// `half_written`, not an error; any other unreadable line is. With `sweep`, every line must
 /// belong to it; trial indices must be in range and appear once.
 pub fn read(path: &Path, sweep: Option<&Sweep>) -> Result<Contents, String> {
+    if !std::fs::metadata(path).map_err(|e| format!("{}: {e}", path.display()))?.is_file() {
+        return Err(format!("{}: not a regular file (results go to a file that can be read back and resumed)", path.display()));
+    }
     let bytes = std::fs::read(path).map_err(|e| format!("{}: {e}", path.display()))?;
     let mut out = Contents::default();
     let mut offset = 0usize;
@@ -145,31 +148,72 @@ pub fn read(path: &Path, sweep: Option<&Sweep>) -> Result<Contents, String> {
     Ok(out)
 }
 
-/// Appends lines to a results file, one `write` and flush per line.
+/// Appends lines to a results file, one `write` and flush per line. It holds an exclusive lock
+/// on the file, so a second process cannot interleave its lines; a write that fails (disk
+/// full, file-size limit) is cut back off, leaving only whole lines; SIGINT/SIGTERM wait for a
+/// line under way (see `os::signals`).
 pub struct Appender {
     file: Mutex<File>,
     pub path: PathBuf,
 }
 
 impl Appender {
-    /// Open `path` for appending, first cutting it to `valid_len` bytes (dropping a
-    /// half-written last line).
-    pub fn open(path: &Path, valid_len: Option<u64>) -> Result<Appender, String> {
+    /// Open (or create) `path` for appending and lock it.
+    pub fn open(path: &Path) -> Result<Appender, String> {
         let err = |e: std::io::Error| format!("{}: {e}", path.display());
-        let file = OpenOptions::new().create(true).append(true).open(path).map_err(err)?;
-        if let Some(len) = valid_len {
-            if file.metadata().map_err(err)?.len() != len {
-                file.set_len(len).map_err(err)?;
+        let file = OpenOptions::new().create(true).read(true).append(true).open(path).map_err(err)?;
+        match file.try_lock() {
+            Ok(()) => {}
+            Err(std::fs::TryLockError::WouldBlock) => {
+                return Err(format!("{}: another sim process is writing these results (the file is locked); wait for it, or pick another --out", path.display()))
             }
+            Err(std::fs::TryLockError::Error(e)) => return Err(err(e)),
+        }
+        if !file.metadata().map_err(err)?.is_file() {
+            return Err(format!("{}: not a regular file", path.display()));
         }
         Ok(Appender { file: Mutex::new(file), path: path.to_path_buf() })
+    }
+
+    /// Cut the file to `len` bytes (dropping a half-written last line).
+    pub fn cut_to(&self, len: u64) -> Result<(), String> {
+        let f = self.file.lock().unwrap_or_else(|e| e.into_inner());
+        let err = |e: std::io::Error| format!("{}: {e}", self.path.display());
+        if f.metadata().map_err(err)?.len() != len {
+            f.set_len(len).map_err(err)?;
+        }
+        Ok(())
     }
 
     pub fn append(&self, line: &str) -> Result<(), String> {
         let mut buf = String::with_capacity(line.len() + 1);
         buf.push_str(line);
         buf.push('\n');
+        let _writing = crate::os::signals::Write::begin();
         let mut f = self.file.lock().unwrap_or_else(|e| e.into_inner());
-        f.write_all(buf.as_bytes()).and_then(|_| f.flush()).map_err(|e| format!("{}: {e}", self.path.display()))
+        let err = |e: std::io::Error| format!("{}: {e}", self.path.display());
+        let before = f.metadata().map_err(err)?.len();
+        match f.write_all(buf.as_bytes()).and_then(|_| f.flush()) {
+            Ok(()) => Ok(()),
+            Err(e) => {
+                // Take back whatever part of the line got written, so the file ends on a whole line.
+                let _ = f.set_len(before);
+                Err(format!("{}: {e} (the {} trial lines before it are kept; rerun the same command to resume)", self.path.display(), count_lines(&f, before)))
+            }
+        }
     }
+}
+
+/// Newlines in the first `len` bytes of `f`.
+fn count_lines(f: &File, len: u64) -> usize {
+    use std::io::{Read, Seek};
+    let mut f = match f.try_clone() {
+        Ok(f) => f,
+        Err(_) => return 0,
+    };
+    let mut buf = Vec::new();
+    if f.seek(std::io::SeekFrom::Start(0)).is_err() || f.take(len).read_to_end(&mut buf).is_err() {
+        return 0;
+    }
+    buf.iter().filter(|&&b| b == b'\n').count()
 }

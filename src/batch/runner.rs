@@ -41,6 +41,8 @@ pub struct BatchConfig {
     pub out: PathBuf,
     /// Draw the progress bar (it is hidden anyway when stderr is not a terminal).
     pub progress: bool,
+    /// Wall-clock guard per attempt (see `AttemptConfig::wall_limit_s`); not part of the sweep.
+    pub wall_limit_s: f64,
 }
 
 impl BatchConfig {
@@ -65,6 +67,7 @@ impl BatchConfig {
             shard: Shard::ALL,
             out: out.into(),
             progress: true,
+            wall_limit_s: crate::trial::attempt::DEFAULT_WALL_LIMIT_S,
         }
     }
 }
@@ -79,6 +82,9 @@ pub fn plan(cfg: &BatchConfig) -> Result<(Sweep, Vec<Weights>), String> {
     }
     if cfg.jobs == 0 {
         return Err("--jobs must be at least 1".into());
+    }
+    if !(cfg.wall_limit_s > 0.0) {
+        return Err(format!("--wall-limit {} must be a positive number of seconds", cfg.wall_limit_s));
     }
     if cfg.grasp.is_empty() || cfg.grasp.iter().any(|g| g.trim().is_empty()) {
         return Err("--grasp needs one or more sources, comma-separated (oracle or net names)".into());
@@ -137,7 +143,9 @@ pub struct BatchOutcome {
 /// Run the trials of `cfg`'s shard that `cfg.out` does not hold yet, appending each result.
 pub fn run_batch(cfg: &BatchConfig) -> Result<BatchOutcome, String> {
     let (sweep, weights) = plan(cfg)?;
-    let existing = if cfg.out.exists() { jsonl::read(&cfg.out, Some(&sweep))? } else { jsonl::Contents::default() };
+    // Lock the file before reading it: another process appending to it is refused, not raced.
+    let appender = Appender::open(&cfg.out)?;
+    let existing = jsonl::read(&cfg.out, Some(&sweep))?;
     if let Some(n) = existing.half_written {
         eprintln!("note: {}:{n}: half-written last line dropped; that trial runs again", cfg.out.display());
     }
@@ -145,7 +153,7 @@ pub fn run_batch(cfg: &BatchConfig) -> Result<BatchOutcome, String> {
     let shard_trials = sweep.trials_of(cfg.shard);
     let todo: Vec<TrialId> = shard_trials.iter().filter(|t| !done.contains(&t.index)).cloned().collect();
     let skipped = shard_trials.len() - todo.len();
-    let appender = Appender::open(&cfg.out, Some(existing.valid_len))?;
+    appender.cut_to(existing.valid_len)?;
 
     let progress = Progress::new(shard_trials.len(), skipped, &sweep.grasp, cfg.progress);
     for l in existing.lines.iter().filter(|l| cfg.shard.contains(l.record.trial)) {
@@ -162,7 +170,7 @@ pub fn run_batch(cfg: &BatchConfig) -> Result<BatchOutcome, String> {
             while !abort.load(Ordering::Relaxed) {
                 let i = next.fetch_add(1, Ordering::Relaxed);
                 let Some(t) = todo.get(i) else { break };
-                let line = run_one(&sweep, &weights, t);
+                let line = run_one(&sweep, &weights, t, cfg.wall_limit_s);
                 let record: Record = serde_json::from_str(&line).map_err(|e| format!("internal: {e}"))?;
                 appender.append(&line)?;
                 ran.fetch_add(1, Ordering::Relaxed);
@@ -207,7 +215,7 @@ pub fn run_batch(cfg: &BatchConfig) -> Result<BatchOutcome, String> {
 
 /// Run one trial and return its JSONL line. A trial that cannot run (a scene or MuJoCo error,
 /// even a panic) becomes a line with an `error` field.
-fn run_one(sweep: &Sweep, weights: &[Weights], t: &TrialId) -> String {
+fn run_one(sweep: &Sweep, weights: &[Weights], t: &TrialId, wall_limit_s: f64) -> String {
     let net = &sweep.grasp[t.net];
     let w = &weights[t.net];
     let mut args = RunArgs::new(&sweep.scene, t.seed, net);
@@ -220,6 +228,7 @@ fn run_one(sweep: &Sweep, weights: &[Weights], t: &TrialId) -> String {
     args.sensing.sensor = sweep.sensor_arg();
     args.height = sweep.height;
     args.src.randomise = sweep.randomise;
+    args.wall_limit = wall_limit_s;
     let start = Instant::now();
     let outcome = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| trial(&args).map_err(|e| e.to_string())));
     let wall_s = start.elapsed().as_secs_f64();
@@ -251,5 +260,6 @@ fn failed_result(sweep: &Sweep, net: &str, seed: u64) -> TrialResult {
         cleared: 0,
         attempts: Vec::new(),
         stopped: None,
+        buffers: Default::default(),
     }
 }

@@ -60,6 +60,9 @@ pub struct BatchArgs {
     /// No progress bar.
     #[arg(long)]
     pub quiet: bool,
+    /// Wall-clock guard per attempt, seconds (see `sim run --wall-limit`).
+    #[arg(long, default_value_t = crate::trial::attempt::DEFAULT_WALL_LIMIT_S, value_name = "SECONDS")]
+    pub wall_limit: f64,
 }
 
 #[derive(Args, Debug)]
@@ -112,12 +115,17 @@ impl BatchArgs {
             shard,
             out: self.out.clone(),
             progress: !self.quiet,
+            wall_limit_s: self.wall_limit,
         })
     }
 }
 
 pub fn run_batch(args: &BatchArgs) -> CliResult {
     let cfg = args.config()?;
+    crate::os::signals::exit_cleanly_on_interrupt(&format!(
+        "interrupted: every finished trial is in {}; run the same command again to resume",
+        cfg.out.display()
+    ));
     let outcome = batch::run_batch(&cfg)?;
     let mut text = format!(
         "{}: ran {} trial(s), skipped {} already there ({:.1} s){}\n",
@@ -127,6 +135,10 @@ pub fn run_batch(args: &BatchArgs) -> CliResult {
         outcome.wall_s,
         if cfg.shard == Shard::ALL { String::new() } else { format!(", shard {}", cfg.shard) }
     );
+    if let Some(peak) = crate::os::memory::peak_resident_bytes() {
+        let jobs = cfg.jobs.min(outcome.ran.max(1));
+        text.push_str(&format!("peak resident memory {:.0} MB ({:.0} MB per job, {jobs} job(s))\n", peak as f64 / 1e6, peak as f64 / 1e6 / jobs as f64));
+    }
     text.push_str(&outcome.summary.to_text());
     let written = batch::report::write_all(&outcome.summary, &[cfg.out.display().to_string()], &ReportPaths::beside(&cfg.out))?;
     text.push_str(&written_line(&written));

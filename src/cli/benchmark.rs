@@ -80,6 +80,10 @@ impl BenchmarkArgs {
 
 pub fn run_benchmark(args: &BenchmarkArgs) -> CliResult {
     let cfg = args.config()?;
+    crate::os::signals::exit_cleanly_on_interrupt(&format!(
+        "interrupted: every finished trial is in {}; run the same command again to resume",
+        cfg.out.display()
+    ));
     let o = benchmark::run_benchmark(&cfg)?;
     let mut text = String::new();
     for s in &o.scenarios {

@@ -46,6 +46,10 @@ pub struct RunArgs {
     /// Print one JSON object on stdout.
     #[arg(long)]
     pub json: bool,
+    /// Wall-clock guard per attempt, seconds: an attempt still running after it ends as a
+    /// timeout (cause wall_clock) instead of hanging.
+    #[arg(long, default_value_t = crate::trial::attempt::DEFAULT_WALL_LIMIT_S, value_name = "SECONDS")]
+    pub wall_limit: f64,
     /// Also write the JSON result to this file.
     #[arg(long)]
     pub save: Option<PathBuf>,
@@ -80,6 +84,9 @@ pub fn run(args: &RunArgs) -> CliResult {
 
 /// Run the trial `args` describe and return its result.
 pub fn trial(args: &RunArgs) -> Result<TrialResult, Box<dyn std::error::Error>> {
+    if !(args.wall_limit > 0.0) {
+        return Err(format!("--wall-limit {} must be a positive number of seconds", args.wall_limit).into());
+    }
     let mut source = make_source(&args.grasp, args.weights.as_deref(), &args.backend)?;
     if let Some(dir) = &args.frames {
         std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
@@ -90,7 +97,7 @@ pub fn trial(args: &RunArgs) -> Result<TrialResult, Box<dyn std::error::Error>> 
         scene: &args.src.scene,
         seed: args.src.seed,
         clutter: world.objects.len() > 1,
-        attempt: AttemptConfig { open_loop: args.open_loop, move_object: args.move_object.then_some(args.src.seed), frames_dir: args.frames.clone(), placement: args.placement, sensor, height: args.height, ..Default::default() },
+        attempt: AttemptConfig { open_loop: args.open_loop, move_object: args.move_object.then_some(args.src.seed), frames_dir: args.frames.clone(), placement: args.placement, sensor, height: args.height, wall_limit_s: args.wall_limit, ..Default::default() },
     };
     Ok(run_trial(&mut world, source.as_mut(), &spec)?)
 }
@@ -110,6 +117,7 @@ impl RunArgs {
             height: HeightSource::Depth,
             frames: None,
             json: false,
+            wall_limit: crate::trial::attempt::DEFAULT_WALL_LIMIT_S,
             save: None,
         }
     }

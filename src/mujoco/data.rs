@@ -19,6 +19,24 @@ pub struct Contact {
     pub force: [f64; 6],
 }
 
+/// The most each fixed-size buffer of an mjData has held since it was made or reset.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub struct BufferUse {
+    /// Contacts, of `nconmax`.
+    pub contacts: usize,
+    /// Scalar constraint rows, of `njmax`.
+    pub constraints: usize,
+    /// Stack mjtNums, of `nstack`.
+    pub stack: usize,
+}
+
+impl BufferUse {
+    /// The larger of each count.
+    pub fn max(self, o: BufferUse) -> BufferUse {
+        BufferUse { contacts: self.contacts.max(o.contacts), constraints: self.constraints.max(o.constraints), stack: self.stack.max(o.stack) }
+    }
+}
+
 /// Simulation state for one model. Not shared between threads; each worker makes its own.
 pub struct Data {
     model: Arc<Model>,
@@ -181,6 +199,18 @@ impl Data {
             sys::mj_jacSite(self.model.ptr, self.ptr, jacp.as_mut_ptr(), jacr.as_mut_ptr(), site as i32)
         };
         Ok((jacp, jacr))
+    }
+
+    /// Peak use of the contact, constraint and stack buffers (see `BufferUse`).
+    pub fn buffer_use(&self) -> BufferUse {
+        let d = self.raw();
+        BufferUse { contacts: d.maxuse_con as usize, constraints: d.maxuse_efc as usize, stack: d.maxuse_stack as usize }
+    }
+
+    /// Bytes of this mjData's main buffer and stack.
+    pub fn allocated_bytes(&self) -> usize {
+        let d = self.raw();
+        d.nbuffer as usize + d.nstack as usize * std::mem::size_of::<f64>()
     }
 
     pub fn ncon(&self) -> usize {

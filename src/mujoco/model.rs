@@ -69,6 +69,10 @@ impl Model {
     pub fn nsite(&self) -> usize { self.raw().nsite as usize }
     pub fn ncam(&self) -> usize { self.raw().ncam as usize }
     pub fn nconmax(&self) -> usize { self.raw().nconmax as usize }
+    /// Rows available for scalar constraints (`<size njmax>`).
+    pub fn njmax(&self) -> usize { self.raw().njmax as usize }
+    /// mjtNums available on each mjData's stack (`<size nstack>`).
+    pub fn nstack(&self) -> usize { self.raw().nstack as usize }
     pub fn timestep(&self) -> f64 { self.raw().opt.timestep }
     pub fn set_timestep(&mut self, dt: f64) { self.raw_mut().opt.timestep = dt; }
     pub fn extent(&self) -> f64 { self.raw().stat.extent }

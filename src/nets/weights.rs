@@ -30,10 +30,15 @@ pub fn save(net: &Net, path: &Path) -> Result<(), NetError> {
 }
 
 /// Writes `model` tagged as net `name` with configuration `config` and input `input` (which
-/// should describe it).
+/// should describe it). The file is written beside `path` and renamed over it, so a kill
+/// mid-write leaves the previous file whole.
 pub fn save_tagged(model: &AnyNet, name: &str, config: &NetConfig, input: Input, trained_on: Option<&str>, path: &Path) -> Result<(), NetError> {
     let config = serde_json::to_string(config).expect("NetConfig serialises");
-    let mut store = BurnpackStore::from_file(path)
+    let mut tmp_name = std::ffi::OsString::from(".");
+    tmp_name.push(path.file_name().unwrap_or_default());
+    tmp_name.push(".tmp");
+    let tmp = path.with_file_name(tmp_name);
+    let mut store = BurnpackStore::from_file(&tmp)
         .auto_extension(false)
         .overwrite(true)
         .metadata(KEY_FORMAT, FORMAT_VERSION)
@@ -48,7 +53,8 @@ pub fn save_tagged(model: &AnyNet, name: &str, config: &NetConfig, input: Input,
         AnyNet::Ggcnn2(m) => m.save_into(&mut store),
         AnyNet::Hggcnn(m) => m.save_into(&mut store),
     };
-    r.map_err(|e| werr(path, format!("cannot write: {e}")))
+    r.map_err(|e| werr(path, format!("cannot write: {e}")))?;
+    std::fs::rename(&tmp, path).map_err(|e| werr(path, format!("cannot write: {e}")))
 }
 
 /// What a weight file says about its net.

@@ -99,7 +99,8 @@ pub fn run_scene(args: &SceneArgs) -> Result<String, ScenesError> {
     if args.json {
         let v = serde_json::json!({
             "scene": s.spec.scene, "seed": s.spec.seed, "split": s.spec.split,
-            "settle": s.report, "objects": s.state().settled,
+            "settle": s.report, "objects": s.state().settled, "buffers": s.data.buffer_use(),
+            "capacity": { "contacts": s.model.nconmax(), "constraints": s.model.njmax(), "stack": s.model.nstack() },
         });
         out.push_str(&serde_json::to_string_pretty(&v).unwrap());
         out.push('\n');
@@ -120,6 +121,17 @@ pub fn run_scene(args: &SceneArgs) -> Result<String, ScenesError> {
             r.sim_time_s, r.steps, r.wall_s, r.steps_per_s, r.max_lin_speed
         ));
     }
+    let u = s.data.buffer_use();
+    out.push_str(&format!(
+        "MuJoCo buffers at most: {} of {} contacts, {} of {} constraint rows, {} of {} stack mjtNums ({:.0} MB per mjData)\n",
+        u.contacts,
+        s.model.nconmax(),
+        u.constraints,
+        s.model.njmax(),
+        u.stack,
+        s.model.nstack(),
+        s.data.allocated_bytes() as f64 / 1e6
+    ));
     for (i, o) in s.objects.iter().enumerate() {
         let p = s.object_pos(i);
         let up = super::object_up(&s, i);

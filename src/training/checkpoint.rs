@@ -42,11 +42,17 @@ impl Checkpoint {
         d.push(".ckpt");
         Checkpoint { dir: PathBuf::from(d) }
     }
-    pub fn model_path(&self) -> PathBuf {
-        self.dir.join("model.bpk")
+    /// The model of the epoch `state` names (older checkpoints: `model.bpk`).
+    pub fn model_path(&self, state: &State) -> PathBuf {
+        self.epoch_file("model", state.epochs_done)
     }
-    fn optim_path(&self) -> PathBuf {
-        self.dir.join("optim.bpk")
+    fn optim_path(&self, state: &State) -> PathBuf {
+        self.epoch_file("optim", state.epochs_done)
+    }
+    fn epoch_file(&self, what: &str, epoch: usize) -> PathBuf {
+        let p = self.dir.join(format!("{what}.e{epoch}.bpk"));
+        let legacy = self.dir.join(format!("{what}.bpk"));
+        if !p.exists() && legacy.exists() { legacy } else { p }
     }
     fn state_path(&self) -> PathBuf {
         self.dir.join("state.json")
@@ -62,26 +68,31 @@ impl Checkpoint {
         serde_json::from_str(&text).map_err(|e| TrainError::file(&p, e))
     }
 
-    pub fn load_optimizer(&self, optim: ModuleOptimizer) -> Result<ModuleOptimizer, TrainError> {
-        let p = self.optim_path();
+    pub fn load_optimizer(&self, optim: ModuleOptimizer, state: &State) -> Result<ModuleOptimizer, TrainError> {
+        let p = self.optim_path(state);
         let rec = OptimizerRecord::load(&p).map_err(|e| TrainError::file(&p, format!("{e:?}")))?;
         Ok(optim.load_record(rec))
     }
 
-    /// Writes state after the model and optimiser, each via a temporary file and a rename, so a
-    /// kill at any moment leaves the previous checkpoint or the new one, never a mix.
+    /// Writes this epoch's model and optimiser under names of their own, then the state that
+    /// names them (via a temporary file and a rename), then deletes the previous epoch's files.
+    /// A kill at any moment leaves `state.json` naming a complete checkpoint, old or new.
     pub fn save(&self, model: &crate::nets::Net, optim: &ModuleOptimizer, state: &State) -> Result<(), TrainError> {
         std::fs::create_dir_all(&self.dir).map_err(|e| TrainError::file(&self.dir, e))?;
-        let tmp_model = self.dir.join("model.tmp.bpk");
-        crate::nets::weights::save(model, &tmp_model)?;
-        let tmp_optim = self.dir.join("optim.tmp.bpk");
-        optim.to_record().save(&tmp_optim).map_err(|e| TrainError::file(&tmp_optim, format!("{e:?}")))?;
+        let previous = self.load_state().ok();
+        let model_path = self.dir.join(format!("model.e{}.bpk", state.epochs_done));
+        crate::nets::weights::save(model, &model_path)?;
+        crate::faults::crash_point("checkpoint-model-written");
+        let optim_path = self.dir.join(format!("optim.e{}.bpk", state.epochs_done));
+        optim.to_record().save(&optim_path).map_err(|e| TrainError::file(&optim_path, format!("{e:?}")))?;
         let tmp_state = self.dir.join("state.tmp.json");
         std::fs::write(&tmp_state, serde_json::to_string_pretty(state).expect("state serialises"))
             .map_err(|e| TrainError::file(&tmp_state, e))?;
-        // The state file is renamed last: it names an epoch only once its model and optimiser are in place.
-        for (from, to) in [(tmp_model, self.model_path()), (tmp_optim, self.optim_path()), (tmp_state, self.state_path())] {
-            std::fs::rename(&from, &to).map_err(|e| TrainError::file(&to, e))?;
+        std::fs::rename(&tmp_state, self.state_path()).map_err(|e| TrainError::file(&self.state_path(), e))?;
+        if let Some(prev) = previous.filter(|p| p.epochs_done != state.epochs_done) {
+            for old in [self.model_path(&prev), self.optim_path(&prev)] {
+                let _ = std::fs::remove_file(old);
+            }
         }
         Ok(())
     }

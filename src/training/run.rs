@@ -139,9 +139,9 @@ pub fn train(spec: &TrainSpec, progress: &mut dyn Progress) -> Result<Outcome, T
                 format!("checkpoint of a different run ({}); pass --fresh to start over, or another --out", saved.fingerprint),
             ));
         }
-        net = weights::load(&spec.net, &ck.model_path(), &ad)?;
+        net = weights::load(&spec.net, &ck.model_path(&saved), &ad)?;
         net.trained_on = Some(trained_on(&sets));
-        optim = ck.load_optimizer(optim)?;
+        optim = ck.load_optimizer(optim, &saved)?;
         resumed_from = Some(saved.epochs_done);
         state = saved;
     }

@@ -42,7 +42,14 @@ pub struct AttemptConfig {
     pub sensor: SensorSpec,
     /// Where grasp heights come from.
     pub height: HeightSource,
+    /// Wall-clock guard: an attempt still approaching after this many real seconds ends as a
+    /// `timeout` (cause `wall_clock`), so a hang cannot stall a batch. Far above any normal
+    /// attempt (seconds), so it never decides a result that a slower machine would not.
+    pub wall_limit_s: f64,
 }
+
+/// The default wall-clock guard per attempt, seconds.
+pub const DEFAULT_WALL_LIMIT_S: f64 = 600.0;
 
 impl Default for AttemptConfig {
     fn default() -> Self {
@@ -57,6 +64,7 @@ impl Default for AttemptConfig {
             placement: Placement::default(),
             sensor: SensorSpec::resolve(crate::sensor::DEFAULT_SENSOR).expect("the shipped default sensor parses"),
             height: HeightSource::Depth,
+            wall_limit_s: DEFAULT_WALL_LIMIT_S,
         }
     }
 }
@@ -174,12 +182,18 @@ fn approach_and_grasp(
     let t_end = world.data.time() + cfg.approach_timeout_s;
     let mut best_err = f64::INFINITY;
     let mut stalled_steps = 0;
+    let wall_start = Instant::now();
 
     loop {
         clock.next_step();
         if world.data.time() > t_end {
             let tool = name_of(world, target_object);
             return fail(Reason::Timeout, tool, target, "approach did not reach the grasp in time");
+        }
+        let wall = wall_start.elapsed().as_secs_f64();
+        if wall > cfg.wall_limit_s {
+            let detail = format!("wall-clock guard: still approaching after {wall:.1} s of real time (limit {} s)", cfg.wall_limit_s);
+            return Ok(Outcome { tool: name_of(world, target_object), reason: Some(Reason::Timeout), cause: Some(Cause::WallClock), grasp: target, detail });
         }
         clock.steps += 1;
         // Sense.

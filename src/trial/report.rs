@@ -42,6 +42,9 @@ pub enum Cause {
     FingerContact,
     /// The approach stalled for another reason.
     Other,
+    /// A `timeout` from the wall-clock guard: the attempt ran longer in real time than the
+    /// guard allows (a hang, not a slow approach in simulated time).
+    WallClock,
 }
 
 impl Cause {
@@ -51,6 +54,7 @@ impl Cause {
             Cause::JointLimit => "joint_limit",
             Cause::FingerContact => "finger_contact",
             Cause::Other => "other",
+            Cause::WallClock => "wall_clock",
         }
     }
 }
@@ -73,7 +77,8 @@ pub struct Attempt {
     pub tool_type: String,
     pub success: bool,
     pub reason: Option<Reason>,
-    /// For `unreachable`: what stopped the arm.
+    /// For `unreachable`: what stopped the arm; for a `timeout` from the wall-clock guard,
+    /// `wall_clock`.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub cause: Option<Cause>,
     pub sim_time_s: f64,
@@ -111,4 +116,8 @@ pub struct TrialResult {
     /// attempts (the attempts before it are kept).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub stopped: Option<String>,
+    /// The most MuJoCo's fixed buffers held over the settle and the trial: what `<size>` must
+    /// leave room for.
+    #[serde(default)]
+    pub buffers: crate::mujoco::BufferUse,
 }

@@ -86,6 +86,7 @@ pub fn run_trial(world: &mut World, source: &mut dyn GraspSource, spec: &TrialSp
         cleared,
         attempts,
         stopped,
+        buffers: world.data.buffer_use(),
     })
 }
 

@@ -7,7 +7,7 @@
   <!-- 2 ms step; elliptic friction cones with impratio 10 make friction nearly hard, which is what
        keeps a pinched object from creeping out of the pads (soft pyramidal cones let it slip). -->
   <option timestep="0.002" cone="elliptic" impratio="10" integrator="Euler"/>
-  <size nconmax="300" njmax="1500" nstack="3000000"/>
+  <size nconmax="300" njmax="1500" nstack="1000000"/>
   <!-- Fixed extent so the depth buffer's near/far planes (znear, zfar x extent = 1 cm, 4 m) do not
        depend on what is in the scene; 24-bit depth then resolves ~2 um at 0.5 m. -->
   <statistic extent="2" center="0.45 0 0.2"/>

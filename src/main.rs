@@ -48,6 +48,9 @@ enum Cmd {
 
 fn main() -> ExitCode {
     graspsim::os::signals::file_size_limit_is_an_error();
+    if let Some(w) = graspsim::scene::other_checkout_warning() {
+        eprintln!("{w}");
+    }
     let result = match Cli::parse().cmd {
         Cmd::Render(args) => cli::render::run(&args),
         Cmd::Info(args) => cli::info::run(&args),

@@ -32,6 +32,29 @@ pub fn asset_root() -> PathBuf {
     }
 }
 
+/// A warning when the current directory lies in a graspsim checkout other than the one this
+/// binary reads its models and scenes from: the physics would then come from files the user
+/// is not looking at (a binary built in another worktree, say, sharing the target directory).
+pub fn other_checkout_warning() -> Option<String> {
+    if std::env::var_os("GRASPSIM_ROOT").is_some() {
+        return None;
+    }
+    let cwd = std::env::current_dir().ok()?;
+    let here = cwd.ancestors().find(|d| d.join("models/ur5_2f85.xml").is_file() && d.join("scenes").is_dir())?;
+    let root = asset_root();
+    let same = match (here.canonicalize(), root.canonicalize()) {
+        (Ok(a), Ok(b)) => a == b,
+        _ => true,
+    };
+    (!same).then(|| {
+        format!(
+            "warning: this sim reads models/ and scenes/ from {} (where it was built), not from {}; rebuild here or set GRASPSIM_ROOT",
+            root.display(),
+            here.display()
+        )
+    })
+}
+
 pub fn scene_names() -> Vec<&'static str> {
     FILE_SCENES.iter().map(|(n, _)| *n).collect()
 }

@@ -76,6 +76,24 @@ fn instability_becomes_an_error_not_a_crash() {
 }
 
 #[test]
+fn a_scene_that_outgrows_its_buffers_says_which_and_how_to_fix_it() {
+    // Four blocks on the table need more than 3 contacts (and 9 constraint rows).
+    let root = graspsim::scene::asset_root();
+    let blocks: String = (0..4).map(|i| format!(r#"<body pos="0.5 {} 0.011"><freejoint/><geom type="box" size="0.01 0.01 0.01"/></body>"#, 0.05 * i as f64)).collect();
+    for (size, expect) in [(r#"nconmax="3" njmax="500""#, "contact buffer full"), (r#"nconmax="100" njmax="9""#, "constraint buffer full")] {
+        let xml = format!(
+            r#"<mujoco><include file="{r}/models/table.xml"/><include file="{r}/models/ur5_2f85.xml"/><size {size}/><worldbody>{blocks}</worldbody></mujoco>"#,
+            r = root.display()
+        );
+        let model = std::sync::Arc::new(Model::from_xml_str(&xml, "small-buffers.xml").unwrap());
+        let mut data = Data::new(model).unwrap();
+        let result = (0..50).try_for_each(|_| data.step());
+        let err = result.expect_err("the buffers are too small").to_string();
+        assert!(err.contains(expect) && err.contains("njmax") && err.contains("<size>"), "{err}");
+    }
+}
+
+#[test]
 fn mujoco_fatal_errors_are_trapped() {
     // MuJoCo's mju_error must come back as Err (twice: the trap re-arms), not exit the process.
     for msg in ["first trapped error", "second trapped error"] {

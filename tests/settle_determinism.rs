@@ -57,3 +57,20 @@ fn settled_state_is_the_same_whatever_was_loaded_first() {
         assert_eq!(all_settled(), fresh, "settled states changed after filling the C heap with {fill:#x}");
     }
 }
+
+/// A `sim` run from inside another graspsim checkout says that its physics comes from the
+/// checkout it was built in, not from the files around the user.
+#[test]
+fn sim_run_from_another_checkout_warns_which_models_it_reads() {
+    let other = std::env::temp_dir().join(format!("graspsim-other-checkout-{}", std::process::id()));
+    std::fs::create_dir_all(other.join("models")).unwrap();
+    std::fs::create_dir_all(other.join("scenes")).unwrap();
+    std::fs::write(other.join("models/ur5_2f85.xml"), "<mujoco/>").unwrap();
+    let sim = |dir: &Path| std::process::Command::new(env!("CARGO_BIN_EXE_sim")).args(["tools", "list"]).current_dir(dir).env_remove("GRASPSIM_ROOT").output().unwrap();
+    let o = sim(&other);
+    assert!(o.status.success());
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.starts_with("warning: this sim reads models/ and scenes/ from ") && err.contains(env!("CARGO_MANIFEST_DIR")), "{err}");
+    let o = sim(Path::new(env!("CARGO_MANIFEST_DIR")));
+    assert!(o.stderr.is_empty(), "{}", String::from_utf8_lossy(&o.stderr));
+}

@@ -234,15 +234,32 @@ impl Model {
         unsafe { std::slice::from_raw_parts(p, n) }
     }
 
-    /// A copy whose offscreen buffer is `width`×`height` with multisampling off, for a renderer.
-    pub(crate) fn render_copy(&self, width: usize, height: usize) -> Result<Model, MjError> {
+    fn copy(&self) -> Result<Model, MjError> {
         let mut out: *mut sys::mjModel = std::ptr::null_mut();
         // SAFETY: self.ptr valid; out receives a fresh model or stays null on error.
         let rc = unsafe { sys::gs_copy_model(self.ptr, &mut out) };
         if rc != 0 || out.is_null() {
             return Err(MjError::Fatal(last_error()));
         }
-        let mut copy = Model { ptr: out, source: self.source.clone() };
+        Ok(Model { ptr: out, source: self.source.clone() })
+    }
+
+    /// A copy for kinematics queries only (IK: positions, Jacobians; no collisions, no
+    /// solver): its mjData has room for no contacts or constraints, so it costs kilobytes where
+    /// the simulation's costs megabytes (MuJoCo 2.2 sizes mjData by njmax²). Never step it.
+    pub fn kinematics_copy(&self) -> Result<Model, MjError> {
+        let mut copy = self.copy()?;
+        let m = copy.raw_mut();
+        m.nconmax = 1;
+        m.njmax = 1;
+        // mj_kinematics, mj_comPos and mj_jac* allocate little or nothing on the stack.
+        m.nstack = m.nstack.min(100_000);
+        Ok(copy)
+    }
+
+    /// A copy whose offscreen buffer is `width`×`height` with multisampling off, for a renderer.
+    pub(crate) fn render_copy(&self, width: usize, height: usize) -> Result<Model, MjError> {
+        let mut copy = self.copy()?;
         let m = copy.raw_mut();
         m.vis.global.offwidth = width as i32;
         m.vis.global.offheight = height as i32;

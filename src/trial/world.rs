@@ -29,7 +29,8 @@ pub struct World {
     pub geom_object: Vec<i32>,
     /// Where picked objects are dropped (above the bin, or beside the work area).
     pub drop_xy: [f64; 2],
-    /// Scratch state for kinematics queries (IK), made once: an mjData is megabytes.
+    /// Scratch state for kinematics queries (IK), made once, on a kinematics-only copy of the
+    /// model (see `Model::kinematics_copy`).
     pub scratch: Data,
     /// The tool split a generated scene drew from (None for file scenes).
     pub split: Option<crate::tools::Split>,
@@ -59,7 +60,7 @@ impl World {
         robot.set_arm_q(&mut data, &HOME_Q);
         robot.set_opening(&mut data, MAX_OPENING);
         data.forward()?;
-        let scratch = Data::new(model.clone())?;
+        let scratch = Data::new(Arc::new(model.kinematics_copy()?))?;
         Ok(World { model, data, robot, objects, geom_object, drop_xy, scratch, split: None, randomisation: None })
     }
 

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # How the shipped weights in weights/ were made (on 2 CPU cores): datasets, then training.
 # Usage: scripts/train-shipped.sh [DATA_DIR]   (default: data/)
+# WEIGHTS=DIR writes the weights (and their checkpoints) there instead of weights/.
 # The shipped weights were trained on exact depth (SENSOR=ideal, the default here, so this
 # reproduces them); SENSOR=d435 makes the same datasets through the realistic sensor model
 # (labels stay exact) for nets that learn to read it.
@@ -8,7 +9,8 @@ set -euo pipefail
 SIM=${SIM:-${CARGO_TARGET_DIR:-$HOME/.cache/graspsim-target}/release/sim}
 DATA=${1:-data}
 SENSOR=${SENSOR:-ideal}
-mkdir -p "$DATA" weights
+WEIGHTS=${WEIGHTS:-weights}
+mkdir -p "$DATA" "$WEIGHTS"
 gen() { [ -f "$DATA/$1/index.json" ] || "$SIM" dataset "${@:2}" --sensor "$SENSOR" --out "$DATA/$1"; }
 gen single-seen    --scene single  --count 2400 --views 4 --seed 1000000
 gen clutter-seen   --scene clutter --count 900  --views 6 --seed 3000000
@@ -17,7 +19,7 @@ gen clutter-unseen --scene clutter --count 150  --views 6 --seed 4000000 --split
 train() {
   local net=$1; shift
   "$SIM" train --net "$net" --data "$DATA/single-seen" --data "$DATA/clutter-seen" \
-    --batch 8 --seed 1 --max-val 100 --out "weights/$net.bpk" "$@"
+    --batch 8 --seed 1 --max-val 100 --out "$WEIGHTS/$net.bpk" "$@"
 }
 # Constant learning rate 1e-3, then the last epoch(s) at 2e-4 (a resumed run may lower the rate).
 train hggcnn-s --epochs 15 --crop 192

@@ -1,7 +1,7 @@
 //! Speed measurements shared by `sim bench` and `benches/`: numbers to report, never to assert.
 use std::time::Instant;
 
-use crate::camera::{Renderer, WRIST_CAMERA};
+use crate::robot::camera::{Renderer, WRIST_CAMERA};
 use crate::mujoco::MjError;
 use crate::robot::HOME_Q;
 use crate::scene::{self, SceneError};

@@ -3,7 +3,7 @@ use std::path::Path;
 
 use image::{ImageBuffer, Luma, Rgb, RgbImage};
 
-use crate::camera::Frame;
+use crate::robot::camera::Frame;
 
 #[derive(Debug, thiserror::Error)]
 #[error("{path}: {message}")]

@@ -2,15 +2,13 @@
 pub mod batch;
 pub mod bench;
 pub mod benchmark;
-pub mod camera;
 pub mod cli;
 pub mod control;
 pub mod dataset;
 pub mod faults;
+pub mod fingerprint;
 pub mod grasp;
 pub mod images;
-pub mod kinematics;
-pub mod motion;
 pub mod mujoco;
 pub mod nets;
 pub mod os;

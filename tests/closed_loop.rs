@@ -152,7 +152,7 @@ fn a_tool_out_of_reach_ends_as_unreachable() {
     let mut scratch = graspsim::mujoco::Data::new(world.model.clone()).unwrap();
     let down = graspsim::robot::top_down_rotation(0.0);
     let ik = |s: &mut graspsim::mujoco::Data, x: f64, z: f64| {
-        graspsim::kinematics::solve_ik(s, &robot, robot.tcp_site, &nalgebra::Point3::new(x, 0.05, z), &down, &graspsim::robot::HOME_Q).ok()
+        graspsim::control::kinematics::solve_ik(s, &robot, robot.tcp_site, &nalgebra::Point3::new(x, 0.05, z), &down, &graspsim::robot::HOME_Q).ok()
     };
     let (look_x, look) = (0..40).map(|i| 0.95 - 0.01 * i as f64).find_map(|x| ik(&mut scratch, x, 0.35).map(|q| (x, q))).unwrap();
     // The nearest such spot, so the pads' strips around the bar stay in the picture.

@@ -1,6 +1,6 @@
 //! The resolved-rate controller converges from seeded start poses without violating limits.
 use graspsim::control::{gripper_yaw, nearest_gripper_yaw, ControllerConfig, ResolvedRate, TopDownPose};
-use graspsim::kinematics::solve_ik;
+use graspsim::control::kinematics::solve_ik;
 use graspsim::mujoco::Data;
 use graspsim::robot::{top_down_rotation, HOME_Q};
 use graspsim::setup;

@@ -2,7 +2,7 @@
 //! the wrist camera's view of the 2 mm bar.
 mod common;
 
-use graspsim::camera::Renderer;
+use graspsim::robot::camera::Renderer;
 use graspsim::mujoco::Data;
 use graspsim::setup;
 use nalgebra::Point3;
@@ -62,7 +62,7 @@ fn wrist_camera_sees_the_thin_bar() {
     let model = graspsim::scene::load_scene("bar").unwrap();
     let mut sim = setup::start(model).unwrap();
     let mut r = Renderer::new(&sim.model, 300, 300).unwrap();
-    let f = r.render(&mut sim.data, graspsim::camera::WRIST_CAMERA).unwrap();
+    let f = r.render(&mut sim.data, graspsim::robot::camera::WRIST_CAMERA).unwrap();
     let bar_top = f.deproject(150, 150).unwrap();
     let table = f.deproject(20, 20).unwrap();
     assert!((bar_top.z - 0.002).abs() < 0.5e-3, "bar top at z = {}", bar_top.z);
@@ -75,7 +75,7 @@ fn segmentation_names_the_geom_under_each_pixel() {
     let model = graspsim::scene::load_scene("bar").unwrap();
     let mut sim = setup::start(model).unwrap();
     let mut r = Renderer::new(&sim.model, 300, 300).unwrap();
-    let ids = r.render_geom_ids(&mut sim.data, graspsim::camera::WRIST_CAMERA).unwrap();
+    let ids = r.render_geom_ids(&mut sim.data, graspsim::robot::camera::WRIST_CAMERA).unwrap();
     let bar = sim.model.id(graspsim::mujoco::ObjKind::Geom, "bar_geom").unwrap() as i32;
     let table = sim.model.id(graspsim::mujoco::ObjKind::Geom, "table").unwrap() as i32;
     assert_eq!(ids[150 * 300 + 150], bar);

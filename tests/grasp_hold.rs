@@ -4,8 +4,8 @@ mod common;
 
 use std::sync::Arc;
 
-use graspsim::kinematics::solve_ik;
-use graspsim::motion::{hold, move_joints};
+use graspsim::control::kinematics::solve_ik;
+use graspsim::control::motion::{hold, move_joints};
 use graspsim::mujoco::{Data, Model, ObjKind};
 use graspsim::robot::{top_down_rotation, Robot, HOME_Q};
 use graspsim::setup;

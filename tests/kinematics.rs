@@ -70,7 +70,7 @@ fn ik_reaches_top_down_poses() {
     for (x, y, z, yaw) in [(0.5, 0.0, 0.05, 0.0), (0.4, 0.15, 0.2, 0.7), (0.6, -0.15, 0.01, -1.2)] {
         let target = nalgebra::Point3::new(x, y, z);
         let rot = graspsim::robot::top_down_rotation(yaw);
-        let q = graspsim::kinematics::solve_ik(&mut scratch, &robot, robot.tcp_site, &target, &rot, &graspsim::robot::HOME_Q).unwrap();
+        let q = graspsim::control::kinematics::solve_ik(&mut scratch, &robot, robot.tcp_site, &target, &rot, &graspsim::robot::HOME_Q).unwrap();
         robot.set_arm_q(&mut scratch, &q);
         scratch.kinematics();
         assert!((robot.tcp_position(&scratch) - target).norm() < 1e-4);

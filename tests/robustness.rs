@@ -3,7 +3,7 @@ mod common;
 
 use std::process::Command;
 
-use graspsim::motion::{hold, move_joints};
+use graspsim::control::motion::{hold, move_joints};
 use graspsim::mujoco::{Data, MjError, Model};
 use graspsim::robot::HOME_Q;
 use graspsim::setup;

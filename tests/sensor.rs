@@ -5,7 +5,7 @@ mod common;
 
 use std::process::Command;
 
-use graspsim::camera::{Frame, Renderer};
+use graspsim::robot::camera::{Frame, Renderer};
 use graspsim::mujoco::Data;
 use graspsim::sensor::{frame_seed, Sensor, SensorSpec};
 

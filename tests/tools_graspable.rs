@@ -1,8 +1,8 @@
 //! Every tool type is graspable by the real UR5 + 2F-85: a scripted search over grasp poses
 //! around the tool's grasp hint finds one where the gripper lifts the tool 10 cm and holds it
 //! 2 s by contact and friction.
-use graspsim::kinematics::solve_ik;
-use graspsim::motion::{hold, move_joints};
+use graspsim::control::kinematics::solve_ik;
+use graspsim::control::motion::{hold, move_joints};
 use graspsim::mujoco::Data;
 use graspsim::robot::{top_down_rotation, HOME_Q};
 use graspsim::scenes::cli::SceneSource;

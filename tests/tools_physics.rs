@@ -1,6 +1,6 @@
 //! Real MuJoCo physics and rendering of the tool library: every tool settles on the table,
 //! and the depth camera sees each tool's specified thickness.
-use graspsim::camera::Renderer;
+use graspsim::robot::camera::Renderer;
 use graspsim::mujoco::ObjKind;
 use graspsim::scenes::{table_penetration, Placement, Scene, SceneSpec, TOP_CAMERA};
 use graspsim::tools::{self, Split, ToolKind};

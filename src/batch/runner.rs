@@ -15,7 +15,7 @@ use super::jsonl::{self, Appender, LineOut, Record};
 use super::progress::Progress;
 use super::summary::{summarize, Summary};
 use super::sweep::{Shard, Sweep, TrialId, Weights, SWEEP_VERSION};
-use crate::cli::run::{trial, RunArgs};
+use crate::trial::request::{trial, RunArgs};
 use crate::tools::Split;
 use crate::trial::TrialResult;
 
@@ -104,7 +104,7 @@ pub fn plan(cfg: &BatchConfig) -> Result<(Sweep, Vec<Weights>), String> {
     crate::scenes::layout(&cfg.scene, cfg.seed, &opts).map_err(|e| e.to_string())?;
     for (g, w) in cfg.grasp.iter().zip(&weights) {
         if let Weights::File(p) = w {
-            crate::cli::run::make_source(g, Some(p), "cpu")?;
+            crate::trial::request::make_source(g, Some(p), "cpu")?;
         }
     }
     let sweep = Sweep {

@@ -91,3 +91,15 @@ pub fn scenario_file(dir: &Path, scenario: &str) -> PathBuf {
 pub fn records(path: &Path) -> Result<Vec<Record>, String> {
     Ok(jsonl::read(path, None)?.lines.into_iter().map(|l| l.record).collect())
 }
+
+/// The scenarios' records found in `dir`, in suite order.
+pub fn scenario_records(suite: &super::suite::Suite, dir: &Path) -> Result<Vec<(String, Vec<Record>)>, String> {
+    let mut out = Vec::new();
+    for s in &suite.scenarios {
+        let path = scenario_file(dir, &s.name);
+        if path.exists() {
+            out.push((s.name.clone(), records(&path)?));
+        }
+    }
+    Ok(out)
+}

@@ -132,24 +132,12 @@ pub fn run_benchmark(cfg: &BenchmarkConfig) -> Result<BenchmarkOutcome, String> 
     Ok(BenchmarkOutcome { scenarios: outcomes, report })
 }
 
-/// The scenarios' records found in `dir`, in suite order.
-pub fn scenario_records(suite: &Suite, dir: &Path) -> Result<Vec<(String, Vec<Record>)>, String> {
-    let mut out = Vec::new();
-    for s in &suite.scenarios {
-        let path = results::scenario_file(dir, &s.name);
-        if path.exists() {
-            out.push((s.name.clone(), results::records(&path)?));
-        }
-    }
-    Ok(out)
-}
-
 /// Write `DIR/report.{md,csv,png,…}`: what was run where, the scenario table, then the full
 /// batch report over every scenario.
 pub fn write_report(suite: &Suite, dir: &Path) -> Result<Vec<PathBuf>, String> {
     let manifest = Manifest::read(dir)?
         .ok_or_else(|| format!("{}: no {} (not a benchmark results directory)", dir.display(), results::MANIFEST))?;
-    let by_scenario = scenario_records(suite, dir)?;
+    let by_scenario = results::scenario_records(suite, dir)?;
     let all: Vec<&Record> = by_scenario.iter().flat_map(|(_, r)| r).collect();
     let summary = batch::summarize(all.iter().copied());
     let mut o = String::new();

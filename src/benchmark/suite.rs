@@ -165,7 +165,7 @@ impl Suite {
             test_seeds,
             scenarios,
             path: path.to_path_buf(),
-            hash: format!("fnv1a64:{:016x}", crate::batch::sweep::fnv1a64(&bytes)),
+            hash: format!("fnv1a64:{:016x}", crate::fingerprint::fnv1a64(&bytes)),
         };
         suite.validate()?;
         Ok(suite)

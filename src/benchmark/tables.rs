@@ -6,7 +6,7 @@ use std::fmt::Write;
 use std::path::{Path, PathBuf};
 
 use super::results::{self, Manifest};
-use super::run::scenario_records;
+use super::results::scenario_records;
 use super::suite::Suite;
 use crate::batch::jsonl::Record;
 use crate::batch::summary::{summarize, show_percentiles};

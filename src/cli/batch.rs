@@ -44,7 +44,7 @@ pub struct BatchArgs {
     #[arg(long, value_enum, default_value_t = Placement::PadFit)]
     pub placement: Placement,
     #[command(flatten)]
-    pub conditions: crate::sensor::cli::SweepConditions,
+    pub conditions: crate::cli::conditions::SweepConditions,
     /// Network NET uses DIR/NET.bpk; a missing file is an error unless --random-weights.
     #[arg(long, default_value = "weights")]
     pub weights_dir: PathBuf,

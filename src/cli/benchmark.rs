@@ -37,7 +37,7 @@ pub struct BenchmarkArgs {
     #[arg(long)]
     pub out: Option<PathBuf>,
     #[command(flatten)]
-    pub conditions: crate::sensor::cli::SweepConditions,
+    pub conditions: crate::cli::conditions::SweepConditions,
     /// No progress bars.
     #[arg(long)]
     pub quiet: bool,

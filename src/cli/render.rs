@@ -5,7 +5,7 @@ use clap::Args;
 use serde_json::json;
 
 use super::CliResult;
-use crate::camera::{Renderer, DEFAULT_SIZE, WRIST_CAMERA};
+use crate::robot::camera::{Renderer, DEFAULT_SIZE, WRIST_CAMERA};
 use crate::images;
 use crate::trial::World;
 

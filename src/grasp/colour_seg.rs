@@ -3,7 +3,7 @@
 //! its segment, or from the table plane and a nominal thickness where the segment has none.
 //! The result is a clean depth frame — the table plane outside the segments, one depth per
 //! segment inside — which the pad fit then reads as exact depth.
-use crate::camera::Frame;
+use crate::robot::camera::Frame;
 
 /// Steel is grey: low saturation. The table (and any coloured surface) is above this.
 pub const MAX_SATURATION: f32 = 0.14;

@@ -5,4 +5,5 @@ pub mod maps;
 pub mod oracle;
 pub mod placement;
 pub mod select;
+pub mod world_grasp;
 pub mod source;

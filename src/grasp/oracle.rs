@@ -19,17 +19,14 @@ use std::f32::consts::PI;
 use nalgebra::Point3;
 
 use super::maps::GraspMaps;
-use crate::camera::Frame;
-use crate::robot::MAX_OPENING;
+use crate::robot::camera::Frame;
+use crate::robot::gripper::{MAX_OPENING, PAD_THICKNESS, PAD_WIDTH};
 
 pub const ANGLES: usize = 12;
 /// Friction coefficient assumed for the antipodal test (below the pads' 1.0, for margin).
 pub const FRICTION: f32 = 1.0;
 /// Opening added around the object's width before closing, metres.
 pub const OPENING_MARGIN: f64 = 0.02;
-/// Pad size: thickness along the closing direction and width across it, metres.
-pub const PAD_THICKNESS: f64 = 0.008;
-pub const PAD_WIDTH: f64 = 0.022;
 /// Scale of the centre-of-mass preference, metres.
 pub const COM_SCALE: f64 = 0.05;
 /// The grasped part must rise this far above the surface the pads come down to, metres.

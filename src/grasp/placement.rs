@@ -35,10 +35,10 @@
 use nalgebra::Vector3;
 
 use super::maps::GraspCandidate;
-use super::oracle::{MIN_PINCH, OPENING_MARGIN, PAD_THICKNESS, PAD_WIDTH};
-use super::select::WorldGrasp;
-use crate::camera::Frame;
-use crate::robot::MAX_OPENING;
+use super::oracle::{MIN_PINCH, OPENING_MARGIN};
+use super::world_grasp::WorldGrasp;
+use crate::robot::camera::Frame;
+use crate::robot::gripper::{MAX_OPENING, PAD_THICKNESS, PAD_WIDTH};
 use crate::sensor::spec::{Noise, SensorSpec};
 
 /// A reading this far above the floor is something the pads cannot pass, metres.
@@ -439,7 +439,7 @@ mod tests {
     use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 
     use super::*;
-    use crate::camera::Intrinsics;
+    use crate::robot::camera::Intrinsics;
 
     const CAMERA_HEIGHT: f32 = 0.4;
 

@@ -5,24 +5,9 @@ use nalgebra::Point3;
 use super::colour_seg::{segmented_depth, HeightSource};
 use super::maps::{find_grasps, gaussian_blur, GraspCandidate, GraspMaps, PeakParams};
 pub use super::placement::{median_filtered, to_world, to_world_relaxed, DepthNoise, DepthView, Placement};
-use crate::camera::Frame;
+use crate::robot::camera::Frame;
 use crate::control::nearest_gripper_yaw;
-
-/// A grasp in the world: where the pads close, how, and how low they may go.
-#[derive(Debug, Clone, Copy, serde::Serialize)]
-pub struct WorldGrasp {
-    /// Centre of the grasp on the object's visible surface.
-    pub position: [f64; 3],
-    /// Closing direction's angle from world x, radians.
-    pub yaw: f64,
-    /// Opening to approach with, metres.
-    pub opening: f64,
-    /// Height of the surface under the pads' footprint (the table, for a tool lying on it).
-    pub floor_z: f64,
-    pub quality: f32,
-    #[serde(skip)]
-    pub pixel: GraspCandidate,
-}
+pub use super::world_grasp::WorldGrasp;
 
 /// Quality peaks of `maps`, blurred (σ = 2 px) as GG-CNN does; each peak's angle and width are
 /// read at the best raw pixel near it, so sparse maps (the oracle's) keep exact values.

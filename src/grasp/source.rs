@@ -1,7 +1,7 @@
 //! The grasp-source interface the trial runner calls every control step.
 use super::maps::GraspMaps;
 use super::oracle::{GroundTruth, Oracle};
-use crate::camera::Frame;
+use crate::robot::camera::Frame;
 
 /// What a grasp source sees: the wrist camera's frame as its sensor reports it and, for the
 /// oracle only, the simulator's ground truth (exact depth among it).
@@ -29,19 +29,5 @@ impl GraspSource for Oracle {
     fn maps(&mut self, obs: &Observation) -> Result<GraspMaps, String> {
         let truth = obs.truth.as_ref().ok_or("the oracle needs ground truth")?;
         Ok(Oracle::maps(self, truth.exact, truth))
-    }
-}
-
-/// A grasp network (GG-CNN family) as a grasp source: depth in, GG-CNN post-processed maps out.
-impl GraspSource for crate::nets::NetGraspSource {
-    fn name(&self) -> &str {
-        &self.net.name
-    }
-    fn maps(&mut self, obs: &Observation) -> Result<GraspMaps, String> {
-        if obs.frame.width() != crate::nets::registry::INPUT_SIZE || obs.frame.height() != crate::nets::registry::INPUT_SIZE {
-            return Err(format!("the networks take {0}x{0} depth images", crate::nets::registry::INPUT_SIZE));
-        }
-        let rgb = (!obs.frame.rgb.is_empty()).then_some(obs.frame.rgb.as_slice());
-        self.predict_image(&obs.frame.depth, rgb).map_err(|e| e.to_string())
     }
 }

@@ -8,6 +8,7 @@ use super::postprocess::{find_grasps, postprocess, GraspCandidate, GraspMaps, Pe
 use super::input::{assemble, rgb_planes};
 use super::registry::{self, Net, INPUT_SIZE};
 use super::{weights, Backend, NetError};
+use crate::grasp::source::{GraspSource, Observation};
 
 pub struct NetGraspSource {
     pub net: Net,
@@ -65,5 +66,19 @@ impl NetGraspSource {
     pub fn grasps(&mut self, depth: &[f32]) -> Result<Vec<GraspCandidate>, NetError> {
         let maps = self.predict(depth)?;
         Ok(find_grasps(&maps, &self.peaks))
+    }
+}
+
+/// A grasp network (GG-CNN family) as a grasp source: depth in, GG-CNN post-processed maps out.
+impl GraspSource for NetGraspSource {
+    fn name(&self) -> &str {
+        &self.net.name
+    }
+    fn maps(&mut self, obs: &Observation) -> Result<GraspMaps, String> {
+        if obs.frame.width() != INPUT_SIZE || obs.frame.height() != INPUT_SIZE {
+            return Err(format!("the networks take {0}x{0} depth images", INPUT_SIZE));
+        }
+        let rgb = (!obs.frame.rgb.is_empty()).then_some(obs.frame.rgb.as_slice());
+        self.predict_image(&obs.frame.depth, rgb).map_err(|e| e.to_string())
     }
 }

@@ -6,7 +6,7 @@ use std::sync::Arc;
 use clap::Args;
 
 use super::{Scene, SceneOptions, ScenesError, GENERATED_SCENES, TOP_CAMERA};
-use crate::camera::Renderer;
+use crate::robot::camera::Renderer;
 use crate::mujoco::{Data, Model};
 use crate::tools::Split;
 
@@ -171,7 +171,7 @@ pub fn run_render(args: &RenderArgs) -> Result<Vec<PathBuf>, ScenesError> {
                 v.push(c.into());
             }
         }
-        v.push(crate::camera::WRIST_CAMERA.into());
+        v.push(crate::robot::camera::WRIST_CAMERA.into());
         v
     } else {
         args.cameras.clone()

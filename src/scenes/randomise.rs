@@ -6,7 +6,7 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
-use crate::camera::WRIST_CAMERA;
+use crate::robot::camera::WRIST_CAMERA;
 use crate::mujoco::{Model, ObjKind};
 
 /// Ranges drawn from (uniformly).

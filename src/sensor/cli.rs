@@ -33,19 +33,6 @@ impl SensorArgs {
             return Ok(spec.name);
         }
         let bytes = std::fs::read(&self.sensor).map_err(|e| format!("sensor file {}: {e}", self.sensor))?;
-        Ok(format!("{}@fnv1a64:{:016x}", self.sensor, crate::batch::sweep::fnv1a64(&bytes)))
+        Ok(format!("{}@fnv1a64:{:016x}", self.sensor, crate::fingerprint::fnv1a64(&bytes)))
     }
-}
-
-/// What a sweep's trials see and how they place grasps, shared by `sim batch` and `sim benchmark`.
-#[derive(Args, Debug, Clone)]
-pub struct SweepConditions {
-    #[command(flatten)]
-    pub sensing: SensorArgs,
-    /// Grasp heights from the depth image, or from colour segmentation (see `sim run --height`).
-    #[arg(long, value_enum, default_value_t = crate::grasp::colour_seg::HeightSource::Depth)]
-    pub height: crate::grasp::colour_seg::HeightSource,
-    /// Domain randomisation drawn from each trial's seed (see `sim run --randomise`).
-    #[arg(long)]
-    pub randomise: bool,
 }

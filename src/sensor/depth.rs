@@ -3,7 +3,7 @@
 //! quantisation (each from the exact depth, so effects do not feed on each other's output).
 use super::draw::{Draws, Stream};
 use super::spec::{Edges, SensorSpec, Side};
-use crate::camera::Intrinsics;
+use crate::robot::camera::Intrinsics;
 
 /// What the depth model needs besides the spec: the exact depth and, for reflective holes,
 /// each pixel's surface reflectance (0 for matte).

@@ -11,7 +11,7 @@ pub mod spec;
 pub use draw::frame_seed;
 pub use spec::{SensorSpec, DEFAULT_SENSOR};
 
-use crate::camera::Frame;
+use crate::robot::camera::Frame;
 use crate::mujoco::Model;
 
 /// A sensor model bound to a scene's model (for its surfaces' reflectance).

@@ -10,7 +10,7 @@ use super::latency::Latency;
 use super::report::{Attempt, Cause, Reason, StepTimes};
 use super::sensing::WristSensing;
 use super::world::World;
-use crate::camera::Frame;
+use crate::robot::camera::Frame;
 use crate::control::{gripper_yaw, nearest_gripper_yaw, ControllerConfig, ResolvedRate, TopDownPose};
 use crate::grasp::colour_seg::HeightSource;
 use crate::grasp::maps::PeakParams;
@@ -21,9 +21,7 @@ use crate::mujoco::MjError;
 use crate::robot::MAX_OPENING;
 use crate::sensor::SensorSpec;
 
-/// TCP height above the floor under the pads when closing: the pads are 19 mm tall and the
-/// TCP is their centre, so their lower edges end 0.3 mm above the surface.
-pub const GRASP_TCP_ABOVE_FLOOR: f64 = 0.0098;
+pub use crate::robot::gripper::GRASP_TCP_ABOVE_FLOOR;
 pub const LIFT_HEIGHT: f64 = 0.15;
 pub const SUCCESS_HEIGHT: f64 = 0.10;
 
@@ -394,12 +392,12 @@ fn close_lift_check(world: &mut World, ctl: &mut ResolvedRate, g: WorldGrasp, ta
 /// Can the arm put the TCP at the grasp, pointing down? (IK from the current joints.)
 /// Whether an arm pose puts the TCP at the grasp with the yaw the controller will servo to
 /// (of the two equivalent gripper yaws, the one nearest the current).
-fn reachable(world: &mut World, g: &WorldGrasp) -> Result<(), crate::kinematics::IkError> {
+fn reachable(world: &mut World, g: &WorldGrasp) -> Result<(), crate::control::kinematics::IkError> {
     let goal = Point3::new(g.position[0], g.position[1], g.floor_z + GRASP_TCP_ABOVE_FLOOR);
     let q = world.robot.arm_q(&world.data);
     let yaw = nearest_gripper_yaw(g.yaw, gripper_yaw(&world.robot, &world.data));
     let rot = crate::robot::top_down_rotation(yaw);
-    crate::kinematics::solve_ik(&mut world.scratch, &world.robot, world.robot.tcp_site, &goal, &rot, &q).map(|_| ())
+    crate::control::kinematics::solve_ik(&mut world.scratch, &world.robot, world.robot.tcp_site, &goal, &rot, &q).map(|_| ())
 }
 
 /// Why a stalled approach stalled: a finger or pad pressing on something that is not the robot

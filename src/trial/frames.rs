@@ -3,7 +3,7 @@ use std::path::Path;
 
 use image::{Rgb, RgbImage};
 
-use crate::camera::Frame;
+use crate::robot::camera::Frame;
 use crate::grasp::maps::{GraspCandidate, GraspMaps};
 use crate::images::depth_preview;
 

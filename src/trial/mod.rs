@@ -4,6 +4,7 @@ pub mod attempt;
 pub mod frames;
 pub mod latency;
 pub mod report;
+pub mod request;
 pub mod run;
 pub mod sensing;
 pub mod world;

@@ -8,7 +8,7 @@ use super::sensing::WristSensing;
 use super::world::World;
 use crate::control::{gripper_yaw, ResolvedRate, TopDownPose};
 use crate::grasp::source::GraspSource;
-use crate::motion::move_joints;
+use crate::control::motion::move_joints;
 use crate::mujoco::MjError;
 use crate::robot::{HOME_Q, MAX_OPENING};
 
@@ -122,5 +122,5 @@ fn release_and_retreat(world: &mut World) -> Result<(), MjError> {
 fn go_home(world: &mut World) -> Result<(), MjError> {
     let robot = world.robot.clone();
     move_joints(&mut world.data, &robot, &HOME_Q, 1.5)?;
-    crate::motion::hold(&mut world.data, &robot, 0.2)
+    crate::control::motion::hold(&mut world.data, &robot, 0.2)
 }

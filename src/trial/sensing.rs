@@ -1,7 +1,7 @@
 //! The wrist camera as a trial sees it: render exactly, then pass the frame through the
 //! sensor model; ground truth (exact depth, segmentation) only for sources that ask.
 use super::world::World;
-use crate::camera::{Frame, Renderer, WRIST_CAMERA};
+use crate::robot::camera::{Frame, Renderer, WRIST_CAMERA};
 use crate::mujoco::MjError;
 use crate::sensor::{frame_seed, Sensor, SensorSpec};
 

@@ -4,6 +4,11 @@ use nalgebra::{Matrix3, Point3, Rotation3, Vector3};
 
 use crate::mujoco::{Data, MjError, Model, ObjKind};
 
+pub mod camera;
+pub mod gripper;
+
+pub use gripper::MAX_OPENING;
+
 pub const ARM_JOINTS: [&str; 6] = ["shoulder_pan", "shoulder_lift", "elbow", "wrist_1", "wrist_2", "wrist_3"];
 /// Arm pose with the gripper pointing straight down, fingers closing along world x, and the
 /// wrist camera 0.45 m above the centre of the work area (0.5, 0) on the table (solved by IK
@@ -13,8 +18,6 @@ pub const HOME_Q: [f64; 6] = [-0.119293428, -1.548255557, 1.373371989, -1.395912
 pub const WORK_CENTER: [f64; 2] = [0.5, 0.0];
 /// Joint speed limit of the UR5 (180 deg/s), derated for the controller.
 pub const MAX_JOINT_SPEED: f64 = 2.0;
-/// Gripper stroke: fully open opening between the pads, metres.
-pub const MAX_OPENING: f64 = 0.085;
 /// Finger-drive command that saturates the force limit: "close with full force".
 const CLOSE_COMMAND: f64 = -0.02;
 

@@ -1,9 +1,12 @@
 //! Resolved-rate Cartesian control: a clipped P-control twist towards a top-down target pose,
 //! mapped to joint velocities by damped least squares on MuJoCo's site Jacobian, integrated
 //! into the joint servo's position targets over the physics substeps of each control step.
+pub mod kinematics;
+pub mod motion;
+
 use nalgebra::{Point3, Vector6};
 
-use crate::kinematics::{arm_jacobian, dls, pose_error};
+use crate::control::kinematics::{arm_jacobian, dls, pose_error};
 use crate::mujoco::{Data, MjError};
 use crate::robot::{top_down_rotation, Robot, MAX_JOINT_SPEED};
 

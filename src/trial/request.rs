@@ -1,0 +1,113 @@
+//! One trial as a request: which scene, which grasp source, under which settings (the
+//! options of `sim run`, reused by `sim batch` for each of its trials), and running it.
+use std::path::PathBuf;
+
+use clap::Args;
+
+use super::{run_trial, AttemptConfig, TrialResult, TrialSpec, World};
+use crate::grasp::colour_seg::HeightSource;
+use crate::grasp::oracle::Oracle;
+use crate::grasp::placement::Placement;
+use crate::grasp::source::GraspSource;
+
+#[derive(Args, Debug)]
+pub struct RunArgs {
+    #[command(flatten)]
+    pub src: crate::scenes::cli::SceneSource,
+    /// Grasp source: oracle, or a network name (see `sim nets`).
+    #[arg(long, default_value = "oracle")]
+    pub grasp: String,
+    /// Network weights (Burn record written by this project, or imported); without them a
+    /// network runs with seeded random weights.
+    #[arg(long)]
+    pub weights: Option<PathBuf>,
+    /// Backend for networks: cpu, or wgpu in builds with the `wgpu` feature.
+    #[arg(long, default_value = "cpu")]
+    pub backend: String,
+    /// Predict once from the pre-grasp pose and execute without regenerating.
+    #[arg(long)]
+    pub open_loop: bool,
+    /// Push the target tool by a seeded 3-8 cm and up to ±30° during the approach.
+    #[arg(long)]
+    pub move_object: bool,
+    /// How pixel grasps become world grasps: pad-fit (re-centre and re-size on the depth
+    /// image and refuse grasps whose pads would land on the tool) or as-predicted (GG-CNN as
+    /// published).
+    #[arg(long, value_enum, default_value_t = Placement::PadFit)]
+    pub placement: Placement,
+    #[command(flatten)]
+    pub sensing: crate::sensor::cli::SensorArgs,
+    /// Grasp heights from the depth image, or from colour segmentation and the segment's average
+    /// depth (the surgical-tool paper's pipeline; works with RGB-input nets as with depth nets).
+    #[arg(long, value_enum, default_value_t = HeightSource::Depth)]
+    pub height: HeightSource,
+    /// Write one PNG per control step (depth, quality map, chosen grasp) into this directory.
+    #[arg(long)]
+    pub frames: Option<PathBuf>,
+    /// Print one JSON object on stdout.
+    #[arg(long)]
+    pub json: bool,
+    /// Wall-clock guard per attempt, seconds: an attempt still running after it ends as a
+    /// timeout (cause wall_clock) instead of hanging.
+    #[arg(long, default_value_t = super::attempt::DEFAULT_WALL_LIMIT_S, value_name = "SECONDS")]
+    pub wall_limit: f64,
+    /// Also write the JSON result to this file.
+    #[arg(long)]
+    pub save: Option<PathBuf>,
+}
+
+/// The grasp source `--grasp` names: the oracle or a network.
+pub fn make_source(name: &str, weights: Option<&std::path::Path>, backend: &str) -> Result<Box<dyn GraspSource>, String> {
+    if name == "oracle" {
+        return Ok(Box::new(Oracle));
+    }
+    let nets = crate::nets::registry::names();
+    if !nets.contains(&name) {
+        return Err(format!("unknown --grasp '{name}' (known: oracle, {})", nets.join(", ")));
+    }
+    let backend: crate::nets::Backend = backend.parse().map_err(|e: crate::nets::NetError| e.to_string())?;
+    let source = crate::nets::NetGraspSource::new(name, weights, backend).map_err(|e| e.to_string())?;
+    Ok(Box::new(source))
+}
+
+/// Run the trial `args` describe and return its result.
+pub fn trial(args: &RunArgs) -> Result<TrialResult, Box<dyn std::error::Error>> {
+    if !(args.wall_limit > 0.0) {
+        return Err(format!("--wall-limit {} must be a positive number of seconds", args.wall_limit).into());
+    }
+    let mut source = make_source(&args.grasp, args.weights.as_deref(), &args.backend)?;
+    if let Some(dir) = &args.frames {
+        std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    }
+    let sensor = args.sensing.spec()?;
+    let mut world = World::open(&args.src)?;
+    let spec = TrialSpec {
+        scene: &args.src.scene,
+        seed: args.src.seed,
+        clutter: world.objects.len() > 1,
+        attempt: AttemptConfig { open_loop: args.open_loop, move_object: args.move_object.then_some(args.src.seed), frames_dir: args.frames.clone(), placement: args.placement, sensor, height: args.height, wall_limit_s: args.wall_limit, ..Default::default() },
+    };
+    Ok(run_trial(&mut world, source.as_mut(), &spec)?)
+}
+
+impl RunArgs {
+    /// A trial of `scene` with `seed` and the given grasp source, everything else default.
+    pub fn new(scene: &str, seed: u64, grasp: &str) -> RunArgs {
+        RunArgs {
+            src: crate::scenes::cli::SceneSource { scene: scene.into(), seed, objects: None, tool: None, split: None, load: None, randomise: false },
+            grasp: grasp.into(),
+            weights: None,
+            backend: "cpu".into(),
+            open_loop: false,
+            move_object: false,
+            placement: Placement::default(),
+            sensing: Default::default(),
+            height: HeightSource::Depth,
+            frames: None,
+            json: false,
+            wall_limit: super::attempt::DEFAULT_WALL_LIMIT_S,
+            save: None,
+        }
+    }
+}
+

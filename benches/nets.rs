@@ -8,7 +8,7 @@ use std::time::Instant;
 use burn::tensor::{Device, Tensor, TensorData};
 use graspsim::nets::registry::{self, AnyNet};
 use graspsim::nets::train::Trainer;
-use graspsim::nets::{ops, Backend, INPUT_SIZE};
+use graspsim::nets::{Backend, Kernels, INPUT_SIZE};
 
 fn median(mut v: Vec<f64>) -> f64 {
     v.sort_by(|a, b| a.total_cmp(b));
@@ -96,10 +96,10 @@ fn main() {
         let net = registry::build(name, &d, 0).unwrap();
         let macs = net.model.macs(INPUT_SIZE, INPUT_SIZE) as f64;
         for &fast in &modes {
-            ops::set_fast(fast);
+            let kernels = if fast { Kernels::Fast } else { Kernels::Stock };
             for &th in &threads {
                 let pool = rayon::ThreadPoolBuilder::new().num_threads(th).build().unwrap();
-                let (ms, cpu) = pool.install(|| time_forward(&net.model, &d, runs));
+                let (ms, cpu) = pool.install(|| kernels.run(|| time_forward(&net.model, &d, runs)));
                 println!(
                     "| {name} | {bname} | {} | {th} | {ms:.1} | {cpu:.1} | {:.3} | {:.1} |",
                     if fast { "fast" } else { "stock" },
@@ -109,7 +109,6 @@ fn main() {
             }
         }
     }
-    ops::set_fast(true);
     if train {
         println!();
         println!("| net | path | threads | ms/train step (batch 8, 300x300, fwd+4 MSE+bwd+Adam) |");
@@ -119,14 +118,13 @@ fn main() {
             .unwrap_or_else(|| vec!["ggcnn".into(), "ggcnn2".into(), registry::SHIPPED_HGGCNN.into()]);
         for name in &train_nets {
             for &fast in &modes {
-                ops::set_fast(fast);
+                let kernels = if fast { Kernels::Fast } else { Kernels::Stock };
                 for &th in &threads {
                     let pool = rayon::ThreadPoolBuilder::new().num_threads(th).build().unwrap();
-                    let ms = pool.install(|| time_train(name, &d, 3));
+                    let ms = pool.install(|| kernels.run(|| time_train(name, &d, 3)));
                     println!("| {name} | {} | {th} | {ms:.0} |", if fast { "fast" } else { "stock" });
                 }
             }
         }
-        ops::set_fast(true);
     }
 }

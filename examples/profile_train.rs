@@ -2,7 +2,7 @@
 //! `cargo run --release --example profile_train -- ggcnn [stock]`
 use burn::optim::{AdamConfig, GradientsParams};
 use burn::tensor::{Device, Distribution, Tensor};
-use graspsim::nets::{ops, registry, train};
+use graspsim::nets::{registry, train, Kernels};
 
 fn cpu_ms() -> f64 {
     let mut ts = libc::timespec { tv_sec: 0, tv_nsec: 0 };
@@ -12,10 +12,10 @@ fn cpu_ms() -> f64 {
 
 fn main() {
     let name = std::env::args().nth(1).unwrap_or("ggcnn".into());
-    ops::set_fast(std::env::args().nth(2).as_deref() != Some("stock"));
+    let kernels = if std::env::args().nth(2).as_deref() == Some("stock") { Kernels::Stock } else { Kernels::Fast };
     let d = Device::flex().autodiff();
     let pool = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap();
-    pool.install(|| {
+    pool.install(|| kernels.run(|| {
         let mut model = registry::build(&name, &d, 0).unwrap().model;
         let x = Tensor::<4>::random([8, 1, 300, 300], Distribution::Default, &d);
         let t = Tensor::<4>::random([8, 4, 300, 300], Distribution::Default, &d);
@@ -32,5 +32,5 @@ fn main() {
             let c3 = cpu_ms();
             println!("{name} step {it}: forward+loss {:.0} backward {:.0} adam {:.0} ms CPU (loss {v:.4})", c1 - c0, c2 - c1, c3 - c2);
         }
-    });
+    }));
 }

@@ -163,7 +163,7 @@ fn a_tool_out_of_reach_ends_as_unreachable() {
     robot.set_arm_q(&mut world.data, &look);
     world.data.forward().unwrap();
     let spec = TrialSpec { scene: "bar-far", seed: 0, clutter: false, attempt: AttemptConfig::default() };
-    let r = run_trial(&mut world, &mut Oracle, &spec).unwrap();
+    let r = run_trial(&mut world, &mut graspsim::grasp::source::Source::Oracle(Oracle), &spec).unwrap();
     assert_eq!(r.attempts[0].reason, Some(Reason::Unreachable), "{:?}", r.attempts[0]);
     assert_eq!(r.attempts[0].cause, Some(graspsim::trial::report::Cause::IkResidual), "{:?}", r.attempts[0]);
 }
@@ -177,7 +177,7 @@ fn an_unstable_simulation_ends_the_trial_as_unstable() {
     let bar = world.objects[0].clone();
     world.data.qvel_mut()[bar.dof_adr + 2] = 1e200;
     let spec = TrialSpec { scene: "bar", seed: 0, clutter: false, attempt: AttemptConfig::default() };
-    let r = run_trial(&mut world, &mut Oracle, &spec).unwrap();
+    let r = run_trial(&mut world, &mut graspsim::grasp::source::Source::Oracle(Oracle), &spec).unwrap();
     let a = &r.attempts[0];
     assert_eq!(a.reason, Some(Reason::Unstable), "{a:?}");
     assert!(a.detail.contains("unstable"), "{}", a.detail);

@@ -1,19 +1,14 @@
 //! Whole nets: the fast paths give the same outputs as Burn's stock ops, both as Burn-op
 //! compositions (what training and wgpu run) and with the CPU's host kernels (CPU inference).
-//! (One test in its own binary: it flips the process-wide path switches.)
+//! Each forward pass names its kernels (`Kernels::run`), so nothing here is process-wide.
 
 use std::path::Path;
 
 use burn::tensor::{Device, Tensor, TensorData};
-use graspsim::nets::{build, host, ops, registry, weights, AnyNet};
+use graspsim::nets::{build, registry, weights, AnyNet, Kernels};
 
-fn outputs(model: &AnyNet, x: &Tensor<4>, fast: bool, host_kernels: bool) -> Vec<f32> {
-    ops::set_fast(fast);
-    host::set_host(host_kernels);
-    let y = model.forward(x.clone()).into_data().try_into_vec::<f32>().unwrap();
-    ops::set_fast(true);
-    host::set_host(true);
-    y
+fn outputs(model: &AnyNet, x: &Tensor<4>, kernels: Kernels) -> Vec<f32> {
+    kernels.run(|| model.forward(x.clone())).into_data().try_into_vec::<f32>().unwrap()
 }
 
 fn max_abs_diff(a: &[f32], b: &[f32]) -> f32 {
@@ -33,9 +28,9 @@ fn every_net_matches_its_stock_path() {
         nets.push((format!("{name} (shipped weights)"), weights::load(name, &path, &d).unwrap().model));
     }
     for (name, model) in &nets {
-        let stock = outputs(model, &x, false, false);
-        let burn_ops = outputs(model, &x, true, false);
-        let host_kernels = outputs(model, &x, true, true);
+        let stock = outputs(model, &x, Kernels::Stock);
+        let burn_ops = outputs(model, &x, Kernels::FastBurnOps);
+        let host_kernels = outputs(model, &x, Kernels::Fast);
         let (a, b) = (max_abs_diff(&stock, &burn_ops), max_abs_diff(&stock, &host_kernels));
         assert!(a < 1e-4, "{name}: fast (Burn ops) vs stock max abs diff {a}");
         assert!(b < 1e-4, "{name}: fast (host kernels) vs stock max abs diff {b}");

@@ -6,7 +6,8 @@ use graspsim::control::motion::{hold, move_joints};
 use graspsim::mujoco::Data;
 use graspsim::robot::{top_down_rotation, HOME_Q};
 use graspsim::scenes::cli::SceneSource;
-use graspsim::trial::attempt::{held_object, GRASP_TCP_ABOVE_FLOOR};
+use graspsim::robot::gripper::GRASP_TCP_ABOVE_FLOOR;
+use graspsim::trial::judge::held_object;
 use graspsim::trial::World;
 use nalgebra::{Point3, Quaternion, UnitQuaternion, Vector3};
 

@@ -20,7 +20,8 @@ use super::rect::GraspRect;
 use crate::robot::camera::WRIST_CAMERA;
 use crate::grasp::maps::{GraspCandidate, GraspMaps};
 use crate::grasp::oracle::{GroundTruth, Oracle};
-use crate::grasp::source::{GraspSource, Observation};
+use crate::grasp::source::{GraspSource, Source};
+use crate::robot::camera::Frame;
 use crate::control::kinematics::solve_ik;
 use crate::robot::{top_down_rotation, MAX_OPENING};
 use crate::scenes::cli::SceneSource;
@@ -277,8 +278,8 @@ impl GraspSource for FixedGrasp {
     fn name(&self) -> &str {
         "label"
     }
-    fn maps(&mut self, obs: &Observation) -> Result<GraspMaps, String> {
-        let s = obs.frame.width();
+    fn maps(&mut self, frame: &Frame) -> Result<GraspMaps, String> {
+        let s = frame.width();
         let mut m = GraspMaps { size: s, quality: vec![0.0; s * s], angle: vec![0.0; s * s], width_px: vec![0.0; s * s] };
         // A 7×7 patch, so the peak survives the selector's blur.
         for r in self.0.row.saturating_sub(3)..(self.0.row + 4).min(s) {
@@ -298,6 +299,6 @@ impl GraspSource for FixedGrasp {
 fn physics_check(world: &mut World, camera: &mut WristSensing, g: GraspCandidate, sensor: &SensorSpec) -> Option<String> {
     let cfg = AttemptConfig { open_loop: true, sensor: sensor.clone(), ..Default::default() };
     let mut frames = 0;
-    let a = run_attempt(world, camera, &mut FixedGrasp(g), &cfg, &mut frames);
+    let a = run_attempt(world, camera, &mut Source::Perception(Box::new(FixedGrasp(g))), &cfg, &mut frames);
     a.reason.map(|r| format!("{}: {}", r.as_str(), a.detail))
 }

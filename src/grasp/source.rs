@@ -1,33 +1,47 @@
-//! The grasp-source interface the trial runner calls every control step.
+//! What decides the grasp every control step. A perception source (a network, or anything
+//! else a user plugs in) implements `GraspSource` and is handed the sensor's frame and nothing
+//! else; the oracle is the one source the trial hands the simulator's truth (`GroundTruth`),
+//! and the type of `Source` says which is which.
 use super::maps::GraspMaps;
 use super::oracle::{GroundTruth, Oracle};
 use crate::robot::camera::Frame;
 
-/// What a grasp source sees: the wrist camera's frame as its sensor reports it and, for the
-/// oracle only, the simulator's ground truth (exact depth among it).
-pub struct Observation<'a> {
-    pub frame: &'a Frame,
-    pub truth: Option<GroundTruth<'a>>,
-}
-
 pub trait GraspSource {
     fn name(&self) -> &str;
-    /// Does this source read `Observation::truth` (a segmentation render every step)?
-    fn needs_truth(&self) -> bool {
-        false
-    }
-    fn maps(&mut self, obs: &Observation) -> Result<GraspMaps, String>;
+    /// Grasp maps for the frame the wrist sensor reported.
+    fn maps(&mut self, frame: &Frame) -> Result<GraspMaps, String>;
 }
 
-impl GraspSource for Oracle {
-    fn name(&self) -> &str {
-        "oracle"
+/// A trial's grasp source.
+pub enum Source {
+    /// Sees what the sensor reports.
+    Perception(Box<dyn GraspSource>),
+    /// Sees the simulator's truth: exact depth, which object each pixel shows, centres of mass.
+    Oracle(Oracle),
+}
+
+impl Source {
+    pub fn name(&self) -> &str {
+        match self {
+            Source::Perception(s) => s.name(),
+            Source::Oracle(_) => "oracle",
+        }
     }
-    fn needs_truth(&self) -> bool {
-        true
+
+    /// Does this source need the truth rendered (a segmentation render every step)?
+    pub fn needs_truth(&self) -> bool {
+        matches!(self, Source::Oracle(_))
     }
-    fn maps(&mut self, obs: &Observation) -> Result<GraspMaps, String> {
-        let truth = obs.truth.as_ref().ok_or("the oracle needs ground truth")?;
-        Ok(Oracle::maps(self, truth.exact, truth))
+
+    /// This step's grasp maps. `truth` goes to the oracle only; a perception source gets the
+    /// frame alone.
+    pub fn maps(&mut self, frame: &Frame, truth: Option<GroundTruth>) -> Result<GraspMaps, String> {
+        match self {
+            Source::Perception(s) => s.maps(frame),
+            Source::Oracle(o) => {
+                let t = truth.ok_or("the oracle needs ground truth")?;
+                Ok(o.maps(t.exact, &t))
+            }
+        }
     }
 }

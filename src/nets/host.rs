@@ -5,26 +5,16 @@
 //!
 //! Flex tensors move to and from host memory without a copy when they are contiguous and not
 //! shared (`into_data` / `from_data` hand the buffer over). These kernels run only where
-//! [`enabled`] says so: the fast path, on the non-autodiff Flex device. Training (autodiff) and
+//! [`enabled`] says so: `Kernels::Fast`, on the non-autodiff Flex device. Training (autodiff) and
 //! wgpu keep the Burn-op formulations in `ops.rs`, and the tests compare the two
 //! (`tests/nets_ops.rs`, `tests/nets_fastpath.rs`).
-
-use std::sync::atomic::{AtomicBool, Ordering};
 
 use burn::tensor::{Device, Tensor, TensorData};
 use rayon::prelude::*;
 
-static HOST: AtomicBool = AtomicBool::new(true);
-
-/// Turns the host kernels on (default) or off process-wide; off, the fast path runs as Burn ops
-/// everywhere (what training and wgpu run), which the equivalence tests use.
-pub fn set_host(on: bool) {
-    HOST.store(on, Ordering::SeqCst);
-}
-
-/// Whether tensors on `device` take the host kernels.
+/// Whether tensors on `device` take the host kernels in the forward pass under way.
 pub fn enabled(device: &Device) -> bool {
-    HOST.load(Ordering::SeqCst) && super::ops::fast() && !device.is_autodiff() && *device == Device::flex()
+    super::kernels::Kernels::active() == super::kernels::Kernels::Fast && !device.is_autodiff() && *device == Device::flex()
 }
 
 /// The tensor's values, row-major (no copy when the tensor is contiguous and unshared).

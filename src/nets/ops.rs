@@ -11,12 +11,11 @@
 //!   - the backend's conv2d.
 //!
 //! Everything is Burn tensor ops, so autodiff (training) and every backend get the same paths;
-//! [`choose_path`] holds the measured rules. `set_fast(false)` selects the stock path
-//! (equivalence tests, benchmarks).
-
-use std::sync::atomic::{AtomicBool, Ordering};
+//! [`choose_path`] holds the measured rules. A net built with `Kernels::Stock` runs the stock
+//! path (equivalence tests, benchmarks).
 
 use super::host;
+use super::kernels::Kernels;
 
 use burn::tensor::activation::relu;
 use burn::tensor::module::{conv2d as burn_conv2d, conv_transpose2d as burn_conv_transpose2d};
@@ -24,15 +23,9 @@ use burn::tensor::ops::PadMode;
 use burn::tensor::ops::{ConvOptions, ConvTransposeOptions};
 use burn::tensor::{s, Tensor, TensorData};
 
-static FAST: AtomicBool = AtomicBool::new(true);
-
-/// Selects the fast paths (true, default) or Burn's stock ops (false), process-wide.
-pub fn set_fast(on: bool) {
-    FAST.store(on, Ordering::SeqCst);
-}
-
+/// Whether the forward pass under way takes the fast formulations (see `Kernels`).
 pub fn fast() -> bool {
-    FAST.load(Ordering::SeqCst)
+    Kernels::active() != Kernels::Stock
 }
 
 #[derive(Clone, Copy, Debug)]

@@ -124,6 +124,21 @@ pub struct Net {
     /// The sensor(s) its training images came from (`ideal`, `d435`, … or `external` for
     /// datasets not made by graspsim), as its weight file records; None when unknown.
     pub trained_on: Option<String>,
+    /// The kernels its forward pass runs (`Kernels::Fast` unless chosen otherwise).
+    pub kernels: super::Kernels,
+}
+
+impl Net {
+    /// The forward pass, with this net's kernels.
+    pub fn forward(&self, x: Tensor<4>) -> Tensor<4> {
+        self.kernels.run(|| self.model.forward(x))
+    }
+
+    /// The same net running other kernels.
+    pub fn with_kernels(mut self, kernels: super::Kernels) -> Net {
+        self.kernels = kernels;
+        self
+    }
 }
 
 /// Builds the named net for depth input with seeded random weights on `device`.
@@ -135,7 +150,7 @@ pub fn build(name: &str, device: &Device, seed: u64) -> Result<Net, NetError> {
 pub fn build_for(name: &str, input: Input, device: &Device, seed: u64) -> Result<Net, NetError> {
     let config = config(name)?;
     let model = AnyNet::from_config(&config, input, device, seed);
-    Ok(Net { name: name.to_string(), config, input, model, trained_on: None })
+    Ok(Net { name: name.to_string(), config, input, model, trained_on: None, kernels: Default::default() })
 }
 
 /// One row of `sim nets`.

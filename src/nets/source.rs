@@ -8,7 +8,8 @@ use super::postprocess::{find_grasps, postprocess, GraspCandidate, GraspMaps, Pe
 use super::input::{assemble, rgb_planes};
 use super::registry::{self, Net, INPUT_SIZE};
 use super::{weights, Backend, NetError};
-use crate::grasp::source::{GraspSource, Observation};
+use crate::grasp::source::GraspSource;
+use crate::robot::camera::Frame;
 
 pub struct NetGraspSource {
     pub net: Net,
@@ -49,7 +50,7 @@ impl NetGraspSource {
         };
         let x = assemble(input, depth, &colour, s);
         let x = Tensor::<4>::from_data(TensorData::new(x, [1, input.channels(), s, s]), &self.device);
-        let y = self.net.model.forward(x);
+        let y = self.net.forward(x);
         y.into_data().try_into_vec::<f32>().map_err(|e| NetError::Readback(format!("{e:?}")))
     }
 
@@ -74,11 +75,11 @@ impl GraspSource for NetGraspSource {
     fn name(&self) -> &str {
         &self.net.name
     }
-    fn maps(&mut self, obs: &Observation) -> Result<GraspMaps, String> {
-        if obs.frame.width() != INPUT_SIZE || obs.frame.height() != INPUT_SIZE {
+    fn maps(&mut self, frame: &Frame) -> Result<GraspMaps, String> {
+        if frame.width() != INPUT_SIZE || frame.height() != INPUT_SIZE {
             return Err(format!("the networks take {0}x{0} depth images", INPUT_SIZE));
         }
-        let rgb = (!obs.frame.rgb.is_empty()).then_some(obs.frame.rgb.as_slice());
-        self.predict_image(&obs.frame.depth, rgb).map_err(|e| e.to_string())
+        let rgb = (!frame.rgb.is_empty()).then_some(frame.rgb.as_slice());
+        self.predict_image(&frame.depth, rgb).map_err(|e| e.to_string())
     }
 }

@@ -8,6 +8,7 @@ use rand::{Rng, SeedableRng};
 use super::frames::save_frame;
 use super::latency::Latency;
 use super::report::{Attempt, Cause, Reason, StepTimes};
+use super::judge::{held_object, nearest_object, robot_collides, stall_cause};
 use super::sensing::WristSensing;
 use super::world::World;
 use crate::robot::camera::Frame;
@@ -16,7 +17,7 @@ use crate::grasp::colour_seg::HeightSource;
 use crate::grasp::maps::PeakParams;
 use crate::grasp::oracle::GroundTruth;
 use crate::grasp::select::{peaks, DepthNoise, Placement, Selector, WorldGrasp};
-use crate::grasp::source::{GraspSource, Observation};
+use crate::grasp::source::Source;
 use crate::mujoco::MjError;
 use crate::robot::MAX_OPENING;
 use crate::sensor::SensorSpec;
@@ -118,7 +119,7 @@ const PUSH_STEPS: usize = 25;
 pub fn run_attempt(
     world: &mut World,
     camera: &mut WristSensing,
-    source: &mut dyn GraspSource,
+    source: &mut Source,
     cfg: &AttemptConfig,
     frame_index: &mut usize,
 ) -> Attempt {
@@ -162,7 +163,7 @@ fn unreachable(cause: Cause, tool: String, grasp: WorldGrasp, detail: impl Into<
 fn approach_and_grasp(
     world: &mut World,
     camera: &mut WristSensing,
-    source: &mut dyn GraspSource,
+    source: &mut Source,
     cfg: &AttemptConfig,
     frame_index: &mut usize,
     clock: &mut Clock,
@@ -205,9 +206,9 @@ fn approach_and_grasp(
         let update = !frozen && (!cfg.open_loop || target.is_none());
         let mut shown = None;
         if update {
-            let coms = world.coms();
+            let coms = if source.needs_truth() { world.coms() } else { Vec::new() };
             let truth = labels.map(|l| GroundTruth { exact: &capture.exact, labels: l, com: &coms });
-            let maps = source.maps(&Observation { frame, truth }).map_err(MjError::Invalid)?;
+            let maps = source.maps(frame, truth).map_err(MjError::Invalid)?;
             let cands = peaks(&maps, &cfg.peaks);
             let close = target.map_or(false, |g| camera_distance(frame, &g) < 0.3);
             match selector.choose(frame, &cands, close) {
@@ -400,54 +401,6 @@ fn reachable(world: &mut World, g: &WorldGrasp) -> Result<(), crate::control::ki
     crate::control::kinematics::solve_ik(&mut world.scratch, &world.robot, world.robot.tcp_site, &goal, &rot, &q).map(|_| ())
 }
 
-/// Why a stalled approach stalled: a finger or pad pressing on something that is not the robot
-/// (more than 1 N), else an arm joint within twice the controller's blocking margin of a limit.
-fn stall_cause(world: &World, limit_margin: f64) -> Cause {
-    let robot = &world.robot;
-    let finger = |g: usize| robot.pad_geoms.contains(&g) || robot.finger_bodies.contains(&world.model.geom_body(g));
-    let foreign = |g: usize| !robot.owns_body(world.model.geom_body(g));
-    let pressing = world.data.contacts().iter().any(|c| {
-        c.force[0] > 1.0 && ((finger(c.geom1) && foreign(c.geom2)) || (finger(c.geom2) && foreign(c.geom1)))
-    });
-    if pressing {
-        return Cause::FingerContact;
-    }
-    let q = robot.arm_q(&world.data);
-    let at_limit = q.iter().zip(robot.limits).any(|(&q, (lo, hi))| q - lo < 2.0 * limit_margin || hi - q < 2.0 * limit_margin);
-    if at_limit {
-        Cause::JointLimit
-    } else {
-        Cause::Other
-    }
-}
-
-/// The object both pads touch, if any.
-pub fn held_object(world: &World) -> Option<usize> {
-    let pads = world.robot.pad_geoms;
-    let mut touching = [Vec::new(), Vec::new()];
-    for c in world.data.contacts() {
-        for (k, &pad) in pads.iter().enumerate() {
-            let other = if c.geom1 == pad { c.geom2 } else if c.geom2 == pad { c.geom1 } else { continue };
-            let o = world.geom_object[other];
-            if o >= 0 {
-                touching[k].push(o as usize);
-            }
-        }
-    }
-    touching[0].iter().find(|o| touching[1].contains(o)).copied()
-}
-
-fn robot_collides(world: &World) -> bool {
-    let fingers = &world.robot.finger_bodies;
-    world.data.contacts().iter().any(|c| {
-        let b1 = world.model.geom_body(c.geom1);
-        let b2 = world.model.geom_body(c.geom2);
-        let r1 = world.robot.owns_body(b1) && !fingers.contains(&b1);
-        let r2 = world.robot.owns_body(b2) && !fingers.contains(&b2);
-        (r1 || r2) && c.force[0] > 1.0
-    })
-}
-
 /// The grasp as placed (re-centred, re-sized), drawn back into the frame it came from.
 fn in_image(frame: &Frame, g: &WorldGrasp) -> crate::grasp::maps::GraspCandidate {
     let mut px = g.pixel;
@@ -465,16 +418,6 @@ fn in_image(frame: &Frame, g: &WorldGrasp) -> crate::grasp::maps::GraspCandidate
 fn camera_distance(frame: &Frame, g: &WorldGrasp) -> f64 {
     let cam = frame.pose.translation.vector;
     cam.z - g.position[2]
-}
-
-fn nearest_object(world: &World, g: &WorldGrasp) -> Option<usize> {
-    (0..world.objects.len())
-        .filter(|&i| world.on_table(i))
-        .min_by(|&a, &b| {
-            let da = (world.object_com(a).xy() - Point3::from(g.position).xy()).norm();
-            let db = (world.object_com(b).xy() - Point3::from(g.position).xy()).norm();
-            da.total_cmp(&db)
-        })
 }
 
 fn name_of(world: &World, obj: Option<usize>) -> String {

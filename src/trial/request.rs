@@ -8,7 +8,7 @@ use super::{run_trial, AttemptConfig, TrialResult, TrialSpec, World};
 use crate::grasp::colour_seg::HeightSource;
 use crate::grasp::oracle::Oracle;
 use crate::grasp::placement::Placement;
-use crate::grasp::source::GraspSource;
+use crate::grasp::source::Source;
 
 #[derive(Args, Debug)]
 pub struct RunArgs {
@@ -57,9 +57,9 @@ pub struct RunArgs {
 }
 
 /// The grasp source `--grasp` names: the oracle or a network.
-pub fn make_source(name: &str, weights: Option<&std::path::Path>, backend: &str) -> Result<Box<dyn GraspSource>, String> {
+pub fn make_source(name: &str, weights: Option<&std::path::Path>, backend: &str) -> Result<Source, String> {
     if name == "oracle" {
-        return Ok(Box::new(Oracle));
+        return Ok(Source::Oracle(Oracle));
     }
     let nets = crate::nets::registry::names();
     if !nets.contains(&name) {
@@ -67,7 +67,7 @@ pub fn make_source(name: &str, weights: Option<&std::path::Path>, backend: &str)
     }
     let backend: crate::nets::Backend = backend.parse().map_err(|e: crate::nets::NetError| e.to_string())?;
     let source = crate::nets::NetGraspSource::new(name, weights, backend).map_err(|e| e.to_string())?;
-    Ok(Box::new(source))
+    Ok(Source::Perception(Box::new(source)))
 }
 
 /// Run the trial `args` describe and return its result.
@@ -87,7 +87,7 @@ pub fn trial(args: &RunArgs) -> Result<TrialResult, Box<dyn std::error::Error>> 
         clutter: world.objects.len() > 1,
         attempt: AttemptConfig { open_loop: args.open_loop, move_object: args.move_object.then_some(args.src.seed), frames_dir: args.frames.clone(), placement: args.placement, sensor, height: args.height, wall_limit_s: args.wall_limit, ..Default::default() },
     };
-    Ok(run_trial(&mut world, source.as_mut(), &spec)?)
+    Ok(run_trial(&mut world, &mut source, &spec)?)
 }
 
 impl RunArgs {

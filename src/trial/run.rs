@@ -7,7 +7,7 @@ use super::report::TrialResult;
 use super::sensing::WristSensing;
 use super::world::World;
 use crate::control::{gripper_yaw, ResolvedRate, TopDownPose};
-use crate::grasp::source::GraspSource;
+use crate::grasp::source::Source;
 use crate::control::motion::move_joints;
 use crate::mujoco::MjError;
 use crate::robot::{HOME_Q, MAX_OPENING};
@@ -23,7 +23,7 @@ pub struct TrialSpec<'a> {
     pub attempt: AttemptConfig,
 }
 
-pub fn run_trial(world: &mut World, source: &mut dyn GraspSource, spec: &TrialSpec) -> Result<TrialResult, MjError> {
+pub fn run_trial(world: &mut World, source: &mut Source, spec: &TrialSpec) -> Result<TrialResult, MjError> {
     let mut camera = WristSensing::new(world, &spec.attempt.sensor, spec.attempt.frame_size, spec.seed)?;
     let on_table_at_start = (0..world.objects.len()).filter(|&i| world.on_table(i)).count();
     let mut attempts = Vec::new();

@@ -1,0 +1,37 @@
+//! What can go wrong building, settling, saving or loading a scene.
+use std::path::Path;
+
+use crate::mujoco::MjError;
+use crate::tools::Split;
+
+
+#[derive(Debug, thiserror::Error)]
+pub enum ScenesError {
+    #[error("--objects {0}: must be {1}..={2}")]
+    Objects(usize, usize, usize),
+    #[error("unknown tool '{0}' (see sim tools list)")]
+    UnknownTool(String),
+    #[error("--tool {0} is a {1} tool, but --split {2} was asked for")]
+    SplitMismatch(String, Split, Split),
+    #[error("unknown scene '{0}' (known: {1})")]
+    UnknownScene(String, String),
+    #[error("{path}: {why}")]
+    File { path: String, why: String },
+    #[error("scene did not settle within {0} s")]
+    NotSettled(f64),
+    #[error(transparent)]
+    Mujoco(#[from] MjError),
+}
+
+impl From<crate::scene::SceneError> for ScenesError {
+    fn from(e: crate::scene::SceneError) -> Self {
+        match e {
+            crate::scene::SceneError::Unknown(n, k) => ScenesError::UnknownScene(n, format!("single, clutter, {k}")),
+            crate::scene::SceneError::Mujoco(e) => ScenesError::Mujoco(e),
+        }
+    }
+}
+
+pub(super) fn file_err(path: &Path, why: impl std::fmt::Display) -> ScenesError {
+    ScenesError::File { path: path.display().to_string(), why: why.to_string().replace('\n', " ") }
+}

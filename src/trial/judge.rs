@@ -1,0 +1,68 @@
+//! Judging a trial from the simulator's state: what the pads hold, whether the arm hit
+//! something, why an approach stalled, which tool a grasp was aimed at. This reads the truth
+//! and decides outcomes; it never feeds a grasp source (perception is below this layer and
+//! cannot import it).
+use nalgebra::Point3;
+
+use super::report::Cause;
+use super::world::World;
+use crate::grasp::world_grasp::WorldGrasp;
+
+/// Why a stalled approach stalled: a finger or pad pressing on something that is not the robot
+/// (more than 1 N), else an arm joint within twice the controller's blocking margin of a limit.
+pub fn stall_cause(world: &World, limit_margin: f64) -> Cause {
+    let robot = &world.robot;
+    let finger = |g: usize| robot.pad_geoms.contains(&g) || robot.finger_bodies.contains(&world.model.geom_body(g));
+    let foreign = |g: usize| !robot.owns_body(world.model.geom_body(g));
+    let pressing = world.data.contacts().iter().any(|c| {
+        c.force[0] > 1.0 && ((finger(c.geom1) && foreign(c.geom2)) || (finger(c.geom2) && foreign(c.geom1)))
+    });
+    if pressing {
+        return Cause::FingerContact;
+    }
+    let q = robot.arm_q(&world.data);
+    let at_limit = q.iter().zip(robot.limits).any(|(&q, (lo, hi))| q - lo < 2.0 * limit_margin || hi - q < 2.0 * limit_margin);
+    if at_limit {
+        Cause::JointLimit
+    } else {
+        Cause::Other
+    }
+}
+
+/// The object both pads touch, if any.
+pub fn held_object(world: &World) -> Option<usize> {
+    let pads = world.robot.pad_geoms;
+    let mut touching = [Vec::new(), Vec::new()];
+    for c in world.data.contacts() {
+        for (k, &pad) in pads.iter().enumerate() {
+            let other = if c.geom1 == pad { c.geom2 } else if c.geom2 == pad { c.geom1 } else { continue };
+            let o = world.geom_object[other];
+            if o >= 0 {
+                touching[k].push(o as usize);
+            }
+        }
+    }
+    touching[0].iter().find(|o| touching[1].contains(o)).copied()
+}
+
+pub fn robot_collides(world: &World) -> bool {
+    let fingers = &world.robot.finger_bodies;
+    world.data.contacts().iter().any(|c| {
+        let b1 = world.model.geom_body(c.geom1);
+        let b2 = world.model.geom_body(c.geom2);
+        let r1 = world.robot.owns_body(b1) && !fingers.contains(&b1);
+        let r2 = world.robot.owns_body(b2) && !fingers.contains(&b2);
+        (r1 || r2) && c.force[0] > 1.0
+    })
+}
+
+/// The tool still on the table whose centre of mass is nearest the grasp (in x-y).
+pub fn nearest_object(world: &World, g: &WorldGrasp) -> Option<usize> {
+    (0..world.objects.len())
+        .filter(|&i| world.on_table(i))
+        .min_by(|&a, &b| {
+            let da = (world.object_com(a).xy() - Point3::from(g.position).xy()).norm();
+            let db = (world.object_com(b).xy() - Point3::from(g.position).xy()).norm();
+            da.total_cmp(&db)
+        })
+}

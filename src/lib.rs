@@ -16,7 +16,6 @@ pub mod robot;
 pub mod scene;
 pub mod scenes;
 pub mod sensor;
-pub mod setup;
 pub mod tools;
 pub mod training;
 pub mod trial;

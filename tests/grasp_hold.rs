@@ -8,7 +8,7 @@ use graspsim::control::kinematics::solve_ik;
 use graspsim::control::motion::{hold, move_joints};
 use graspsim::mujoco::{Data, Model, ObjKind};
 use graspsim::robot::{top_down_rotation, Robot, HOME_Q};
-use graspsim::setup;
+use graspsim::trial::World;
 use nalgebra::{Point3, Vector3};
 
 struct Outcome {
@@ -21,7 +21,7 @@ struct Outcome {
 /// Approach from above, descend so the pads' lower edges are `clearance` above the table,
 /// close, lift 10 cm, hold 2 s; report how far the object moved relative to the TCP.
 fn pick(model: Model, body: &str, tcp_height: f64) -> Outcome {
-    let mut sim = setup::start(model).unwrap();
+    let mut sim = World::from_model(model).unwrap();
     let robot: Robot = sim.robot.clone();
     let m: Arc<Model> = sim.model.clone();
     let d = &mut sim.data;

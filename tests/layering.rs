@@ -9,7 +9,7 @@ const LAYERS: &[&[&str]] = &[
     &["mujoco", "os", "fingerprint", "faults"],
     &["robot", "scene"],
     &["control", "tools", "sensor", "images"],
-    &["scenes", "setup"],
+    &["scenes"],
     &["grasp"],
     &["nets"],
     &["trial"],

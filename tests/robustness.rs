@@ -6,10 +6,10 @@ use std::process::Command;
 use graspsim::control::motion::{hold, move_joints};
 use graspsim::mujoco::{Data, MjError, Model};
 use graspsim::robot::HOME_Q;
-use graspsim::setup;
+use graspsim::trial::World;
 
 fn scripted_run() -> Vec<f64> {
-    let mut sim = setup::start(graspsim::scene::load_scene("bar").unwrap()).unwrap();
+    let mut sim = World::from_model(graspsim::scene::load_scene("bar").unwrap()).unwrap();
     let robot = sim.robot.clone();
     let mut goal = HOME_Q;
     goal[0] += 0.3;

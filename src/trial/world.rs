@@ -39,6 +39,14 @@ pub struct World {
 }
 
 impl World {
+    /// A loaded model in its starting state: the arm at home, the gripper open, every free body
+    /// not belonging to the robot a graspable object.
+    pub fn from_model(model: Model) -> Result<World, MjError> {
+        let model = Arc::new(model);
+        let data = Data::new(model.clone())?;
+        World::discover(model, data)
+    }
+
     /// Every free-floating body not belonging to the robot is a graspable object.
     pub fn discover(model: Arc<Model>, data: Data) -> Result<World, MjError> {
         let objects = (0..model.njnt())

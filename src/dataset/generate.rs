@@ -232,7 +232,7 @@ fn place_camera(world: &mut World, rng: &mut ChaCha8Rng) -> bool {
     world.data.kinematics();
     let cam = world.model.id(crate::mujoco::ObjKind::Camera, WRIST_CAMERA).expect("robot has a wrist camera");
     let cam_above_tcp = world.data.cam_xpos()[3 * cam + 2] - robot.tcp_position(&world.data).z;
-    let on_table: Vec<usize> = (0..world.objects.len()).filter(|&i| world.on_table(i)).collect();
+    let on_table: Vec<usize> = (0..world.objects.len()).filter(|&i| crate::trial::judge::on_table(world, i)).collect();
     for _ in 0..8 {
         let centre = match on_table.len() {
             0 => Point3::new(crate::robot::WORK_CENTER[0], crate::robot::WORK_CENTER[1], 0.0),

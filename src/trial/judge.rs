@@ -56,10 +56,18 @@ pub fn robot_collides(world: &World) -> bool {
     })
 }
 
+/// Whether object `i` still lies on the table: not lifted, not dropped in the bin, not fallen
+/// off (what clearance counts).
+pub fn on_table(world: &World, i: usize) -> bool {
+    let p = world.object_com(i);
+    let to_drop = ((p.x - world.drop_xy[0]).powi(2) + (p.y - world.drop_xy[1]).powi(2)).sqrt();
+    to_drop > 0.15 && p.z < 0.05 && p.z > -0.01
+}
+
 /// The tool still on the table whose centre of mass is nearest the grasp (in x-y).
 pub fn nearest_object(world: &World, g: &WorldGrasp) -> Option<usize> {
     (0..world.objects.len())
-        .filter(|&i| world.on_table(i))
+        .filter(|&i| on_table(world, i))
         .min_by(|&a, &b| {
             let da = (world.object_com(a).xy() - Point3::from(g.position).xy()).norm();
             let db = (world.object_com(b).xy() - Point3::from(g.position).xy()).norm();

@@ -3,6 +3,7 @@
 use nalgebra::Point3;
 
 use super::attempt::{run_attempt, AttemptConfig};
+use super::judge::on_table;
 use super::report::TrialResult;
 use super::sensing::WristSensing;
 use super::world::World;
@@ -25,14 +26,14 @@ pub struct TrialSpec<'a> {
 
 pub fn run_trial(world: &mut World, source: &mut Source, spec: &TrialSpec) -> Result<TrialResult, MjError> {
     let mut camera = WristSensing::new(world, &spec.attempt.sensor, spec.attempt.frame_size, spec.seed)?;
-    let on_table_at_start = (0..world.objects.len()).filter(|&i| world.on_table(i)).count();
+    let on_table_at_start = (0..world.objects.len()).filter(|&i| on_table(world, i)).count();
     let mut attempts = Vec::new();
     let mut failures_in_row = 0;
     let mut frame_index = 0;
     let mut stopped = None;
     let max_attempts = if spec.clutter { 2 * on_table_at_start + MAX_FAILURES_IN_ROW } else { 1 };
     while attempts.len() < max_attempts {
-        if (0..world.objects.len()).all(|i| !world.on_table(i)) {
+        if (0..world.objects.len()).all(|i| !on_table(world, i)) {
             break;
         }
         let mut cfg = spec.attempt.clone();
@@ -67,7 +68,7 @@ pub fn run_trial(world: &mut World, source: &mut Source, spec: &TrialSpec) -> Re
     }
     // After a failed simulation MuJoCo has reset the state, so only the attempts count.
     let cleared = if spec.clutter && stopped.is_none() {
-        on_table_at_start - (0..world.objects.len()).filter(|&i| world.on_table(i)).count()
+        on_table_at_start - (0..world.objects.len()).filter(|&i| on_table(world, i)).count()
     } else {
         attempts.iter().filter(|a| a.success).count()
     };

@@ -82,13 +82,6 @@ impl World {
         (0..self.objects.len()).map(|i| self.object_com(i)).collect()
     }
 
-    /// Objects still lying on the table: not lifted, not dropped in the bin, not fallen off.
-    pub fn on_table(&self, i: usize) -> bool {
-        let p = self.object_com(i);
-        let to_drop = ((p.x - self.drop_xy[0]).powi(2) + (p.y - self.drop_xy[1]).powi(2)).sqrt();
-        to_drop > 0.15 && p.z < 0.05 && p.z > -0.01
-    }
-
     /// Object index each geom id in a segmentation render belongs to.
     pub fn labels(&self, geom_ids: &[i32]) -> Vec<i32> {
         geom_ids.iter().map(|&g| if g >= 0 { self.geom_object[g as usize] } else { -1 }).collect()

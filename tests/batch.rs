@@ -21,24 +21,7 @@ fn tmp_dir(name: &str) -> PathBuf {
     d
 }
 
-/// The lines of a results file without wall-clock timings, sorted by trial index.
-fn results(path: &Path) -> Vec<Value> {
-    let text = std::fs::read_to_string(path).unwrap();
-    let mut v: Vec<Value> = text
-        .lines()
-        .map(|l| {
-            let mut v: Value = serde_json::from_str(l).unwrap_or_else(|e| panic!("{}: {e}: {l}", path.display()));
-            v.as_object_mut().unwrap().remove("wall_s");
-            for a in v["attempts"].as_array_mut().unwrap() {
-                a.as_object_mut().unwrap().remove("step_times");
-                a.as_object_mut().unwrap().remove("latency");
-            }
-            v
-        })
-        .collect();
-    v.sort_by_key(|v| v["trial"].as_u64().unwrap());
-    v
-}
+use common::results;
 
 fn trial_indices(path: &Path) -> Vec<u64> {
     let mut t: Vec<u64> = std::fs::read_to_string(path).unwrap().lines().map(|l| serde_json::from_str::<Value>(l).unwrap()["trial"].as_u64().unwrap()).collect();

@@ -30,24 +30,11 @@ fn sweep_cmd(out: &Path) -> Command {
     c
 }
 
-/// The lines of a results file, each checked whole, without wall-clock timings, by trial.
+/// The lines of a results file, the last one checked whole, without wall-clock timings.
 fn results(path: &Path) -> Vec<Value> {
     let text = std::fs::read_to_string(path).unwrap();
     assert!(text.is_empty() || text.ends_with('\n'), "{} ends in a partial line", path.display());
-    let mut v: Vec<Value> = text
-        .lines()
-        .map(|l| {
-            let mut v: Value = serde_json::from_str(l).unwrap_or_else(|e| panic!("{}: {e}: {l}", path.display()));
-            v.as_object_mut().unwrap().remove("wall_s");
-            for a in v["attempts"].as_array_mut().unwrap() {
-                a.as_object_mut().unwrap().remove("step_times");
-                a.as_object_mut().unwrap().remove("latency");
-            }
-            v
-        })
-        .collect();
-    v.sort_by_key(|v| v["trial"].as_u64().unwrap());
-    v
+    common::results(path)
 }
 
 /// The uninterrupted sweep, and the exact text of its first line.

@@ -37,3 +37,23 @@ pub fn one_line_error(out: &std::process::Output) -> String {
     assert!(err.starts_with("error: ") && !err.contains("panicked"), "{err}");
     err
 }
+
+/// The lines of a results file without wall-clock timings (`wall_s`, `step_times`, `latency`),
+/// sorted by trial index.
+pub fn results(path: &std::path::Path) -> Vec<serde_json::Value> {
+    let text = std::fs::read_to_string(path).unwrap();
+    let mut v: Vec<serde_json::Value> = text
+        .lines()
+        .map(|l| {
+            let mut v: serde_json::Value = serde_json::from_str(l).unwrap_or_else(|e| panic!("{}: {e}: {l}", path.display()));
+            v.as_object_mut().unwrap().remove("wall_s");
+            for a in v["attempts"].as_array_mut().unwrap() {
+                a.as_object_mut().unwrap().remove("step_times");
+                a.as_object_mut().unwrap().remove("latency");
+            }
+            v
+        })
+        .collect();
+    v.sort_by_key(|v| v["trial"].as_u64().unwrap());
+    v
+}

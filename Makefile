@@ -1,6 +1,8 @@
 # graspsim: `make run` and `make test` work from a fresh Debian 12 machine.
 # Build outputs go to a fixed directory outside the clone so warm runs reuse them.
 export CARGO_TARGET_DIR ?= $(HOME)/.cache/graspsim-target
+# Which checkout built graspsim last in that shared directory (see build.rs).
+export GRASPSIM_CHECKOUT := $(CURDIR)
 CARGO ?= cargo
 SIM := $(CARGO_TARGET_DIR)/release/sim
 OUT ?= out

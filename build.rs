@@ -8,6 +8,11 @@ fn main() {
     for f in ["wrapper.h", "shim.h", "shim.c"] {
         println!("cargo:rerun-if-changed={}", c_dir.join(f).display());
     }
+    // Checkouts that share one build directory (the Makefile's, for warm dependency builds) give
+    // graspsim's artifacts the same names, and cargo thinks another checkout's newer build is
+    // fresh here; `sim` would then run that checkout's code and read its models. The Makefile
+    // exports the checkout's path, and a new value rebuilds graspsim.
+    println!("cargo:rerun-if-env-changed=GRASPSIM_CHECKOUT");
     if !std::path::Path::new("/usr/include/mujoco/mujoco.h").exists() {
         println!(
             "cargo:warning=<mujoco/mujoco.h> not found: run `make deps` (installs libmujoco-dev, libosmesa6-dev, libclang-dev)"

@@ -92,6 +92,9 @@ fn a_results_file_that_hits_a_size_limit_keeps_every_whole_line_and_resumes() {
     assert_eq!(kept[0], reference[0]);
     finish(&out);
     assert_eq!(&results(&out), reference);
+    // A full device is no place for results: refused before any trial runs.
+    let err = one_line_error(&sweep_cmd(Path::new("/dev/full")).output().unwrap());
+    assert!(err.contains("/dev/full") && err.contains("not a regular file"), "{err}");
 }
 
 #[test]

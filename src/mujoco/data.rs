@@ -30,13 +30,6 @@ pub struct BufferUse {
     pub stack: usize,
 }
 
-impl BufferUse {
-    /// The larger of each count.
-    pub fn max(self, o: BufferUse) -> BufferUse {
-        BufferUse { contacts: self.contacts.max(o.contacts), constraints: self.constraints.max(o.constraints), stack: self.stack.max(o.stack) }
-    }
-}
-
 /// Simulation state for one model. Not shared between threads; each worker makes its own.
 pub struct Data {
     model: Arc<Model>,

@@ -133,12 +133,6 @@ impl Net {
     pub fn forward(&self, x: Tensor<4>) -> Tensor<4> {
         self.kernels.run(|| self.model.forward(x))
     }
-
-    /// The same net running other kernels.
-    pub fn with_kernels(mut self, kernels: super::Kernels) -> Net {
-        self.kernels = kernels;
-        self
-    }
 }
 
 /// Builds the named net for depth input with seeded random weights on `device`.

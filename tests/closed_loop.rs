@@ -105,10 +105,10 @@ fn shipped_hggcnn_s_on_the_d435_sensor() {
 
 #[test]
 fn closed_loop_beats_open_loop_when_the_object_moves() {
-    let closed = successes(&run_many(1..21, |a| a.move_object = true));
+    let closed = successes(&run_many(1..21, |a| a.options.move_object = true));
     let open = successes(&run_many(1..21, |a| {
-        a.move_object = true;
-        a.open_loop = true;
+        a.options.move_object = true;
+        a.options.open_loop = true;
     }));
     // Measured closed 17/20 (σ 1.6: floor 13 is 2.5σ below) and open 1/20; the measured gap of
     // 16 has σ 1.9, so requiring 6 leaves 5σ.

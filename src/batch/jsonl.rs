@@ -169,9 +169,6 @@ impl Appender {
             }
             Err(std::fs::TryLockError::Error(e)) => return Err(err(e)),
         }
-        if !file.metadata().map_err(err)?.is_file() {
-            return Err(format!("{}: not a regular file", path.display()));
-        }
         Ok(Appender { file: Mutex::new(file), path: path.to_path_buf() })
     }
 

@@ -15,7 +15,7 @@ use super::jsonl::{self, Appender, LineOut, Record};
 use super::progress::Progress;
 use super::summary::{summarize, Summary};
 use super::sweep::{Shard, Sweep, TrialId, Weights, SWEEP_VERSION};
-use crate::trial::request::{trial, RunArgs};
+use crate::trial::request::{trial, RunArgs, TrialOptions};
 use crate::tools::Split;
 use crate::trial::TrialResult;
 
@@ -222,9 +222,7 @@ fn run_one(sweep: &Sweep, weights: &[Weights], t: &TrialId, wall_limit_s: f64) -
     args.src.split = Some(sweep.split);
     args.src.objects = sweep.objects;
     args.weights = w.path().map(|p| p.to_path_buf());
-    args.open_loop = sweep.open_loop;
-    args.move_object = sweep.move_object;
-    args.placement = sweep.placement;
+    args.options = TrialOptions { open_loop: sweep.open_loop, move_object: sweep.move_object, placement: sweep.placement };
     args.sensing.sensor = sweep.sensor_arg();
     args.height = sweep.height;
     args.src.randomise = sweep.randomise;

@@ -6,7 +6,6 @@ use clap::Args;
 
 use super::CliResult;
 use crate::batch::{self, report::ReportPaths, BatchConfig, Shard};
-use crate::grasp::placement::Placement;
 use crate::tools::Split;
 
 #[derive(Args, Debug)]
@@ -32,17 +31,8 @@ pub struct BatchArgs {
     /// Trials run in parallel (each trial is single-threaded).
     #[arg(long, default_value_t = 1)]
     pub jobs: usize,
-    /// Predict once from the pre-grasp pose and execute without regenerating.
-    #[arg(long)]
-    pub open_loop: bool,
-    /// Push the target tool by a seeded 3-8 cm and up to ±30° during the approach.
-    #[arg(long)]
-    pub move_object: bool,
-    /// How pixel grasps become world grasps: pad-fit (re-centre and re-size on the depth
-    /// image and refuse grasps whose pads would land on the tool) or as-predicted (GG-CNN as
-    /// published).
-    #[arg(long, value_enum, default_value_t = Placement::PadFit)]
-    pub placement: Placement,
+    #[command(flatten)]
+    pub options: crate::trial::request::TrialOptions,
     #[command(flatten)]
     pub conditions: crate::cli::conditions::SweepConditions,
     /// Network NET uses DIR/NET.bpk; a missing file is an error unless --random-weights.
@@ -104,9 +94,9 @@ impl BatchArgs {
             split: self.split,
             objects: self.objects,
             jobs: self.jobs,
-            open_loop: self.open_loop,
-            move_object: self.move_object,
-            placement: self.placement,
+            open_loop: self.options.open_loop,
+            move_object: self.options.move_object,
+            placement: self.options.placement,
             sensor: self.conditions.sensing.clone(),
             height: self.conditions.height,
             randomise: self.conditions.randomise,

@@ -10,6 +10,22 @@ use crate::grasp::oracle::Oracle;
 use crate::grasp::placement::Placement;
 use crate::grasp::source::Source;
 
+/// How each attempt of a trial runs (shared by `sim run` and `sim batch`).
+#[derive(Args, Debug, Clone, Copy, Default)]
+pub struct TrialOptions {
+    /// Predict once from the pre-grasp pose and execute without regenerating.
+    #[arg(long)]
+    pub open_loop: bool,
+    /// Push the target tool by a seeded 3-8 cm and up to ±30° during the approach.
+    #[arg(long)]
+    pub move_object: bool,
+    /// How pixel grasps become world grasps: pad-fit (re-centre and re-size on the depth
+    /// image and refuse grasps whose pads would land on the tool) or as-predicted (GG-CNN as
+    /// published).
+    #[arg(long, value_enum, default_value_t = Placement::PadFit)]
+    pub placement: Placement,
+}
+
 #[derive(Args, Debug)]
 pub struct RunArgs {
     #[command(flatten)]
@@ -24,17 +40,8 @@ pub struct RunArgs {
     /// Backend for networks: cpu, or wgpu in builds with the `wgpu` feature.
     #[arg(long, default_value = "cpu")]
     pub backend: String,
-    /// Predict once from the pre-grasp pose and execute without regenerating.
-    #[arg(long)]
-    pub open_loop: bool,
-    /// Push the target tool by a seeded 3-8 cm and up to ±30° during the approach.
-    #[arg(long)]
-    pub move_object: bool,
-    /// How pixel grasps become world grasps: pad-fit (re-centre and re-size on the depth
-    /// image and refuse grasps whose pads would land on the tool) or as-predicted (GG-CNN as
-    /// published).
-    #[arg(long, value_enum, default_value_t = Placement::PadFit)]
-    pub placement: Placement,
+    #[command(flatten)]
+    pub options: TrialOptions,
     #[command(flatten)]
     pub sensing: crate::sensor::cli::SensorArgs,
     /// Grasp heights from the depth image, or from colour segmentation and the segment's average
@@ -85,7 +92,7 @@ pub fn trial(args: &RunArgs) -> Result<TrialResult, Box<dyn std::error::Error>> 
         scene: &args.src.scene,
         seed: args.src.seed,
         clutter: world.objects.len() > 1,
-        attempt: AttemptConfig { open_loop: args.open_loop, move_object: args.move_object.then_some(args.src.seed), frames_dir: args.frames.clone(), placement: args.placement, sensor, height: args.height, wall_limit_s: args.wall_limit, ..Default::default() },
+        attempt: AttemptConfig { open_loop: args.options.open_loop, move_object: args.options.move_object.then_some(args.src.seed), frames_dir: args.frames.clone(), placement: args.options.placement, sensor, height: args.height, wall_limit_s: args.wall_limit, ..Default::default() },
     };
     Ok(run_trial(&mut world, &mut source, &spec)?)
 }
@@ -98,9 +105,7 @@ impl RunArgs {
             grasp: grasp.into(),
             weights: None,
             backend: "cpu".into(),
-            open_loop: false,
-            move_object: false,
-            placement: Placement::default(),
+            options: TrialOptions::default(),
             sensing: Default::default(),
             height: HeightSource::Depth,
             frames: None,

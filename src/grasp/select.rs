@@ -7,7 +7,7 @@ use super::maps::{find_grasps, gaussian_blur, GraspCandidate, GraspMaps, PeakPar
 pub use super::placement::{median_filtered, to_world, to_world_relaxed, DepthNoise, DepthView, Placement};
 use crate::robot::camera::Frame;
 use crate::control::nearest_gripper_yaw;
-pub use super::world_grasp::WorldGrasp;
+use super::world_grasp::WorldGrasp;
 
 /// Quality peaks of `maps`, blurred (σ = 2 px) as GG-CNN does; each peak's angle and width are
 /// read at the best raw pixel near it, so sparse maps (the oracle's) keep exact values.

@@ -16,13 +16,14 @@ use crate::control::{gripper_yaw, nearest_gripper_yaw, ControllerConfig, Resolve
 use crate::grasp::colour_seg::HeightSource;
 use crate::grasp::maps::PeakParams;
 use crate::grasp::oracle::GroundTruth;
-use crate::grasp::select::{peaks, DepthNoise, Placement, Selector, WorldGrasp};
+use crate::grasp::select::{peaks, DepthNoise, Placement, Selector};
+use crate::grasp::world_grasp::WorldGrasp;
 use crate::grasp::source::Source;
 use crate::mujoco::MjError;
 use crate::robot::MAX_OPENING;
 use crate::sensor::SensorSpec;
 
-pub use crate::robot::gripper::GRASP_TCP_ABOVE_FLOOR;
+use crate::robot::gripper::GRASP_TCP_ABOVE_FLOOR;
 pub const LIFT_HEIGHT: f64 = 0.15;
 pub const SUCCESS_HEIGHT: f64 = 0.10;
 

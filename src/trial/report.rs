@@ -1,7 +1,7 @@
 //! What a trial reports: per attempt, success or the reason it failed, and where time went.
 use serde::{Deserialize, Serialize};
 
-use crate::grasp::select::WorldGrasp;
+use crate::grasp::world_grasp::WorldGrasp;
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]

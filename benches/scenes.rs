@@ -2,7 +2,11 @@
 //! 12 tools (one thread). `cargo bench --bench scenes [-- SEEDS]` (default 10 seeds).
 use std::time::Instant;
 
-use graspsim::scenes::{Scene, SceneOptions};
+use graspsim::scenes::{Generated, World, SceneOptions};
+
+fn gen(w: &World) -> &Generated {
+    w.generated.as_ref().expect("a generated scene")
+}
 
 fn main() {
     let seeds: u64 = std::env::args().skip(1).find_map(|a| a.parse().ok()).unwrap_or(10);
@@ -15,10 +19,10 @@ fn main() {
         let mut rest_rate = Vec::new();
         for seed in 1..=seeds {
             let t0 = Instant::now();
-            let mut s = Scene::generate("clutter", seed, &SceneOptions { objects: Some(n), ..Default::default() })
+            let mut s = World::generate("clutter", seed, &SceneOptions { objects: Some(n), ..Default::default() })
                 .unwrap_or_else(|e| panic!("seed {seed}: {e}"));
             let total = t0.elapsed().as_secs_f64();
-            let r = s.report.clone().unwrap();
+            let r = gen(&s).settle.clone().unwrap();
             // Stepping the settled pile (the state a grasp episode starts from).
             let k = 1000;
             let t1 = Instant::now();

@@ -4,8 +4,8 @@ use std::time::Instant;
 use crate::robot::camera::{Renderer, WRIST_CAMERA};
 use crate::mujoco::MjError;
 use crate::robot::HOME_Q;
-use crate::scene::{self, SceneError};
-use crate::trial::World;
+use crate::assets::{self, SceneError};
+use crate::scenes::World;
 
 #[derive(Debug, Clone, serde::Serialize)]
 pub struct CoreBench {
@@ -36,7 +36,7 @@ fn median_ms(mut f: impl FnMut() -> Result<(), MjError>, n: usize) -> Result<f64
 /// Physics steps per second with the arm held at home by its servo, and milliseconds per
 /// depth+RGB frame from the wrist camera (median of `frames`).
 pub fn core(scene_name: &str, steps: usize, frame_size: usize, frames: usize, sensor: &crate::sensor::SensorSpec) -> Result<CoreBench, SceneError> {
-    let mut sim = World::from_model(scene::load_scene(scene_name)?)?;
+    let mut sim = World::from_model(assets::load_scene(scene_name)?)?;
     let robot = sim.robot.clone();
     let t = Instant::now();
     for _ in 0..steps {

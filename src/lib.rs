@@ -1,4 +1,5 @@
 //! graspsim: a MuJoCo-native closed-loop robotic grasp simulator.
+pub mod assets;
 pub mod batch;
 pub mod bench;
 pub mod benchmark;
@@ -13,7 +14,6 @@ pub mod mujoco;
 pub mod nets;
 pub mod os;
 pub mod robot;
-pub mod scene;
 pub mod scenes;
 pub mod sensor;
 pub mod tools;

@@ -48,7 +48,7 @@ enum Cmd {
 
 fn main() -> ExitCode {
     graspsim::os::signals::file_size_limit_is_an_error();
-    if let Some(w) = graspsim::scene::other_checkout_warning() {
+    if let Some(w) = graspsim::assets::other_checkout_warning() {
         eprintln!("{w}");
     }
     let result = match Cli::parse().cmd {

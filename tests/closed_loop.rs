@@ -143,7 +143,8 @@ fn unknown_grasp_source_is_a_clear_error() {
 #[test]
 fn a_tool_out_of_reach_ends_as_unreachable() {
     use graspsim::grasp::oracle::Oracle;
-    use graspsim::trial::{run_trial, AttemptConfig, TrialSpec, World};
+    use graspsim::scenes::World;
+    use graspsim::trial::{run_trial, AttemptConfig, TrialSpec};
     // The bar scene with the arm looking down from the edge of its reach and the bar on the
     // table further out, in view but beyond any top-down grasp.
     let src = graspsim::scenes::cli::SceneSource { scene: "bar".into(), seed: 0, objects: None, tool: None, split: None, load: None, randomise: false };
@@ -171,7 +172,8 @@ fn a_tool_out_of_reach_ends_as_unreachable() {
 #[test]
 fn an_unstable_simulation_ends_the_trial_as_unstable() {
     use graspsim::grasp::oracle::Oracle;
-    use graspsim::trial::{run_trial, AttemptConfig, TrialSpec, World};
+    use graspsim::scenes::World;
+    use graspsim::trial::{run_trial, AttemptConfig, TrialSpec};
     let src = graspsim::scenes::cli::SceneSource { scene: "bar".into(), seed: 0, objects: None, tool: None, split: None, load: None, randomise: false };
     let mut world = World::open(&src).unwrap();
     let bar = world.objects[0].clone();

@@ -3,7 +3,7 @@ use graspsim::control::{gripper_yaw, nearest_gripper_yaw, ControllerConfig, Reso
 use graspsim::control::kinematics::solve_ik;
 use graspsim::mujoco::Data;
 use graspsim::robot::{top_down_rotation, HOME_Q};
-use graspsim::trial::World;
+use graspsim::scenes::World;
 use nalgebra::Point3;
 use rand::{Rng, SeedableRng};
 
@@ -11,7 +11,7 @@ use rand::{Rng, SeedableRng};
 fn converges_from_seeded_starts_within_2mm_and_1deg() {
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(42);
     for trial in 0..5 {
-        let mut sim = World::from_model(graspsim::scene::load_scene("empty").unwrap()).unwrap();
+        let mut sim = World::from_model(graspsim::assets::load_scene("empty").unwrap()).unwrap();
         let robot = sim.robot.clone();
         let mut scratch = Data::new(sim.model.clone()).unwrap();
         // A random top-down start pose, placed by IK.

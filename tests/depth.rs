@@ -4,7 +4,7 @@ mod common;
 
 use graspsim::robot::camera::Renderer;
 use graspsim::mujoco::Data;
-use graspsim::trial::World;
+use graspsim::scenes::World;
 use nalgebra::Point3;
 
 /// A 40 mm block (top at z = 0.040) at (0.5, 0.45), away from the arm, and a camera 0.5 m above the table looking
@@ -59,7 +59,7 @@ fn pixels_deproject_to_their_world_points() {
 
 #[test]
 fn wrist_camera_sees_the_thin_bar() {
-    let model = graspsim::scene::load_scene("bar").unwrap();
+    let model = graspsim::assets::load_scene("bar").unwrap();
     let mut sim = World::from_model(model).unwrap();
     let mut r = Renderer::new(&sim.model, 300, 300).unwrap();
     let f = r.render(&mut sim.data, graspsim::robot::camera::WRIST_CAMERA).unwrap();
@@ -72,7 +72,7 @@ fn wrist_camera_sees_the_thin_bar() {
 
 #[test]
 fn segmentation_names_the_geom_under_each_pixel() {
-    let model = graspsim::scene::load_scene("bar").unwrap();
+    let model = graspsim::assets::load_scene("bar").unwrap();
     let mut sim = World::from_model(model).unwrap();
     let mut r = Renderer::new(&sim.model, 300, 300).unwrap();
     let ids = r.render_geom_ids(&mut sim.data, graspsim::robot::camera::WRIST_CAMERA).unwrap();

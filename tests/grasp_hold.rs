@@ -8,7 +8,7 @@ use graspsim::control::kinematics::solve_ik;
 use graspsim::control::motion::{hold, move_joints};
 use graspsim::mujoco::{Data, Model, ObjKind};
 use graspsim::robot::{top_down_rotation, Robot, HOME_Q};
-use graspsim::trial::World;
+use graspsim::scenes::World;
 use nalgebra::{Point3, Vector3};
 
 struct Outcome {
@@ -72,7 +72,7 @@ fn check(o: &Outcome) {
 #[test]
 fn holds_a_2mm_steel_bar() {
     // Pads' lower edges 0.3 mm above the table: the pads are 19 mm tall, the TCP is their centre.
-    let o = pick(graspsim::scene::load_scene("bar").unwrap(), "bar", 0.0098);
+    let o = pick(graspsim::assets::load_scene("bar").unwrap(), "bar", 0.0098);
     check(&o);
 }
 

@@ -1,7 +1,7 @@
 //! MuJoCo's flange pose against UR5 DH forward kinematics computed here with nalgebra.
 use graspsim::mujoco::{Data, ObjKind};
 use graspsim::robot::Robot;
-use graspsim::scene::load_scene;
+use graspsim::assets::load_scene;
 use nalgebra::{Isometry3, Matrix4, Rotation3, UnitQuaternion, Vector3};
 use rand::{Rng, SeedableRng};
 use std::sync::Arc;

@@ -7,7 +7,7 @@ use std::path::Path;
 /// Top-level modules by layer, lowest first.
 const LAYERS: &[&[&str]] = &[
     &["mujoco", "os", "fingerprint", "faults"],
-    &["robot", "scene"],
+    &["robot", "assets"],
     &["control", "tools", "sensor", "images"],
     &["scenes"],
     &["grasp"],

@@ -2,7 +2,7 @@
 //! (physics and looks), recorded, and the wrist camera's mounting error hidden from the robot.
 use graspsim::scenes::cli::SceneSource;
 use graspsim::scenes::randomise::{FRICTION_SCALE, MASS_SCALE};
-use graspsim::trial::World;
+use graspsim::scenes::World;
 
 fn open(seed: u64, randomise: bool) -> World {
     let src = SceneSource { scene: "clutter".into(), seed, objects: Some(3), tool: None, split: None, load: None, randomise };
@@ -14,10 +14,10 @@ fn randomisation_is_seeded_recorded_and_applied() {
     let plain = open(21, false);
     let a = open(21, true);
     let b = open(21, true);
-    assert!(plain.randomisation.is_none());
-    let r = a.randomisation.clone().expect("drawn");
-    assert_eq!(Some(&r), b.randomisation.as_ref());
-    assert_ne!(Some(&r), open(22, true).randomisation.as_ref());
+    assert!(plain.randomisation().is_none());
+    let r = a.randomisation().cloned().expect("drawn");
+    assert_eq!(Some(&r), b.randomisation());
+    assert_ne!(Some(&r), open(22, true).randomisation());
     assert_eq!(r.mass_scale.len(), 3);
     for (k, o) in a.objects.iter().enumerate() {
         let (m0, m1) = (plain.model.body_mass(o.body), a.model.body_mass(o.body));
@@ -34,7 +34,7 @@ fn the_robot_believes_the_nominal_camera_mounting() {
     use graspsim::sensor::SensorSpec;
     use graspsim::trial::sensing::WristSensing;
     let mut w = open(5, true);
-    let err = w.randomisation.as_ref().unwrap().camera_error();
+    let err = w.randomisation().unwrap().camera_error();
     let mut cam = WristSensing::new(&w, &SensorSpec::resolve("ideal").unwrap(), 64, 5).unwrap();
     let c = cam.capture(&mut w, false).unwrap();
     // `exact` carries the camera's true pose; the sensor frame the believed (nominal) one.

@@ -6,10 +6,10 @@ use std::process::Command;
 use graspsim::control::motion::{hold, move_joints};
 use graspsim::mujoco::{Data, MjError, Model};
 use graspsim::robot::HOME_Q;
-use graspsim::trial::World;
+use graspsim::scenes::World;
 
 fn scripted_run() -> Vec<f64> {
-    let mut sim = World::from_model(graspsim::scene::load_scene("bar").unwrap()).unwrap();
+    let mut sim = World::from_model(graspsim::assets::load_scene("bar").unwrap()).unwrap();
     let robot = sim.robot.clone();
     let mut goal = HOME_Q;
     goal[0] += 0.3;
@@ -45,7 +45,7 @@ fn malformed_mjcf_names_the_file_and_mujocos_reason() {
 
 #[test]
 fn missing_names_are_reported_by_kind() {
-    let model = graspsim::scene::load_scene("empty").unwrap();
+    let model = graspsim::assets::load_scene("empty").unwrap();
     let e = model.id(graspsim::mujoco::ObjKind::Camera, "no_such_cam").unwrap_err();
     assert_eq!(e.to_string(), "model has no camera named 'no_such_cam'");
     let e = model.id(graspsim::mujoco::ObjKind::Body, "ghost").unwrap_err();
@@ -54,7 +54,7 @@ fn missing_names_are_reported_by_kind() {
 
 #[test]
 fn unknown_scene_is_an_error() {
-    let e = graspsim::scene::load_scene("moon").err().unwrap();
+    let e = graspsim::assets::load_scene("moon").err().unwrap();
     assert!(e.to_string().contains("unknown scene 'moon'"), "{e}");
 }
 
@@ -78,7 +78,7 @@ fn instability_becomes_an_error_not_a_crash() {
 #[test]
 fn a_scene_that_outgrows_its_buffers_says_which_and_how_to_fix_it() {
     // Four blocks on the table need more than 3 contacts (and 9 constraint rows).
-    let root = graspsim::scene::asset_root();
+    let root = graspsim::assets::asset_root();
     let blocks: String = (0..4).map(|i| format!(r#"<body pos="0.5 {} 0.011"><freejoint/><geom type="box" size="0.01 0.01 0.01"/></body>"#, 0.05 * i as f64)).collect();
     for (size, expect) in [(r#"nconmax="3" njmax="500""#, "contact buffer full"), (r#"nconmax="100" njmax="9""#, "constraint buffer full")] {
         let xml = format!(
@@ -103,7 +103,7 @@ fn mujoco_fatal_errors_are_trapped() {
     // Loading a model whose stack is too small fails with MuJoCo's own message.
     let xml = format!(
         r#"<mujoco><include file="{root}/models/table.xml"/><include file="{root}/models/ur5_2f85.xml"/><size nstack="20"/></mujoco>"#,
-        root = graspsim::scene::asset_root().display()
+        root = graspsim::assets::asset_root().display()
     );
     let err = Model::from_xml_str(&xml, "tiny-stack.xml").err().expect("must not load");
     assert!(err.to_string().contains("tiny-stack.xml") && err.to_string().contains("Stack overflow"), "{err}");

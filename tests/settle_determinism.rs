@@ -3,14 +3,14 @@
 use std::path::Path;
 
 use graspsim::nets::{Backend, NetGraspSource};
-use graspsim::scenes::{Scene, SceneOptions};
+use graspsim::scenes::{World, SceneOptions};
 
 const SEEDS: [(u64, usize); 3] = [(200, 6), (201, 6), (202, 12)];
 const SHIPPED: [(&str, &str); 3] = [("ggcnn", "weights/ggcnn.bpk"), ("ggcnn2", "weights/ggcnn2.bpk"), ("hggcnn-s", "weights/hggcnn-s.bpk")];
 
 /// Every bit of the settled state that the next trial starts from.
 fn settled_bits(seed: u64, objects: usize) -> Vec<u64> {
-    let s = Scene::generate("clutter", seed, &SceneOptions { objects: Some(objects), ..Default::default() })
+    let s = World::generate("clutter", seed, &SceneOptions { objects: Some(objects), ..Default::default() })
         .unwrap_or_else(|e| panic!("clutter seed {seed}, {objects} tools: {e}"));
     let d = &s.data;
     [d.qpos(), d.qvel(), d.qacc_warmstart(), d.ctrl(), &[d.time()]].iter().flat_map(|v| v.iter().map(|x| x.to_bits())).collect()

@@ -11,7 +11,7 @@
 use std::sync::Arc;
 
 use graspsim::mujoco::{Data, Model, ObjKind};
-use graspsim::scene::asset_root;
+use graspsim::assets::asset_root;
 use graspsim::tools::{self, Tool};
 
 fn rig_xml(t: &Tool) -> String {

@@ -8,7 +8,7 @@ use graspsim::robot::{top_down_rotation, HOME_Q};
 use graspsim::scenes::cli::SceneSource;
 use graspsim::robot::gripper::GRASP_TCP_ABOVE_FLOOR;
 use graspsim::trial::judge::held_object;
-use graspsim::trial::World;
+use graspsim::scenes::World;
 use nalgebra::{Point3, Quaternion, UnitQuaternion, Vector3};
 
 /// Pick at (x, y) with the fingers closing along `yaw`: approach, descend, close, lift 10 cm,
@@ -54,7 +54,7 @@ fn every_tool_type_is_graspable_by_the_2f85() {
                 let dir = pose * Vector3::new(h.yaw_rad.cos(), h.yaw_rad.sin(), 0.0);
                 let yaw = dir.y.atan2(dir.x) + dyaw;
                 let opening = (h.width_mm * 1e-3 + 0.02).min(graspsim::robot::MAX_OPENING);
-                let mut world = World::new(start.model.clone(), start.data.clone(), start.objects.clone(), start.drop_xy).unwrap();
+                let mut world = start.try_clone().unwrap();
                 if scripted_pick(&mut world, c.x, c.y, yaw, opening) {
                     found = Some((shift_mm, dyaw));
                     break 'search;

@@ -96,7 +96,7 @@ fn every_tool_file_loads_in_stock_mujoco_with_its_indexed_mass() {
     let index = tools::load_index().unwrap();
     assert_eq!(index.len(), tools::catalog().len());
     for i in &index {
-        let path = graspsim::scene::asset_root().join(&i.file);
+        let path = graspsim::assets::asset_root().join(&i.file);
         let m = Model::from_file(&path).unwrap_or_else(|e| panic!("{e}"));
         let b = m.id(ObjKind::Body, &i.name).unwrap();
         assert_eq!(m.ngeom(), i.n_geoms);

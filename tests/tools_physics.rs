@@ -2,8 +2,12 @@
 //! and the depth camera sees each tool's specified thickness.
 use graspsim::robot::camera::Renderer;
 use graspsim::mujoco::ObjKind;
-use graspsim::scenes::{table_penetration, Placement, Scene, SceneSpec, TOP_CAMERA};
+use graspsim::scenes::{Generated, table_penetration, Placement, World, SceneSpec, TOP_CAMERA};
 use graspsim::tools::{self, Split, ToolKind};
+
+fn gen(w: &World) -> &Generated {
+    w.generated.as_ref().expect("a generated scene")
+}
 
 /// Drop 12 tools (alternately face up and face down) from 2 cm onto the table in a 3 x 4
 /// grid, simulate 2 s with no help (no speed caps), check every one is at rest on the table.
@@ -18,7 +22,7 @@ fn settle_chunk(chunk: usize) {
     // The clutter kind's contact buffers (nconmax 2000): flat tools touch the table with
     // many box faces.
     let spec = SceneSpec { scene: "clutter".into(), seed: 0, split: Split::Seen, objects, randomise: None };
-    let mut s = Scene::build(spec).unwrap();
+    let mut s = World::build(spec).unwrap();
     let steps = (2.0 / s.model.timestep()).round() as usize;
     for _ in 0..steps {
         s.step_held().unwrap_or_else(|e| panic!("chunk {chunk}: {e}"));
@@ -27,20 +31,20 @@ fn settle_chunk(chunk: usize) {
     for (i, o) in s.objects.iter().enumerate() {
         let v = &s.data.qvel()[o.dof_adr..o.dof_adr + 3];
         let speed = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
-        assert!(speed < 1e-3, "{}: still moving at {:.2} mm/s after 2 s", o.tool, speed * 1e3);
-        assert!(pen[i] < 1e-3, "{}: penetrates the table by {:.3} mm", o.tool, pen[i] * 1e3);
-        assert!(pen[i] > 0.0, "{}: not touching the table", o.tool);
+        assert!(speed < 1e-3, "{}: still moving at {:.2} mm/s after 2 s", o.kind, speed * 1e3);
+        assert!(pen[i] < 1e-3, "{}: penetrates the table by {:.3} mm", o.kind, pen[i] * 1e3);
+        assert!(pen[i] > 0.0, "{}: not touching the table", o.kind);
         let p = s.object_pos(i);
         // Resting on the table, nothing fell through: face up, the body frame (the flat
         // underside) lies on z = 0; face down it is no higher than the tool's thickness.
-        let t = tools::find(&o.tool).unwrap();
+        let t = tools::find(&o.kind).unwrap();
         if i % 2 == 0 {
-            assert!(p[2].abs() < 1e-3, "{}: body at z = {:.4}", o.tool, p[2]);
+            assert!(p[2].abs() < 1e-3, "{}: body at z = {:.4}", o.kind, p[2]);
         } else {
-            assert!(p[2] > -1e-3 && p[2] < t.thickness_mm() * 1e-3 + 1e-3, "{}: body at z = {:.4}", o.tool, p[2]);
+            assert!(p[2] > -1e-3 && p[2] < t.thickness_mm() * 1e-3 + 1e-3, "{}: body at z = {:.4}", o.kind, p[2]);
         }
-        let start = &s.spec.objects[i].pos;
-        assert!((p[0] - start[0]).hypot(p[1] - start[1]) < 0.02, "{} slid away", o.tool);
+        let start = &gen(&s).spec.objects[i].pos;
+        assert!((p[0] - start[0]).hypot(p[1] - start[1]) < 0.02, "{} slid away", o.kind);
     }
 }
 
@@ -71,7 +75,7 @@ fn depth_camera_sees_thickness_of_every_type() {
             objects: vec![Placement::flat("tool", &t, [0.5, 0.0], 0.3, false, 0.001)],
             randomise: None,
         };
-        let mut s = Scene::build(spec).unwrap();
+        let mut s = World::build(spec).unwrap();
         assert!(s.settle().unwrap().settled, "{} did not settle", t.name);
         // One renderer per model (it holds a copy of the model).
         let mut r = Renderer::new(&s.model, 480, 480).unwrap();

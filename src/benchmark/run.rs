@@ -159,7 +159,7 @@ pub fn write_report(suite: &Suite, dir: &Path) -> Result<Vec<PathBuf>, String> {
         .unwrap();
     }
     writeln!(o, "| | |\n|---|---|").unwrap();
-    let root = crate::scene::asset_root();
+    let root = crate::assets::asset_root();
     let suite_file = suite.path.strip_prefix(&root).unwrap_or(&suite.path);
     writeln!(o, "| suite | `{}` ({}) |", suite_file.display(), suite.hash).unwrap();
     let range = if manifest.is_dev() { suite.development_seeds } else { suite.test_seeds };

@@ -93,7 +93,7 @@ pub struct Suite {
 
 /// Where suites live: `benchmarks/` of the source tree.
 pub fn suites_dir() -> PathBuf {
-    crate::scene::asset_root().join("benchmarks")
+    crate::assets::asset_root().join("benchmarks")
 }
 
 /// The suite files there, by name.

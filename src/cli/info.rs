@@ -2,7 +2,7 @@ use clap::Args;
 
 use super::CliResult;
 use crate::mujoco::{Model, ObjKind};
-use crate::scene;
+use crate::assets;
 
 #[derive(Args, Debug)]
 pub struct InfoArgs {
@@ -16,13 +16,13 @@ pub struct InfoArgs {
 
 pub fn run(args: &InfoArgs) -> CliResult {
     if args.list {
-        for (name, what) in scene::FILE_SCENES {
+        for (name, what) in assets::FILE_SCENES {
             println!("{name:<10} {what}");
         }
         return Ok(());
     }
     let name = args.scene.as_deref().unwrap_or_default();
-    let model = scene::load_scene(name)?;
+    let model = assets::load_scene(name)?;
     println!("scene {name}: MuJoCo {}, timestep {} s, nq {}, nv {}", crate::mujoco::version(), model.timestep(), model.nq(), model.nv());
     print_names(&model, ObjKind::Body, "bodies");
     print_names(&model, ObjKind::Joint, "joints");

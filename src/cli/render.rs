@@ -7,7 +7,7 @@ use serde_json::json;
 use super::CliResult;
 use crate::robot::camera::{Renderer, DEFAULT_SIZE, WRIST_CAMERA};
 use crate::images;
-use crate::trial::World;
+use crate::scenes::World;
 
 #[derive(Args, Debug)]
 pub struct RenderArgs {
@@ -37,7 +37,7 @@ pub fn run(args: &RenderArgs) -> CliResult {
     let exact = renderer.render(&mut world.data, &args.camera)?;
     let ids = if sensor.needs_geom_ids() { Some(renderer.render_geom_ids(&mut world.data, &args.camera)?) } else { None };
     let mut frame = sensor.observe(&exact, ids.as_deref(), crate::sensor::frame_seed(args.src.seed, 0));
-    if let Some(r) = &world.randomisation {
+    if let Some(r) = world.randomisation() {
         frame.pose *= r.camera_error().inverse(); // the pose the robot believes
     }
     fs::create_dir_all(&args.out).map_err(|e| format!("{}: {e}", args.out.display()))?;

@@ -28,7 +28,8 @@ use crate::scenes::cli::SceneSource;
 use crate::tools::Split;
 use crate::sensor::SensorSpec;
 use crate::trial::sensing::WristSensing;
-use crate::trial::{run_attempt, AttemptConfig, World};
+use crate::scenes::World;
+use crate::trial::{run_attempt, AttemptConfig};
 
 /// Side of the rendered images.
 pub const SIDE: usize = 300;

@@ -5,7 +5,7 @@ use std::sync::Arc;
 
 use clap::Args;
 
-use super::{Scene, SceneOptions, ScenesError, GENERATED_SCENES, TOP_CAMERA};
+use super::{SceneOptions, ScenesError, World, GENERATED_SCENES, TOP_CAMERA};
 use crate::robot::camera::Renderer;
 use crate::mujoco::{Data, Model};
 use crate::tools::Split;
@@ -72,25 +72,27 @@ pub fn is_generated(scene: &str) -> bool {
     GENERATED_SCENES.iter().any(|(n, _)| *n == scene)
 }
 
-/// Build (and settle) or restore the scene a source names. Validates the flags first.
-pub fn open(src: &SceneSource) -> Result<Scene, ScenesError> {
+/// Build (and settle) or restore the generated scene a source names, the robot at the hold
+/// pose it settled in. Validates the flags first.
+pub fn open(src: &SceneSource) -> Result<World, ScenesError> {
     if let Some(p) = &src.load {
-        return Scene::load(p);
+        return World::load(p);
     }
     if !is_generated(&src.scene) {
         let mut known: Vec<&str> = GENERATED_SCENES.iter().map(|(n, _)| *n).collect();
-        known.extend(crate::scene::scene_names());
+        known.extend(crate::assets::scene_names());
         return Err(ScenesError::UnknownScene(src.scene.clone(), known.join(", ")));
     }
     let opts = SceneOptions { objects: src.objects, tool: src.tool.clone(), split: src.split, randomise: src.randomise };
-    Scene::generate(&src.scene, src.seed, &opts)
+    World::generate(&src.scene, src.seed, &opts)
 }
 
 /// `sim scene`: build/settle or load, optionally save; returns the summary to print.
 pub fn run_scene(args: &SceneArgs) -> Result<String, ScenesError> {
     let s = open(&args.src)?;
+    let g = s.generated.as_ref().ok_or(ScenesError::NotGenerated)?;
     if let Some(p) = &args.xml {
-        std::fs::write(p, &s.xml).map_err(|e| super::file_err(p, e))?;
+        std::fs::write(p, &g.xml).map_err(|e| super::file_err(p, e))?;
     }
     if let Some(p) = &args.save {
         s.save(p)?;
@@ -98,8 +100,8 @@ pub fn run_scene(args: &SceneArgs) -> Result<String, ScenesError> {
     let mut out = String::new();
     if args.json {
         let v = serde_json::json!({
-            "scene": s.spec.scene, "seed": s.spec.seed, "split": s.spec.split,
-            "settle": s.report, "objects": s.state().settled, "buffers": s.data.buffer_use(),
+            "scene": g.spec.scene, "seed": g.spec.seed, "split": g.spec.split,
+            "settle": g.settle, "objects": s.state()?.settled, "buffers": s.data.buffer_use(),
             "capacity": { "contacts": s.model.nconmax(), "constraints": s.model.njmax(), "stack": s.model.nstack() },
         });
         out.push_str(&serde_json::to_string_pretty(&v).unwrap());
@@ -108,14 +110,14 @@ pub fn run_scene(args: &SceneArgs) -> Result<String, ScenesError> {
     }
     out.push_str(&format!(
         "scene {} seed {} ({} split): {} tools, t = {:.3} s, {} contacts\n",
-        s.spec.scene,
-        s.spec.seed,
-        s.spec.split,
+        g.spec.scene,
+        g.spec.seed,
+        g.spec.split,
         s.objects.len(),
         s.data.time(),
         s.data.ncon()
     ));
-    if let Some(r) = &s.report {
+    if let Some(r) = &g.settle {
         out.push_str(&format!(
             "settled in {:.3} s simulated ({} steps, {:.2} s wall, {:.0} steps/s); max speed {:.2e} m/s\n",
             r.sim_time_s, r.steps, r.wall_s, r.steps_per_s, r.max_lin_speed
@@ -137,7 +139,7 @@ pub fn run_scene(args: &SceneArgs) -> Result<String, ScenesError> {
         let up = super::object_up(&s, i);
         out.push_str(&format!(
             "  {:<30} at ({:.4}, {:.4}, {:.4}) {}\n",
-            o.instance,
+            o.name,
             p[0],
             p[1],
             p[2],
@@ -155,10 +157,11 @@ pub fn run_scene(args: &SceneArgs) -> Result<String, ScenesError> {
 pub fn run_render(args: &RenderArgs) -> Result<Vec<PathBuf>, ScenesError> {
     let (model, mut data, tag): (Arc<Model>, Data, String) = if args.src.load.is_some() || is_generated(&args.src.scene) {
         let s = open(&args.src)?;
-        let tag = format!("{}_seed{}", s.spec.scene, s.spec.seed);
+        let spec = &s.generated.as_ref().ok_or(ScenesError::NotGenerated)?.spec;
+        let tag = format!("{}_seed{}", spec.scene, spec.seed);
         (s.model.clone(), s.data, tag)
     } else {
-        let m = crate::scene::load_scene(&args.src.scene)?;
+        let m = crate::assets::load_scene(&args.src.scene)?;
         let m = Arc::new(m);
         let mut d = Data::new(m.clone())?;
         d.forward()?;

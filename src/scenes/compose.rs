@@ -1,6 +1,6 @@
 //! A layout composed into MJCF text with the table, robot, bin and cameras.
 
-use crate::scene::asset_root;
+use crate::assets::asset_root;
 use crate::tools;
 use std::fmt::Write;
 

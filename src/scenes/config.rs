@@ -3,7 +3,7 @@
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
-use crate::scene::asset_root;
+use crate::assets::asset_root;
 use crate::tools::Split;
 
 use super::*;

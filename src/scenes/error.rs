@@ -4,7 +4,6 @@ use std::path::Path;
 use crate::mujoco::MjError;
 use crate::tools::Split;
 
-
 #[derive(Debug, thiserror::Error)]
 pub enum ScenesError {
     #[error("--objects {0}: must be {1}..={2}")]
@@ -17,17 +16,19 @@ pub enum ScenesError {
     UnknownScene(String, String),
     #[error("{path}: {why}")]
     File { path: String, why: String },
+    #[error("only a generated scene (single, clutter) can be settled or saved")]
+    NotGenerated,
     #[error("scene did not settle within {0} s")]
     NotSettled(f64),
     #[error(transparent)]
     Mujoco(#[from] MjError),
 }
 
-impl From<crate::scene::SceneError> for ScenesError {
-    fn from(e: crate::scene::SceneError) -> Self {
+impl From<crate::assets::SceneError> for ScenesError {
+    fn from(e: crate::assets::SceneError) -> Self {
         match e {
-            crate::scene::SceneError::Unknown(n, k) => ScenesError::UnknownScene(n, format!("single, clutter, {k}")),
-            crate::scene::SceneError::Mujoco(e) => ScenesError::Mujoco(e),
+            crate::assets::SceneError::Unknown(n, k) => ScenesError::UnknownScene(n, format!("single, clutter, {k}")),
+            crate::assets::SceneError::Mujoco(e) => ScenesError::Mujoco(e),
         }
     }
 }

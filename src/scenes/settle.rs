@@ -5,7 +5,7 @@ use crate::mujoco::MjError;
 
 use super::*;
 
-impl Scene {
+impl World {
     /// Largest linear (m/s) and angular (rad/s) speed of any tool.
     pub fn max_speeds(&self) -> (f64, f64) {
         let v = self.data.qvel();
@@ -19,15 +19,9 @@ impl Scene {
         (lin, ang)
     }
 
-    /// One physics step with the robot held in place.
-    pub fn step_held(&mut self) -> Result<(), MjError> {
-        self.apply_hold();
-        self.data.step()
-    }
-
     /// Scale down any tool velocity above the settle caps.
-    pub fn cap_speeds(&mut self) {
-        let (vmax, wmax) = (self.settle_cfg.max_lin_speed, self.settle_cfg.max_ang_speed);
+    fn cap_speeds(&mut self, c: &SettleCfg) {
+        let (vmax, wmax) = (c.max_lin_speed, c.max_ang_speed);
         let adrs: Vec<usize> = self.objects.iter().map(|o| o.dof_adr).collect();
         let v = self.data.qvel_mut();
         for a in adrs {
@@ -42,10 +36,10 @@ impl Scene {
         }
     }
 
-    /// Step (robot held) until every tool has been slower than the thresholds for `hold_s`,
+    /// Step a generated scene (robot held) until every tool has been slower than the thresholds for `hold_s`,
     /// or `max_s` of simulated time has passed.
     pub fn settle(&mut self) -> Result<SettleReport, ScenesError> {
-        let c = self.settle_cfg.clone();
+        let c = self.generated.as_ref().ok_or(ScenesError::NotGenerated)?.settle_cfg.clone();
         let dt = self.model.timestep();
         let hold_steps = (c.hold_s / dt).round() as usize;
         let max_steps = (c.max_s / dt).round() as usize;
@@ -56,7 +50,7 @@ impl Scene {
         let mut settled = false;
         while steps < max_steps {
             self.step_held()?;
-            self.cap_speeds();
+            self.cap_speeds(&c);
             steps += 1;
             let (lin, ang) = self.max_speeds();
             quiet = if lin < c.lin_speed && ang < c.ang_speed { quiet + 1 } else { 0 };
@@ -79,13 +73,16 @@ impl Scene {
             max_ang_speed: ang,
             ncon: self.data.ncon(),
         };
-        self.report = Some(r.clone());
+        if let Some(g) = &mut self.generated {
+            g.settle = Some(r.clone());
+        }
         Ok(r)
     }
 
-    /// `mj_forward`, repeated until it no longer changes qpos. MuJoCo renormalises the free
-    /// joints' quaternions in place, and renormalising is not idempotent in the last bit;
-    /// a state at the fixed point restores bit for bit (see `restore`).
+    /// `mj_forward`, repeated until it no longer changes qpos, at most 8 times. MuJoCo
+    /// renormalises the free joints' quaternions in place on every pass, not idempotently in
+    /// the last bit, so in practice all 8 run (measured on single seed 10); `restore` therefore
+    /// writes the saved qpos back after its own `mj_forward`.
     pub fn forward_fixed(&mut self) -> Result<(), MjError> {
         for _ in 0..8 {
             let before: Vec<u64> = self.data.qpos().iter().map(|x| x.to_bits()).collect();

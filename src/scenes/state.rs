@@ -45,55 +45,56 @@ fn unhex(v: &[String]) -> Result<Vec<f64>, String> {
         .collect()
 }
 
-impl Scene {
-    /// The full simulation state, bit-exact.
-    pub fn state(&self) -> SavedState {
+impl World {
+    /// A generated scene's full simulation state, bit-exact.
+    pub fn state(&self) -> Result<SavedState, ScenesError> {
+        let g = self.generated.as_ref().ok_or(ScenesError::NotGenerated)?;
         let mut objects = Vec::new();
         for (i, o) in self.objects.iter().enumerate() {
             let q = &self.data.qpos()[o.qpos_adr..o.qpos_adr + 7];
             objects.push(SettledPose {
-                instance: o.instance.clone(),
-                tool: o.tool.clone(),
+                instance: o.name.clone(),
+                tool: o.kind.clone(),
                 pos: self.object_pos(i),
                 quat: [q[3], q[4], q[5], q[6]],
             });
         }
-        SavedState {
+        Ok(SavedState {
             format: STATE_FORMAT.into(),
-            spec: self.spec.clone(),
+            spec: g.spec.clone(),
             settled: objects,
             time: hex(&[self.data.time()]).remove(0),
             qpos: hex(self.data.qpos()),
             qvel: hex(self.data.qvel()),
             ctrl: hex(self.data.ctrl()),
             qacc_warmstart: hex(self.data.qacc_warmstart()),
-        }
+        })
     }
 
     /// Write the state as JSON.
     pub fn save(&self, path: &Path) -> Result<(), ScenesError> {
-        let mut text = serde_json::to_string_pretty(&self.state()).map_err(|e| file_err(path, e))?;
+        let mut text = serde_json::to_string_pretty(&self.state()?).map_err(|e| file_err(path, e))?;
         text.push('\n');
         std::fs::write(path, text).map_err(|e| file_err(path, e))
     }
 
     /// Rebuild the scene a state file describes and restore its exact state.
-    pub fn load(path: &Path) -> Result<Scene, ScenesError> {
+    pub fn load(path: &Path) -> Result<World, ScenesError> {
         let text = std::fs::read_to_string(path).map_err(|e| file_err(path, e))?;
         let st: SavedState = serde_json::from_str(&text).map_err(|e| file_err(path, e))?;
-        Scene::restore(&st).map_err(|e| match e {
+        World::restore(&st).map_err(|e| match e {
             ScenesError::File { .. } => e,
             other => file_err(path, other),
         })
     }
 
     /// Rebuild from a state (see `load`).
-    pub fn restore(st: &SavedState) -> Result<Scene, ScenesError> {
+    pub fn restore(st: &SavedState) -> Result<World, ScenesError> {
         let bad = |why: String| ScenesError::File { path: "state".into(), why };
         if st.format != STATE_FORMAT {
             return Err(bad(format!("format '{}' is not '{STATE_FORMAT}'", st.format)));
         }
-        let mut s = Scene::build(st.spec.clone())?;
+        let mut s = World::build(st.spec.clone())?;
         let time = unhex(std::slice::from_ref(&st.time)).map_err(bad)?[0];
         let fill = |name: &str, dst: &mut [f64], src: &[String]| -> Result<(), ScenesError> {
             let v = unhex(src).map_err(|e| bad(format!("{name}: {e}")))?;

@@ -320,7 +320,7 @@ pub fn find(name: &str) -> Option<Tool> {
 
 /// Directory holding the generated tool files.
 pub fn tools_dir() -> PathBuf {
-    crate::scene::asset_root().join("models").join("tools")
+    crate::assets::asset_root().join("models").join("tools")
 }
 
 /// Everything `sim tools generate` writes, as (file name, contents), in a fixed order.

@@ -10,7 +10,7 @@ use super::latency::Latency;
 use super::report::{Attempt, Cause, Reason, StepTimes};
 use super::judge::{held_object, nearest_object, robot_collides, stall_cause};
 use super::sensing::WristSensing;
-use super::world::World;
+use crate::scenes::World;
 use crate::robot::camera::Frame;
 use crate::control::{gripper_yaw, nearest_gripper_yaw, ControllerConfig, ResolvedRate, TopDownPose};
 use crate::grasp::colour_seg::HeightSource;

@@ -5,7 +5,7 @@
 use nalgebra::Point3;
 
 use super::report::Cause;
-use super::world::World;
+use crate::scenes::World;
 use crate::grasp::world_grasp::WorldGrasp;
 
 /// Why a stalled approach stalled: a finger or pad pressing on something that is not the robot

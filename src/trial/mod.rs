@@ -8,9 +8,7 @@ pub mod report;
 pub mod request;
 pub mod run;
 pub mod sensing;
-pub mod world;
 
 pub use attempt::{run_attempt, AttemptConfig};
 pub use report::{Attempt, Reason, StepTimes, TrialResult};
 pub use run::{run_trial, TrialSpec};
-pub use world::{World, WorldObject};

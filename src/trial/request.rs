@@ -4,7 +4,8 @@ use std::path::PathBuf;
 
 use clap::Args;
 
-use super::{run_trial, AttemptConfig, TrialResult, TrialSpec, World};
+use super::{run_trial, AttemptConfig, TrialResult, TrialSpec};
+use crate::scenes::World;
 use crate::grasp::colour_seg::HeightSource;
 use crate::grasp::oracle::Oracle;
 use crate::grasp::placement::Placement;

@@ -6,7 +6,7 @@ use super::attempt::{run_attempt, AttemptConfig};
 use super::judge::on_table;
 use super::report::TrialResult;
 use super::sensing::WristSensing;
-use super::world::World;
+use crate::scenes::World;
 use crate::control::{gripper_yaw, ResolvedRate, TopDownPose};
 use crate::grasp::source::Source;
 use crate::control::motion::move_joints;
@@ -76,13 +76,13 @@ pub fn run_trial(world: &mut World, source: &mut Source, spec: &TrialSpec) -> Re
         scene: spec.scene.into(),
         seed: spec.seed,
         grasp: source.name().into(),
-        split: world.split,
+        split: world.split(),
         open_loop: spec.attempt.open_loop,
         move_object: spec.attempt.move_object.is_some(),
         placement: spec.attempt.placement,
         sensor: spec.attempt.sensor.name.clone(),
         height: spec.attempt.height,
-        randomisation: world.randomisation.clone(),
+        randomisation: world.randomisation().cloned(),
         objects: on_table_at_start,
         cleared,
         attempts,

@@ -1,6 +1,6 @@
 //! The wrist camera as a trial sees it: render exactly, then pass the frame through the
 //! sensor model; ground truth (exact depth, segmentation) only for sources that ask.
-use super::world::World;
+use crate::scenes::World;
 use crate::robot::camera::{Frame, Renderer, WRIST_CAMERA};
 use crate::mujoco::MjError;
 use crate::sensor::{frame_seed, Sensor, SensorSpec};
@@ -28,7 +28,7 @@ impl WristSensing {
     /// `seed` (the trial's) seeds every frame's draws, frame k of the trial with `frame_seed(seed, k)`.
     pub fn new(world: &World, spec: &SensorSpec, size: usize, seed: u64) -> Result<WristSensing, MjError> {
         let renderer = Renderer::new(&world.model, size, size)?;
-        let mount_error = world.randomisation.as_ref().map(|r| r.camera_error());
+        let mount_error = world.randomisation().map(|r| r.camera_error());
         Ok(WristSensing { renderer, sensor: Sensor::new(spec.clone(), &world.model), seed, frames: 0, mount_error })
     }
 

@@ -2,7 +2,7 @@
 use std::sync::Arc;
 
 use graspsim::mujoco::{Data, Model};
-use graspsim::scene::asset_root;
+use graspsim::assets::asset_root;
 
 /// An MJCF scene with the shared table + robot and extra world-body XML, compiled from memory.
 pub fn scene_with(extra_worldbody: &str) -> Arc<Model> {

@@ -42,3 +42,51 @@ fn the_robot_believes_the_nominal_camera_mounting() {
     assert!((believed_true.translation.vector - c.exact.pose.translation.vector).norm() < 1e-9);
     assert!((c.frame.pose.translation.vector - c.exact.pose.translation.vector).norm() > 1e-4, "the mounting error moved the camera");
 }
+
+const W: usize = 160;
+
+/// Brightness (max of R, G, B) of each pixel of a top-down render that shows the table (None
+/// elsewhere), row by row, `W` wide.
+fn table_pixels(w: &mut World) -> Vec<Option<f32>> {
+    use graspsim::mujoco::ObjKind;
+    use graspsim::robot::camera::Renderer;
+    let mut r = Renderer::new(&w.model, W, 120).unwrap();
+    let f = r.render(&mut w.data, graspsim::scenes::TOP_CAMERA).unwrap();
+    let ids = r.render_geom_ids(&mut w.data, graspsim::scenes::TOP_CAMERA).unwrap();
+    let table = w.model.id(ObjKind::Geom, "table").unwrap() as i32;
+    ids.iter()
+        .enumerate()
+        .map(|(i, &g)| {
+            (g == table).then(|| *f.rgb[3 * i..3 * i + 3].iter().max().unwrap() as f32 / 255.0)
+        })
+        .collect()
+}
+
+/// Mean brightness range inside 8 × 8 blocks of table pixels: near zero for a flat colour under
+/// smooth lighting, a good part of the contrast for a pattern of millimetres.
+fn texture_range(px: &[Option<f32>]) -> f32 {
+    let rows = px.len() / W;
+    let mut ranges = Vec::new();
+    for by in (0..rows - 8).step_by(8) {
+        for bx in (0..W - 8).step_by(8) {
+            let block: Option<Vec<f32>> = (0..64).map(|k| px[(by + k / 8) * W + bx + k % 8]).collect();
+            if let Some(b) = block {
+                ranges.push(b.iter().cloned().fold(f32::MIN, f32::max) - b.iter().cloned().fold(f32::MAX, f32::min));
+            }
+        }
+    }
+    ranges.iter().sum::<f32>() / ranges.len() as f32
+}
+
+#[test]
+fn a_randomised_table_is_textured() {
+    for seed in 21..=26 {
+        let plain = texture_range(&table_pixels(&mut open(seed, false)));
+        let mut w = open(seed, true);
+        let t = w.randomisation().unwrap().table_texture.clone().expect("a texture is drawn");
+        let textured = texture_range(&table_pixels(&mut w));
+        eprintln!("seed {seed}: brightness range in 8 px blocks: plain {plain:.4}, {:?} (contrast {:.2}, {:.1} mm) {textured:.4}", t.pattern, t.contrast, t.period_mm);
+        assert!(plain < 0.03, "seed {seed}: the plain table is one flat colour (range {plain})");
+        assert!(textured > plain + 0.05 * t.contrast, "seed {seed}: the texture shows (range {textured}, contrast {})", t.contrast);
+    }
+}

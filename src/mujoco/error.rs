@@ -9,6 +9,7 @@ pub enum ObjKind {
     Site,
     Camera,
     Actuator,
+    Texture,
 }
 
 impl ObjKind {
@@ -21,6 +22,7 @@ impl ObjKind {
             ObjKind::Site => mjOBJ_SITE,
             ObjKind::Camera => mjOBJ_CAMERA,
             ObjKind::Actuator => mjOBJ_ACTUATOR,
+            ObjKind::Texture => mjOBJ_TEXTURE,
         }) as i32
     }
 }
@@ -34,6 +36,7 @@ impl fmt::Display for ObjKind {
             ObjKind::Site => "site",
             ObjKind::Camera => "camera",
             ObjKind::Actuator => "actuator",
+            ObjKind::Texture => "texture",
         })
     }
 }

@@ -90,6 +90,7 @@ impl Model {
             ObjKind::Site => self.nsite(),
             ObjKind::Camera => self.ncam(),
             ObjKind::Actuator => self.nu(),
+            ObjKind::Texture => self.raw().ntex as usize,
         }
     }
 
@@ -115,6 +116,7 @@ impl Model {
             ObjKind::Site => m.name_siteadr,
             ObjKind::Camera => m.name_camadr,
             ObjKind::Actuator => m.name_actuatoradr,
+            ObjKind::Texture => m.name_texadr,
         };
         // SAFETY: the address table has count(kind) entries (id checked above), each an
         // offset of a NUL-terminated string inside m.names (nnames bytes).
@@ -199,6 +201,32 @@ impl Model {
         let n = self.nmat();
         // SAFETY: mat_reflectance holds nmat floats.
         unsafe { std::slice::from_raw_parts_mut(self.raw_mut().mat_reflectance, n) }
+    }
+    /// Per material: texture id (-1: none), uniform mapping flag, and 2D repeats (2 each).
+    pub fn mat_texture_mut(&mut self) -> (&mut [i32], &mut [u8], &mut [f32]) {
+        let n = self.nmat();
+        let m = self.raw_mut();
+        // SAFETY: mat_texid holds nmat ints, mat_texuniform nmat bytes and mat_texrepeat 2·nmat
+        // floats; the three arrays do not overlap.
+        unsafe {
+            (
+                std::slice::from_raw_parts_mut(m.mat_texid, n),
+                std::slice::from_raw_parts_mut(m.mat_texuniform, n),
+                std::slice::from_raw_parts_mut(m.mat_texrepeat, 2 * n),
+            )
+        }
+    }
+    /// One texture's width, height and RGB bytes (3 per texel, rows in order).
+    pub fn tex_rgb_mut(&mut self, tex: usize) -> (usize, usize, &mut [u8]) {
+        let m = self.raw_mut();
+        assert!(tex < m.ntex as usize, "texture {tex} of {}", m.ntex);
+        // SAFETY: tex < ntex (checked), so tex_width/height/adr have an entry for it, and the
+        // texture's 3·width·height bytes lie inside tex_rgb from tex_adr on.
+        unsafe {
+            let (w, h) = (*m.tex_width.add(tex) as usize, *m.tex_height.add(tex) as usize);
+            let adr = *m.tex_adr.add(tex) as usize;
+            (w, h, std::slice::from_raw_parts_mut(m.tex_rgb.add(adr), 3 * w * h))
+        }
     }
     /// Geom friction (sliding, torsional, rolling), 3 per geom.
     pub fn geom_friction_mut(&mut self) -> &mut [f64] {

@@ -18,6 +18,12 @@ pub fn compose(spec: &SceneSpec) -> Result<String, ScenesError> {
         writeln!(s, r#"  <include file="{}"/>"#, root.join(inc).display()).unwrap();
     }
     writeln!(s, r#"  <size nconmax="{}" njmax="{}"/>"#, cfg.size.nconmax, cfg.size.njmax).unwrap();
+    if spec.randomise.is_some() {
+        // White until domain randomisation paints it (see table_texture.rs).
+        let n = super::table_texture::TEXTURE_SIZE;
+        let name = super::table_texture::TABLE_TEXTURE;
+        writeln!(s, r#"  <asset><texture name="{name}" type="2d" builtin="flat" rgb1="1 1 1" width="{n}" height="{n}"/></asset>"#).unwrap();
+    }
     writeln!(s, "  <worldbody>").unwrap();
     for c in &cfg.cameras {
         writeln!(

@@ -13,6 +13,7 @@ mod layout;
 pub mod randomise;
 mod settle;
 mod state;
+pub mod table_texture;
 mod world;
 
 use nalgebra::{UnitQuaternion, Vector3};

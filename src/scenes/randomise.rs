@@ -1,4 +1,5 @@
-//! Domain randomisation (`--randomise`): lights, the tools' and the table's look, the wrist
+//! Domain randomisation (`--randomise`): lights, the tools' and the table's look (colour and
+//! surface texture, `table_texture.rs`), the wrist
 //! camera's mounting, and the tools' friction and mass, drawn from the scene's seed and applied
 //! to the compiled model before anything simulates or renders it. What was drawn is recorded.
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
@@ -8,6 +9,8 @@ use serde::{Deserialize, Serialize};
 
 use crate::robot::camera::WRIST_CAMERA;
 use crate::mujoco::{Model, ObjKind};
+
+use super::table_texture::{self, TableTexture};
 
 /// Ranges drawn from (uniformly).
 pub const LIGHT_TILT_DEG: f64 = 35.0;
@@ -43,6 +46,9 @@ pub struct Randomisation {
     /// Per tool, in the scene's order: sliding friction and mass (with inertia) multipliers.
     pub friction_scale: Vec<f64>,
     pub mass_scale: Vec<f64>,
+    /// The table's surface pattern (absent from results written before it was drawn).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub table_texture: Option<TableTexture>,
 }
 
 impl Randomisation {
@@ -85,6 +91,8 @@ pub fn apply(model: &mut Model, seed: u64, tool_bodies: &[usize]) -> Randomisati
     let camera_rotation_deg = [0, 1, 2].map(|_| rng.gen_range(-CAMERA_TILT_DEG..CAMERA_TILT_DEG));
     let friction_scale: Vec<f64> = tool_bodies.iter().map(|_| rng.gen_range(FRICTION_SCALE.0..FRICTION_SCALE.1)).collect();
     let mass_scale: Vec<f64> = tool_bodies.iter().map(|_| rng.gen_range(MASS_SCALE.0..MASS_SCALE.1)).collect();
+    // Drawn last, so that the draws above are what they were before textures existed.
+    let table_texture = Some(TableTexture::draw(&mut rng));
     let r = Randomisation {
         seed,
         light_dir,
@@ -96,6 +104,7 @@ pub fn apply(model: &mut Model, seed: u64, tool_bodies: &[usize]) -> Randomisati
         camera_rotation_deg,
         friction_scale,
         mass_scale,
+        table_texture,
     };
 
     for l in 0..model.nlight() {
@@ -112,6 +121,9 @@ pub fn apply(model: &mut Model, seed: u64, tool_bodies: &[usize]) -> Randomisati
         } else if table_mat == Some(m) {
             model.mat_rgba_mut()[4 * m as usize..4 * m as usize + 3].copy_from_slice(&r.table_rgb);
         }
+    }
+    if let (Some(m), Some(t)) = (table_mat, &r.table_texture) {
+        table_texture::paint(model, m as usize, t);
     }
     for (g, tool) in tool_of_geom.iter().enumerate() {
         if let Some(t) = tool {

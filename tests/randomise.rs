@@ -90,3 +90,30 @@ fn a_randomised_table_is_textured() {
         assert!(textured > plain + 0.05 * t.contrast, "seed {seed}: the texture shows (range {textured}, contrast {})", t.contrast);
     }
 }
+
+#[test]
+fn levelling_on_the_table_removes_the_mounting_errors_tilt_and_height() {
+    use graspsim::robot::table_calibration::level;
+    use graspsim::sensor::SensorSpec;
+    use graspsim::trial::sensing::WristSensing;
+    for seed in [5, 6, 7] {
+        let mut w = open(seed, true);
+        let mut cam = WristSensing::new(&w, &SensorSpec::resolve("d435").unwrap(), 300, seed).unwrap();
+        let c = cam.capture(&mut w, false).unwrap();
+        // Heights the believed pose gives the table (its top is z = 0): the mean reading of
+        // a 21 × 21 patch at each corner of the view, the worst of the four.
+        let table_z = |f: &graspsim::robot::camera::Frame| {
+            let corners = [(20, 20), (280, 20), (20, 280), (280, 280)];
+            let patch = |(u0, v0): (usize, usize)| {
+                let z: Vec<f64> = (0..21 * 21).filter_map(|k| f.deproject(u0 - 10 + k % 21, v0 - 10 + k / 21)).map(|p| p.z).collect();
+                (z.iter().sum::<f64>() / z.len() as f64).abs()
+            };
+            corners.into_iter().map(patch).fold(0.0, f64::max)
+        };
+        let (fixed, fit) = level(&c.frame).expect("the wrist camera sees the table");
+        let (before, after) = (table_z(&c.frame), table_z(&fixed));
+        eprintln!("seed {seed}: table corners off by {:.2} mm before, {:.2} mm after ({fit:?})", before * 1e3, after * 1e3);
+        assert!(after < 0.3e-3, "seed {seed}: the levelled table is {after} m off z = 0");
+        assert!(after < before, "seed {seed}: levelling made it worse ({before} → {after})");
+    }
+}

@@ -32,6 +32,7 @@ pub struct BatchConfig {
     pub open_loop: bool,
     pub move_object: bool,
     pub placement: crate::grasp::placement::Placement,
+    pub hand_eye: crate::trial::hand_eye::HandEye,
     pub sensor: crate::sensor::cli::SensorArgs,
     pub height: crate::grasp::colour_seg::HeightSource,
     pub randomise: bool,
@@ -59,6 +60,7 @@ impl BatchConfig {
             open_loop: false,
             move_object: false,
             placement: Default::default(),
+            hand_eye: Default::default(),
             sensor: Default::default(),
             height: Default::default(),
             randomise: false,
@@ -119,6 +121,7 @@ pub fn plan(cfg: &BatchConfig) -> Result<(Sweep, Vec<Weights>), String> {
         open_loop: cfg.open_loop,
         move_object: cfg.move_object,
         placement: cfg.placement,
+        hand_eye: cfg.hand_eye,
         sensor: cfg.sensor.identity()?,
         height: cfg.height,
         randomise: cfg.randomise,
@@ -222,7 +225,7 @@ fn run_one(sweep: &Sweep, weights: &[Weights], t: &TrialId, wall_limit_s: f64) -
     args.src.split = Some(sweep.split);
     args.src.objects = sweep.objects;
     args.weights = w.path().map(|p| p.to_path_buf());
-    args.options = TrialOptions { open_loop: sweep.open_loop, move_object: sweep.move_object, placement: sweep.placement };
+    args.options = TrialOptions { open_loop: sweep.open_loop, move_object: sweep.move_object, placement: sweep.placement, hand_eye: sweep.hand_eye };
     args.sensing.sensor = sweep.sensor_arg();
     args.height = sweep.height;
     args.src.randomise = sweep.randomise;
@@ -251,6 +254,7 @@ fn failed_result(sweep: &Sweep, net: &str, seed: u64) -> TrialResult {
         open_loop: sweep.open_loop,
         move_object: sweep.move_object,
         placement: sweep.placement,
+        hand_eye: sweep.hand_eye,
         sensor: sweep.sensor.clone(),
         height: sweep.height,
         randomisation: None,

@@ -6,6 +6,7 @@ use std::str::FromStr;
 use serde::{Deserialize, Serialize};
 
 use crate::grasp::placement::Placement;
+use crate::trial::hand_eye::HandEye;
 use crate::tools::Split;
 
 /// Bumped when the meaning of a sweep's fields or of its trial numbering changes.
@@ -46,6 +47,9 @@ pub struct Sweep {
     /// Domain randomisation (`--randomise`), drawn from each trial's seed.
     #[serde(default, skip_serializing_if = "std::ops::Not::not")]
     pub randomise: bool,
+    /// How far the robot trusts its camera's mounting (`--hand-eye`; absent: nominal).
+    #[serde(default, skip_serializing_if = "HandEye::is_nominal")]
+    pub hand_eye: HandEye,
 }
 
 fn is_depth(h: &crate::grasp::colour_seg::HeightSource) -> bool {

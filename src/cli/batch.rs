@@ -97,6 +97,7 @@ impl BatchArgs {
             open_loop: self.options.open_loop,
             move_object: self.options.move_object,
             placement: self.options.placement,
+            hand_eye: self.options.hand_eye,
             sensor: self.conditions.sensing.clone(),
             height: self.conditions.height,
             randomise: self.conditions.randomise,

@@ -6,6 +6,7 @@ use crate::mujoco::{Data, MjError, Model, ObjKind};
 
 pub mod camera;
 pub mod gripper;
+pub mod table_calibration;
 
 pub use gripper::MAX_OPENING;
 

@@ -9,9 +9,11 @@ use super::frames::save_frame;
 use super::latency::Latency;
 use super::report::{Attempt, Cause, Reason, StepTimes};
 use super::judge::{held_object, nearest_object, robot_collides, stall_cause};
-use super::sensing::WristSensing;
+use super::hand_eye::{HandEye, TOUCH_BACKOFF, TOUCH_FORCE, TOUCH_OVERTRAVEL};
+use super::sensing::{finger_force, WristSensing};
 use crate::scenes::World;
 use crate::robot::camera::Frame;
+use crate::robot::table_calibration;
 use crate::control::{gripper_yaw, nearest_gripper_yaw, ControllerConfig, ResolvedRate, TopDownPose};
 use crate::grasp::colour_seg::HeightSource;
 use crate::grasp::maps::PeakParams;
@@ -46,6 +48,8 @@ pub struct AttemptConfig {
     /// `timeout` (cause `wall_clock`), so a hang cannot stall a batch. Far above any normal
     /// attempt (seconds), so it never decides a result that a slower machine would not.
     pub wall_limit_s: f64,
+    /// How far the robot trusts its camera's mounting.
+    pub hand_eye: HandEye,
 }
 
 /// The default wall-clock guard per attempt, seconds.
@@ -65,6 +69,7 @@ impl Default for AttemptConfig {
             sensor: SensorSpec::resolve(crate::sensor::DEFAULT_SENSOR).expect("the shipped default sensor parses"),
             height: HeightSource::Depth,
             wall_limit_s: DEFAULT_WALL_LIMIT_S,
+            hand_eye: HandEye::Nominal,
         }
     }
 }
@@ -183,6 +188,9 @@ fn approach_and_grasp(
     let mut best_err = f64::INFINITY;
     let mut stalled_steps = 0;
     let wall_start = Instant::now();
+    let self_correct = cfg.hand_eye == HandEye::SelfCorrect;
+    let overtravel = if self_correct { TOUCH_OVERTRAVEL } else { 0.0 };
+    let mut hold_z = None;
 
     loop {
         clock.next_step();
@@ -199,7 +207,8 @@ fn approach_and_grasp(
         // Sense.
         let t = Instant::now();
         let capture = camera.capture(world, source.needs_truth() && !frozen)?;
-        let (frame, labels) = (&capture.frame, capture.labels.as_deref());
+        let levelled = if self_correct { table_calibration::level(&capture.frame).map(|(f, _)| f) } else { None };
+        let (frame, labels) = (levelled.as_ref().unwrap_or(&capture.frame), capture.labels.as_deref());
         Clock::add(&mut clock.times.render_ms, t);
 
         // Perceive: regenerate the grasp (closed loop), or predict once (open loop).
@@ -268,7 +277,7 @@ fn approach_and_grasp(
             }
         }
         let tcp = robot.tcp_position(&world.data);
-        let goal_z = g.floor_z + GRASP_TCP_ABOVE_FLOOR;
+        let goal_z = g.floor_z + GRASP_TCP_ABOVE_FLOOR - overtravel;
         let xy_err = ((tcp.x - g.position[0]).powi(2) + (tcp.y - g.position[1]).powi(2)).sqrt();
         let yaw = nearest_gripper_yaw(g.yaw, gripper_yaw(&robot, &world.data));
         let yaw_err = (yaw - gripper_yaw(&robot, &world.data)).abs();
@@ -295,6 +304,11 @@ fn approach_and_grasp(
         if robot_collides(world) {
             return fail(Reason::Collision, name_of(world, target_object), Some(g), "the arm or gripper body hit something");
         }
+        let aligned = xy_err < 0.0015 && yaw_err < 2f64.to_radians();
+        if self_correct && aligned && tcp.z < goal_z + overtravel + 0.005 && finger_force(world) > TOUCH_FORCE {
+            hold_z = Some(robot.tcp_position(&world.data).z + TOUCH_BACKOFF);
+            break;
+        }
         let at_goal = (tcp.z - goal_z).abs() < 0.0004 && xy_err < 0.0015 && yaw_err < 2f64.to_radians();
         if at_goal && tracking.position_error < 0.002 {
             break;
@@ -317,7 +331,8 @@ fn approach_and_grasp(
     }
 
     let g = target.expect("approach ends with a target");
-    close_lift_check(world, &mut ctl, g, target_object, clock)
+    let hold_z = hold_z.unwrap_or(g.floor_z + GRASP_TCP_ABOVE_FLOOR - overtravel);
+    close_lift_check(world, &mut ctl, g, hold_z, target_object, clock)
 }
 
 /// Moves the pushed object one control step's share of its shift and turn (kinematically,
@@ -343,11 +358,12 @@ fn apply_push(world: &mut World, p: &mut Push) {
     }
 }
 
-fn close_lift_check(world: &mut World, ctl: &mut ResolvedRate, g: WorldGrasp, target_object: Option<usize>, clock: &mut Clock) -> Result<Outcome, MjError> {
+/// Close at TCP height `hold_z`, lift, and judge.
+fn close_lift_check(world: &mut World, ctl: &mut ResolvedRate, g: WorldGrasp, hold_z: f64, target_object: Option<usize>, clock: &mut Clock) -> Result<Outcome, MjError> {
     clock.end_step();
     let robot = world.robot.clone();
     // Hold exactly at the grasp height (the approach stops within a fraction of a millimetre).
-    let here = Point3::new(g.position[0], g.position[1], g.floor_z + GRASP_TCP_ABOVE_FLOOR);
+    let here = Point3::new(g.position[0], g.position[1], hold_z);
     let yaw = gripper_yaw(&robot, &world.data);
     let hold = TopDownPose { position: here, yaw };
     let rate = ctl.config.rate_hz;

@@ -2,6 +2,7 @@
 //! frame, then closes, lifts, holds and is checked; in clutter, picked tools go to the bin.
 pub mod attempt;
 pub mod frames;
+pub mod hand_eye;
 pub mod judge;
 pub mod latency;
 pub mod report;

@@ -101,6 +101,9 @@ pub struct TrialResult {
     pub open_loop: bool,
     pub move_object: bool,
     pub placement: crate::grasp::placement::Placement,
+    /// How far the robot trusted its camera's mounting (absent: nominal).
+    #[serde(default, skip_serializing_if = "crate::trial::hand_eye::HandEye::is_nominal")]
+    pub hand_eye: crate::trial::hand_eye::HandEye,
     /// The wrist camera's sensor model (`ideal`: exact depth).
     pub sensor: String,
     /// Where grasp heights came from (`depth`, or `colour-seg`).

@@ -9,6 +9,7 @@ use crate::scenes::World;
 use crate::grasp::colour_seg::HeightSource;
 use crate::grasp::oracle::Oracle;
 use crate::grasp::placement::Placement;
+use super::hand_eye::HandEye;
 use crate::grasp::source::Source;
 
 /// How each attempt of a trial runs (shared by `sim run` and `sim batch`).
@@ -25,6 +26,10 @@ pub struct TrialOptions {
     /// published).
     #[arg(long, value_enum, default_value_t = Placement::PadFit)]
     pub placement: Placement,
+    /// How far the robot trusts its wrist camera's mounting: nominal, or self-correct (re-level
+    /// the camera on the table plane every frame, and descend until the fingers touch).
+    #[arg(long, value_enum, default_value_t = HandEye::Nominal)]
+    pub hand_eye: HandEye,
 }
 
 #[derive(Args, Debug)]
@@ -93,7 +98,7 @@ pub fn trial(args: &RunArgs) -> Result<TrialResult, Box<dyn std::error::Error>> 
         scene: &args.src.scene,
         seed: args.src.seed,
         clutter: world.objects.len() > 1,
-        attempt: AttemptConfig { open_loop: args.options.open_loop, move_object: args.options.move_object.then_some(args.src.seed), frames_dir: args.frames.clone(), placement: args.options.placement, sensor, height: args.height, wall_limit_s: args.wall_limit, ..Default::default() },
+        attempt: AttemptConfig { open_loop: args.options.open_loop, move_object: args.options.move_object.then_some(args.src.seed), frames_dir: args.frames.clone(), placement: args.options.placement, sensor, height: args.height, wall_limit_s: args.wall_limit, hand_eye: args.options.hand_eye, ..Default::default() },
     };
     Ok(run_trial(&mut world, &mut source, &spec)?)
 }

@@ -80,6 +80,7 @@ pub fn run_trial(world: &mut World, source: &mut Source, spec: &TrialSpec) -> Re
         open_loop: spec.attempt.open_loop,
         move_object: spec.attempt.move_object.is_some(),
         placement: spec.attempt.placement,
+        hand_eye: spec.attempt.hand_eye,
         sensor: spec.attempt.sensor.name.clone(),
         height: spec.attempt.height,
         randomisation: world.randomisation().cloned(),

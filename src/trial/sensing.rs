@@ -55,3 +55,18 @@ impl WristSensing {
         Ok(Capture { frame, exact, labels })
     }
 }
+
+/// What a wrist force sensor reads of the fingers' contacts: the summed normal force (N) of
+/// every contact between a finger or pad and something that is not the robot.
+pub fn finger_force(world: &World) -> f64 {
+    let robot = &world.robot;
+    let finger = |g: usize| robot.pad_geoms.contains(&g) || robot.finger_bodies.contains(&world.model.geom_body(g));
+    let foreign = |g: usize| !robot.owns_body(world.model.geom_body(g));
+    world
+        .data
+        .contacts()
+        .iter()
+        .filter(|c| (finger(c.geom1) && foreign(c.geom2)) || (finger(c.geom2) && foreign(c.geom1)))
+        .map(|c| c.force[0])
+        .sum()
+}

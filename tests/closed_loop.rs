@@ -184,3 +184,27 @@ fn an_unstable_simulation_ends_the_trial_as_unstable() {
     assert_eq!(a.reason, Some(Reason::Unstable), "{a:?}");
     assert!(a.detail.contains("unstable"), "{}", a.detail);
 }
+
+/// `--randomise` draws a hand–eye error the robot is not told about; `--hand-eye self-correct`
+/// (table levelling and a guarded descent) is what gets the grasps back. Measured on these
+/// development seeds (oracle, unseen tools, d435): nominal 3/12, self-correct 9/12 (p 0.75,
+/// σ 1.5). The floor of 6 is 2σ below 9; the measured gap of 6 has σ ≈ 2.1, so requiring 2
+/// leaves ~1.9σ.
+#[test]
+fn self_correct_survives_the_hand_eye_error_randomise_draws() {
+    use graspsim::trial::hand_eye::HandEye;
+    let randomised = |hand_eye: HandEye| {
+        move |a: &mut RunArgs| {
+            a.src.split = Some(graspsim::tools::Split::Unseen);
+            a.src.randomise = true;
+            a.sensing = graspsim::sensor::cli::SensorArgs { sensor: "d435".into() };
+            a.options.hand_eye = hand_eye;
+        }
+    };
+    let nominal = successes(&run_many(5000..5012, randomised(HandEye::Nominal)));
+    let corrected = run_many(5000..5012, randomised(HandEye::SelfCorrect));
+    assert!(corrected.iter().all(|r| r.hand_eye == HandEye::SelfCorrect && r.randomisation.is_some()));
+    let ok = successes(&corrected);
+    assert!(ok >= 6, "self-correct: {ok}/12 (measured 9/12)");
+    assert!(ok >= nominal + 2, "self-correct {ok}/12 vs nominal {nominal}/12 (measured 9 vs 3)");
+}

@@ -5,6 +5,7 @@
 use nalgebra::Point3;
 
 use super::report::Cause;
+use super::sensing::finger_contacts;
 use crate::scenes::World;
 use crate::grasp::world_grasp::WorldGrasp;
 
@@ -12,12 +13,7 @@ use crate::grasp::world_grasp::WorldGrasp;
 /// (more than 1 N), else an arm joint within twice the controller's blocking margin of a limit.
 pub fn stall_cause(world: &World, limit_margin: f64) -> Cause {
     let robot = &world.robot;
-    let finger = |g: usize| robot.pad_geoms.contains(&g) || robot.finger_bodies.contains(&world.model.geom_body(g));
-    let foreign = |g: usize| !robot.owns_body(world.model.geom_body(g));
-    let pressing = world.data.contacts().iter().any(|c| {
-        c.force[0] > 1.0 && ((finger(c.geom1) && foreign(c.geom2)) || (finger(c.geom2) && foreign(c.geom1)))
-    });
-    if pressing {
+    if finger_contacts(world).any(|c| c.force[0] > 1.0) {
         return Cause::FingerContact;
     }
     let q = robot.arm_q(&world.data);

@@ -2,7 +2,7 @@
 //! sensor model; ground truth (exact depth, segmentation) only for sources that ask.
 use crate::scenes::World;
 use crate::robot::camera::{Frame, Renderer, WRIST_CAMERA};
-use crate::mujoco::MjError;
+use crate::mujoco::{Contact, MjError};
 use crate::sensor::{frame_seed, Sensor, SensorSpec};
 
 pub struct WristSensing {
@@ -56,17 +56,15 @@ impl WristSensing {
     }
 }
 
-/// What a wrist force sensor reads of the fingers' contacts: the summed normal force (N) of
-/// every contact between a finger or pad and something that is not the robot.
-pub fn finger_force(world: &World) -> f64 {
+/// Contacts between a finger or pad and something that is not the robot.
+pub fn finger_contacts(world: &World) -> impl Iterator<Item = Contact> + '_ {
     let robot = &world.robot;
     let finger = |g: usize| robot.pad_geoms.contains(&g) || robot.finger_bodies.contains(&world.model.geom_body(g));
     let foreign = |g: usize| !robot.owns_body(world.model.geom_body(g));
-    world
-        .data
-        .contacts()
-        .iter()
-        .filter(|c| (finger(c.geom1) && foreign(c.geom2)) || (finger(c.geom2) && foreign(c.geom1)))
-        .map(|c| c.force[0])
-        .sum()
+    world.data.contacts().into_iter().filter(move |c| (finger(c.geom1) && foreign(c.geom2)) || (finger(c.geom2) && foreign(c.geom1)))
+}
+
+/// What a wrist force sensor reads of the fingers' contacts: their summed normal force, N.
+pub fn finger_force(world: &World) -> f64 {
+    finger_contacts(world).map(|c| c.force[0]).sum()
 }

@@ -277,7 +277,8 @@ fn approach_and_grasp(
             }
         }
         let tcp = robot.tcp_position(&world.data);
-        let goal_z = g.floor_z + GRASP_TCP_ABOVE_FLOOR - overtravel;
+        let depth_z = g.floor_z + GRASP_TCP_ABOVE_FLOOR;
+        let goal_z = depth_z - overtravel;
         let xy_err = ((tcp.x - g.position[0]).powi(2) + (tcp.y - g.position[1]).powi(2)).sqrt();
         let yaw = nearest_gripper_yaw(g.yaw, gripper_yaw(&robot, &world.data));
         let yaw_err = (yaw - gripper_yaw(&robot, &world.data)).abs();
@@ -305,11 +306,11 @@ fn approach_and_grasp(
             return fail(Reason::Collision, name_of(world, target_object), Some(g), "the arm or gripper body hit something");
         }
         let aligned = xy_err < 0.0015 && yaw_err < 2f64.to_radians();
-        if self_correct && aligned && tcp.z < goal_z + overtravel + 0.005 && finger_force(world) > TOUCH_FORCE {
+        if self_correct && aligned && tcp.z < depth_z + 0.005 && finger_force(world) > TOUCH_FORCE {
             hold_z = Some(robot.tcp_position(&world.data).z + TOUCH_BACKOFF);
             break;
         }
-        let at_goal = (tcp.z - goal_z).abs() < 0.0004 && xy_err < 0.0015 && yaw_err < 2f64.to_radians();
+        let at_goal = (tcp.z - goal_z).abs() < 0.0004 && aligned;
         if at_goal && tracking.position_error < 0.002 {
             break;
         }

@@ -93,7 +93,7 @@ fn a_randomised_table_is_textured() {
 
 #[test]
 fn levelling_on_the_table_removes_the_mounting_errors_tilt_and_height() {
-    use graspsim::robot::table_calibration::level;
+    use graspsim::robot::table_calibration::levelled_pose;
     use graspsim::sensor::SensorSpec;
     use graspsim::trial::sensing::WristSensing;
     for seed in [5, 6, 7] {
@@ -110,7 +110,8 @@ fn levelling_on_the_table_removes_the_mounting_errors_tilt_and_height() {
             };
             corners.into_iter().map(patch).fold(0.0, f64::max)
         };
-        let (fixed, fit) = level(&c.frame).expect("the wrist camera sees the table");
+        let (pose, fit) = levelled_pose(&c.frame).expect("the wrist camera sees the table");
+        let fixed = graspsim::robot::camera::Frame { pose, ..c.frame.clone() };
         let (before, after) = (table_z(&c.frame), table_z(&fixed));
         eprintln!("seed {seed}: table corners off by {:.2} mm before, {:.2} mm after ({fit:?})", before * 1e3, after * 1e3);
         assert!(after < 0.3e-3, "seed {seed}: the levelled table is {after} m off z = 0");

@@ -32,9 +32,9 @@ pub struct TableFit {
     pub table_share: f64,
 }
 
-/// The frame with its pose corrected so that the table it sees lies at z = 0, and the fit; None
-/// where the frame shows too little table to tell (then use the frame as it is).
-pub fn level(frame: &Frame) -> Option<(Frame, TableFit)> {
+/// The frame's pose corrected so that the table it sees lies at z = 0, and the fit; None where
+/// the frame shows too little table to tell (then keep the pose it has).
+pub fn levelled_pose(frame: &Frame) -> Option<(Isometry3<f64>, TableFit)> {
     let mut points = Vec::new();
     for v in (0..frame.height()).step_by(STRIDE) {
         for u in (0..frame.width()).step_by(STRIDE) {
@@ -71,8 +71,7 @@ pub fn level(frame: &Frame) -> Option<(Frame, TableFit)> {
     let foot_turned = cam + turn * (foot - cam);
     let about_cam = Isometry3::from_parts(Translation3::from(cam.coords - turn * cam.coords), turn);
     let lower = Isometry3::translation(0.0, 0.0, -foot_turned.z);
-    let corrected = Frame { pose: lower * about_cam * frame.pose, ..frame.clone() };
-    Some((corrected, TableFit { tilt_deg: tilt.to_degrees(), height_m: under, table_share: share }))
+    Some((lower * about_cam * frame.pose, TableFit { tilt_deg: tilt.to_degrees(), height_m: under, table_share: share }))
 }
 
 /// Least squares z = a + b·x + c·y over the points within `INLIER_M` of `plane`; None if too
@@ -118,7 +117,8 @@ mod tests {
         // The robot believes the camera 2 mm lower and tilted 0.8° about x.
         let error = Isometry3::from_parts(Translation3::new(0.0, 0.0, -0.002), UnitQuaternion::from_axis_angle(&Vector3::x_axis(), 0.8f64.to_radians()));
         let believed = Frame { pose: error * truth.pose, ..truth.clone() };
-        let (fixed, fit) = level(&believed).expect("the table fills the view");
+        let (pose, fit) = levelled_pose(&believed).expect("the table fills the view");
+        let fixed = Frame { pose, ..believed };
         assert!((fit.tilt_deg - 0.8).abs() < 0.05, "{fit:?}");
         // Every table pixel now deprojects onto z = 0, to a fraction of a millimetre.
         for (u, v) in [(5, 5), (115, 5), (5, 115), (115, 115), (60, 20)] {
@@ -132,10 +132,11 @@ mod tests {
     #[test]
     fn a_correct_pose_stays_put_and_a_view_without_table_is_left_alone() {
         let f = table_frame(0.3);
-        let (fixed, fit) = level(&f).unwrap();
+        let (pose, fit) = levelled_pose(&f).unwrap();
+        let fixed = Frame { pose, ..f.clone() };
         assert!(fit.tilt_deg < 1e-6 && fit.height_m.abs() < 1e-6, "{fit:?}");
         assert!((fixed.pose.translation.vector - f.pose.translation.vector).norm() < 1e-6);
         let blank = Frame { depth: vec![0.0; 120 * 120], ..f };
-        assert!(level(&blank).is_none());
+        assert!(levelled_pose(&blank).is_none());
     }
 }

@@ -206,9 +206,13 @@ fn approach_and_grasp(
         clock.steps += 1;
         // Sense.
         let t = Instant::now();
-        let capture = camera.capture(world, source.needs_truth() && !frozen)?;
-        let levelled = if self_correct { table_calibration::level(&capture.frame).map(|(f, _)| f) } else { None };
-        let (frame, labels) = (levelled.as_ref().unwrap_or(&capture.frame), capture.labels.as_deref());
+        let mut capture = camera.capture(world, source.needs_truth() && !frozen)?;
+        if self_correct {
+            if let Some((pose, _)) = table_calibration::levelled_pose(&capture.frame) {
+                capture.frame.pose = pose;
+            }
+        }
+        let (frame, labels) = (&capture.frame, capture.labels.as_deref());
         Clock::add(&mut clock.times.render_ms, t);
 
         // Perceive: regenerate the grasp (closed loop), or predict once (open loop).

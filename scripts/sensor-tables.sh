@@ -2,9 +2,9 @@
 # The sensor comparison behind README's "Wrist sensor" tables, on the benchmark's test seeds
 # (benchmarks/standard.json): 100 unseen single tools (single-unseen, from 510000) and 10
 # clutter scenes of 6 unseen tools (clutter-6-unseen, from 530000), under the ideal sensor, the
-# d435 (and with --hand-eye self-correct), the d435 with --randomise (with and without
-# --hand-eye self-correct), and the d435 with --height colour-seg. Resumable: rerun to
-# finish; CONFIGS, NETS and CLUTTER_NETS pick a part.
+# d435, the d435 with --randomise, and the d435 with --height colour-seg, all with the default
+# --hand-eye self-correct; the configs ending in -nominal are the same with --hand-eye nominal
+# (the default before). Resumable: rerun to finish; CONFIGS, NETS and CLUTTER_NETS pick a part.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 SIM=${SIM:-${CARGO_TARGET_DIR:-$HOME/.cache/graspsim-target}/release/sim}
@@ -12,16 +12,15 @@ JOBS=${JOBS:-2}
 NETS=${NETS:-oracle,hggcnn-s,ggcnn,ggcnn2}
 # Clutter is the expensive part: all four sources on the d435, the oracle and hggcnn-s elsewhere
 # (as committed in results/sensor/).
-clutter_nets() { if [ -n "${CLUTTER_NETS:-}" ]; then echo "$CLUTTER_NETS"; elif [ "$1" = d435 ]; then echo "oracle,hggcnn-s,ggcnn,ggcnn2"; else echo "oracle,hggcnn-s"; fi; }
-CONFIGS=${CONFIGS:-d435 ideal d435-randomise d435-colour-seg d435-randomise-self-correct d435-self-correct}
+clutter_nets() { if [ -n "${CLUTTER_NETS:-}" ]; then echo "$CLUTTER_NETS"; elif [ "$1" = d435 ] || [ "$1" = d435-nominal ]; then echo "oracle,hggcnn-s,ggcnn,ggcnn2"; else echo "oracle,hggcnn-s"; fi; }
+CONFIGS=${CONFIGS:-d435 d435-randomise d435-colour-seg ideal d435-nominal d435-randomise-nominal d435-colour-seg-nominal ideal-nominal}
 flags() {
   case "$1" in
     d435) echo "--sensor d435" ;;
-    ideal) echo "--sensor ideal" ;;
     d435-randomise) echo "--sensor d435 --randomise" ;;
     d435-colour-seg) echo "--sensor d435 --height colour-seg" ;;
-    d435-randomise-self-correct) echo "--sensor d435 --randomise --hand-eye self-correct" ;;
-    d435-self-correct) echo "--sensor d435 --hand-eye self-correct" ;;
+    ideal) echo "--sensor ideal" ;;
+    *-nominal) echo "$(flags "${1%-nominal}") --hand-eye nominal" ;;
     *) echo "unknown config '$1'" >&2; exit 1 ;;
   esac
 }

@@ -7,7 +7,7 @@ use crate::mujoco::{MjError, Model};
 pub const FILE_SCENES: &[(&str, &str)] = &[
     ("empty", "robot and table"),
     ("bar", "robot, table and a 2 x 10 x 150 mm steel bar under the wrist camera"),
-    ("bin", "robot, table and the drop bin (models/bin.xml), no tools"),
+    ("drop-bin", "robot, table and the drop bin (models/bin.xml), no tools"),
 ];
 
 #[derive(Debug, thiserror::Error)]

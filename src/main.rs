@@ -55,7 +55,7 @@ fn main() -> ExitCode {
         Cmd::Render(args) => cli::render::run(&args),
         Cmd::Info(args) => cli::info::run(&args),
         Cmd::Bench(args) => cli::bench::run(&args),
-        Cmd::Run(args) => cli::run::run(&args),
+        Cmd::Run(args) => cli::run::run(args),
         Cmd::Dataset(args) => cli::dataset::run(&args),
         Cmd::Train(args) => cli::train::run(&args),
         Cmd::Eval(args) => cli::eval::run(&args),

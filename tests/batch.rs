@@ -164,7 +164,7 @@ fn hand_line_with(trial: usize, trials: usize, tool_type: &str, success: bool, e
     let reason = if success { Value::Null } else { Value::from("missed") };
     let v = serde_json::json!({
         "sweep": {"version": 2, "scene": "single", "seed": 0, "trials": trials, "split": "seen", "grasp": ["oracle"], "placement": "pad-fit", "sensor": "d435",
-                  "weights": ["none"], "open_loop": false, "move_object": false},
+                  "weights": ["none"], "open_loop": false, "move_object": false, "hand_eye": "self-correct"},
         "trial": trial, "scene": "single", "seed": trial, "grasp": "oracle", "split": "seen", "open_loop": false,
         "move_object": false, "objects": 1, "cleared": success as usize,
         "attempts": [{"tool": format!("obj0_{tool_type}_s00"), "tool_type": tool_type, "success": success, "reason": reason,

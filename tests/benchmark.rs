@@ -31,7 +31,7 @@ fn the_standard_suite_keeps_test_development_and_dataset_seeds_apart() {
     // The seeds trials were tuned on (0..100) are development seeds.
     assert!(s.development_seeds.contains(SeedRange { start: 0, end: 100 }));
     let names: Vec<&str> = s.scenarios.iter().map(|c| c.name.as_str()).collect();
-    assert_eq!(names, ["single-seen", "single-unseen", "single-unseen-moved", "clutter-6-seen", "clutter-6-unseen", "clutter-12", "bin"]);
+    assert_eq!(names, ["single-seen", "single-unseen", "single-unseen-moved", "single-unseen-randomised", "clutter-6-seen", "clutter-6-unseen", "clutter-12", "bin"]);
     for c in &s.scenarios {
         assert!(s.test_seeds.contains(c.seeds(false)) && s.development_seeds.contains(c.seeds(true)), "{}", c.name);
         if c.not_runnable.is_none() {
@@ -42,6 +42,11 @@ fn the_standard_suite_keeps_test_development_and_dataset_seeds_apart() {
     // The moved-object scenario runs the static one's scenes.
     let (a, b) = (&s.scenarios[1], &s.scenarios[2]);
     assert_eq!((a.test_seed, a.split, a.trials), (b.test_seed, b.split, b.trials));
+    // The randomised one runs them too (and 100 more), randomised.
+    let r = &s.scenarios[3];
+    assert_eq!((r.test_seed, r.split, r.randomise, a.randomise), (a.test_seed, a.split, true, false));
+    let cfg = graspsim::benchmark::BenchmarkConfig::new(s.clone(), &["oracle"], "unused");
+    assert!(cfg.batch(r).randomise && !cfg.batch(a).randomise);
 }
 
 /// The standard suite's JSON, changed by `edit`, written to `dir/NAME.json`.
@@ -78,7 +83,7 @@ fn bad_suites_and_results_directories_are_one_line_errors() {
         v["scenarios"][3].as_object_mut().unwrap().remove("trials");
     });
     let err = one_line_error(&run(&["--suite", &missing, "--out", "r"]));
-    assert!(err.contains("missing.json") && err.contains("scenarios[3] (clutter-6-seen)") && err.contains("missing field `trials`"), "{err}");
+    assert!(err.contains("missing.json") && err.contains("scenarios[3] (single-unseen-randomised)") && err.contains("missing field `trials`"), "{err}");
 
     let top = suite_file(&dir, "top", |v| {
         v.as_object_mut().unwrap().remove("test_seeds");
@@ -131,7 +136,7 @@ fn a_smoke_run_reports_what_it_was_and_resumes() {
     for want in ["# Benchmark `standard`: test seeds", "**Smoke run:** at most 1 trials", "| commit |", "| sensor |", "| machine |", "| weights | oracle: none |", "| single-seen | oracle | "] {
         assert!(md.contains(want), "no '{want}' in {md}");
     }
-    assert!(md.contains("`bin` | not run: "), "{md}");
+    assert!(md.contains("`bin` | not run yet"), "{md}");
     for f in ["report.csv", "report_timing.csv", "report.png", "benchmark.json"] {
         assert!(dir.join("r").join(f).is_file(), "{f}");
     }

@@ -60,16 +60,17 @@ fn oracle_single_seen_tools_succeed_at_least_80_percent() {
     }
 }
 
-/// Measured 13/18 tools cleared over seeds 3-5 (6/6, 1/6, 6/6): p 0.72, σ 1.9 tools, floor 9
-/// is 2.1σ below (tools of one pile do not fail independently, so the real spread is wider and
-/// this floor looser still); losing half the tools fails.
+/// Measured 11/18 tools cleared over seeds 3-5 (6/6, 1/6, 4/6; 13/18 with `--hand-eye nominal`,
+/// the default before): p 0.61, σ 2.1 tools, floor 6 is 2.4σ below (tools of one pile do not
+/// fail independently, so the real spread is wider and this floor looser still); losing two
+/// thirds of the tools fails.
 #[test]
-fn oracle_clutter_clears_at_least_half_of_three_piles() {
+fn oracle_clutter_clears_at_least_a_third_of_three_piles() {
     let results = run_many_in("clutter", "oracle", 3..6, |_| {});
     assert!(results.iter().all(|r| r.objects == 6));
     let cleared: usize = results.iter().map(|r| r.cleared).sum();
     let why: Vec<_> = results.iter().map(|r| (r.seed, r.attempts.iter().map(|a| (a.tool.clone(), a.reason)).collect::<Vec<_>>())).collect();
-    assert!(cleared >= 9, "cleared {cleared}/18 (measured 13/18): {why:?}");
+    assert!(cleared >= 6, "cleared {cleared}/18 (measured 11/18): {why:?}");
 }
 
 /// The shipped `hggcnn-s` on unseen tools, seeds 0-15: measured 16/16 (and 100/100 on seeds
@@ -87,8 +88,8 @@ fn shipped_hggcnn_s_grasps_unseen_single_tools() {
     assert!(ok >= 13, "{ok}/16 succeeded (measured 16/16): {failed:?}");
 }
 
-/// Measured 18/20 on these seeds with the d435 model (p = 0.9, σ = 1.3): the floor of 14 is 3σ
-/// below.
+/// Measured 20/20 on these seeds with the d435 model (18/20 with `--hand-eye nominal`: p = 0.9,
+/// σ = 1.3, so the floor of 14 is 3σ below even that).
 #[test]
 fn shipped_hggcnn_s_on_the_d435_sensor() {
     let weights = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("weights/hggcnn-s.bpk");
@@ -100,7 +101,7 @@ fn shipped_hggcnn_s_on_the_d435_sensor() {
     assert!(results.iter().all(|r| r.sensor == "d435"));
     let ok = successes(&results);
     let failed: Vec<_> = results.iter().filter(|r| !r.attempts[0].success).map(|r| (r.seed, r.attempts[0].reason)).collect();
-    assert!(ok >= 14, "{ok}/20 succeeded (measured 18/20): {failed:?}");
+    assert!(ok >= 14, "{ok}/20 succeeded (measured 20/20): {failed:?}");
 }
 
 #[test]
@@ -207,4 +208,20 @@ fn self_correct_survives_the_hand_eye_error_randomise_draws() {
     let ok = successes(&corrected);
     assert!(ok >= 6, "self-correct: {ok}/12 (measured 9/12)");
     assert!(ok >= nominal + 2, "self-correct {ok}/12 vs nominal {nominal}/12 (measured 9 vs 3)");
+}
+
+/// Picking out of the bin's tray with the shipped `hggcnn-s` (d435, the default sensor):
+/// measured 15/24 tools over development seeds 12-15 (3, 4, 5, 3); p 0.625, σ 2.4, so the floor
+/// of 10 is 2.1σ below. Without the workspace crop it cleared 0 of 18 (seeds 10, 12, 13): the
+/// rim's peaks won.
+#[test]
+fn shipped_hggcnn_s_picks_tools_out_of_the_bin() {
+    let weights = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("weights/hggcnn-s.bpk");
+    let results = run_many_in("bin", "hggcnn-s", 12..16, |a| {
+        a.weights = Some(weights.clone());
+        a.sensing = graspsim::sensor::cli::SensorArgs { sensor: "d435".into() };
+    });
+    assert!(results.iter().all(|r| r.objects == 6));
+    let cleared: usize = results.iter().map(|r| r.cleared).sum();
+    assert!(cleared >= 10, "cleared {cleared}/24 (measured 15/24)");
 }

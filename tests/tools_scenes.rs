@@ -158,3 +158,20 @@ fn bad_input_gives_one_line_errors() {
     assert!(one_line(&e).contains("qpos"));
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// The bin scene: its tools settle inside the tray, and it tells trials where grasps may be
+/// (the tray's interior less 10 mm); table scenes do not crop.
+#[test]
+fn bin_tools_settle_inside_the_tray_and_the_scene_crops_grasps_to_it() {
+    for seed in [12, 13] {
+        let w = World::generate("bin", seed, &SceneOptions::default()).unwrap_or_else(|e| panic!("bin seed {seed}: {e}"));
+        assert_eq!(w.objects.len(), 6);
+        for i in 0..w.objects.len() {
+            let p = w.object_com(i);
+            assert!((p.x - 0.5).abs() < 0.15 && p.y.abs() < 0.15 && p.z > 0.0015 && p.z < 0.04, "seed {seed}, tool {i} at {p:?}");
+        }
+        let ws = w.workspace().expect("the bin scene has a workspace");
+        assert_eq!((ws.center, ws.size), ([0.5, 0.0], [0.28, 0.28]));
+    }
+    assert!(clutter(3, 6).workspace().is_none());
+}

@@ -76,8 +76,8 @@ impl BatchConfig {
 
 /// Validate `cfg` and work out its sweep and each source's weights.
 pub fn plan(cfg: &BatchConfig) -> Result<(Sweep, Vec<Weights>), String> {
-    if !["single", "clutter"].contains(&cfg.scene.as_str()) {
-        return Err(format!("unknown --scene '{}' for batch (single or clutter)", cfg.scene));
+    if !crate::scenes::cli::is_generated(&cfg.scene) {
+        return Err(format!("unknown --scene '{}' for batch (single, clutter or bin)", cfg.scene));
     }
     if cfg.trials == 0 {
         return Err("--trials must be at least 1".into());
@@ -96,8 +96,8 @@ pub fn plan(cfg: &BatchConfig) -> Result<(Sweep, Vec<Weights>), String> {
             return Err(format!("--grasp lists '{g}' twice"));
         }
     }
-    if cfg.objects.is_some() && cfg.scene != "clutter" {
-        return Err("--objects is for --scene clutter".into());
+    if cfg.objects.is_some() && !crate::scenes::takes_objects(&cfg.scene) {
+        return Err("--objects is for --scene clutter or bin".into());
     }
     let weights: Vec<Weights> =
         cfg.grasp.iter().map(|g| Weights::resolve(g, &cfg.weights_dir, cfg.random_weights)).collect::<Result<_, _>>()?;

@@ -209,7 +209,7 @@ pub fn summarize<'a>(records: impl IntoIterator<Item = &'a Record>) -> Summary {
         if r.stopped.is_some() {
             *s.failures.entry(k.clone()).or_default().entry("stopped (between attempts)".into()).or_default() += 1;
         }
-        if r.scene == "clutter" {
+        if r.scene != "single" {
             let c = clutter.entry(k.clone()).or_default();
             c.0 += 1;
             c.1 += r.objects;

@@ -48,7 +48,7 @@ pub struct Sweep {
     #[serde(default, skip_serializing_if = "std::ops::Not::not")]
     pub randomise: bool,
     /// How far the robot trusts its camera's mounting (`--hand-eye`; absent: nominal).
-    #[serde(default, skip_serializing_if = "HandEye::is_nominal")]
+    #[serde(default = "crate::trial::hand_eye::HandEye::absent")]
     pub hand_eye: HandEye,
 }
 

@@ -29,7 +29,9 @@ pub struct BenchmarkConfig {
     pub progress: bool,
     pub sensor: crate::sensor::cli::SensorArgs,
     pub height: crate::grasp::colour_seg::HeightSource,
+    /// Randomise every scenario (a scenario can also ask for it itself).
     pub randomise: bool,
+    pub hand_eye: crate::trial::hand_eye::HandEye,
 }
 
 impl BenchmarkConfig {
@@ -48,6 +50,7 @@ impl BenchmarkConfig {
             sensor: Default::default(),
             height: Default::default(),
             randomise: false,
+            hand_eye: Default::default(),
         }
     }
 
@@ -71,7 +74,8 @@ impl BenchmarkConfig {
         b.progress = self.progress;
         b.sensor = self.sensor.clone();
         b.height = self.height;
-        b.randomise = self.randomise;
+        b.randomise = self.randomise || s.randomise;
+        b.hand_eye = self.hand_eye;
         b
     }
 }

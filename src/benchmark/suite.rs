@@ -42,7 +42,7 @@ impl std::fmt::Display for SeedRange {
 pub const DATASET_SEEDS: SeedRange = SeedRange { start: 1_000_000, end: u64::MAX };
 
 /// Scenes a scenario can run on (what `sim batch` takes).
-pub const RUNNABLE_SCENES: [&str; 2] = ["single", "clutter"];
+pub const RUNNABLE_SCENES: [&str; 3] = ["single", "clutter", "bin"];
 
 /// One scenario: a sweep of `trials` trials per grasp source, on seeds `test_seed..+trials`
 /// (reporting) or `development_seed..+trials` (tuning).
@@ -62,6 +62,9 @@ pub struct Scenario {
     pub open_loop: bool,
     #[serde(default)]
     pub placement: Placement,
+    /// Domain randomisation (`--randomise`) in every trial of the scenario.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub randomise: bool,
     pub trials: usize,
     pub test_seed: u64,
     pub development_seed: u64,
@@ -203,8 +206,8 @@ impl Suite {
             if s.not_runnable.is_none() && !RUNNABLE_SCENES.contains(&s.scene.as_str()) {
                 return Err(format!("{at}.scene '{}' cannot run (runnable: {})", s.scene, RUNNABLE_SCENES.join(", ")));
             }
-            if s.objects.is_some() && s.scene != "clutter" {
-                return Err(format!("{at}.objects is for scene clutter"));
+            if s.objects.is_some() && !crate::scenes::takes_objects(&s.scene) {
+                return Err(format!("{at}.objects is for scene clutter or bin"));
             }
             for (field, seeds, range, range_name) in
                 [("test_seed", s.seeds(false), test, "test_seeds"), ("development_seed", s.seeds(true), dev, "development_seeds")]

@@ -38,6 +38,9 @@ pub struct BenchmarkArgs {
     pub out: Option<PathBuf>,
     #[command(flatten)]
     pub conditions: crate::cli::conditions::SweepConditions,
+    /// How far the robot trusts its wrist camera's mounting (see `sim run --hand-eye`).
+    #[arg(long, value_enum, default_value_t = crate::trial::hand_eye::HandEye::SelfCorrect)]
+    pub hand_eye: crate::trial::hand_eye::HandEye,
     /// No progress bars.
     #[arg(long)]
     pub quiet: bool,
@@ -74,6 +77,7 @@ impl BenchmarkArgs {
         cfg.sensor = self.conditions.sensing.clone();
         cfg.height = self.conditions.height;
         cfg.randomise = self.conditions.randomise;
+        cfg.hand_eye = self.hand_eye;
         Ok(cfg)
     }
 }

@@ -2,7 +2,17 @@ use super::CliResult;
 use crate::trial::TrialResult;
 pub use crate::trial::request::{make_source, trial, RunArgs};
 
-pub fn run(args: &RunArgs) -> CliResult {
+/// `sim run`. A network without `--weights` runs the shipped `weights/NET.bpk` (as `sim batch`
+/// does), unless `--random-weights` asks for seeded random ones.
+pub fn run(mut args: RunArgs) -> CliResult {
+    if args.weights.is_none() {
+        let w = crate::batch::Weights::resolve(&args.grasp, std::path::Path::new("weights"), args.random_weights)
+            .map_err(|e| e.replace("--weights-dir DIR", "--weights FILE"))?;
+        if let crate::batch::Weights::File(f) = w {
+            args.weights = Some(f);
+        }
+    }
+    let args = &args;
     let result = trial(args)?;
     if let Some(path) = &args.save {
         std::fs::write(path, serde_json::to_string_pretty(&result)? + "\n").map_err(|e| format!("{}: {e}", path.display()))?;

@@ -28,6 +28,7 @@ use crate::scenes::cli::SceneSource;
 use crate::tools::Split;
 use crate::sensor::SensorSpec;
 use crate::trial::sensing::WristSensing;
+use crate::trial::hand_eye::HandEye;
 use crate::scenes::World;
 use crate::trial::{run_attempt, AttemptConfig};
 
@@ -298,7 +299,9 @@ impl GraspSource for FixedGrasp {
 /// Executes a label from the home pose with the real robot: None when the tool is lifted and
 /// held, else why not.
 fn physics_check(world: &mut World, camera: &mut WristSensing, g: GraspCandidate, sensor: &SensorSpec) -> Option<String> {
-    let cfg = AttemptConfig { open_loop: true, sensor: sensor.clone(), ..Default::default() };
+    // A label's height is exact geometry, so there is no camera error to correct; nominal also
+    // keeps datasets made before self-correct became the default reproducible.
+    let cfg = AttemptConfig { open_loop: true, sensor: sensor.clone(), hand_eye: HandEye::Nominal, ..Default::default() };
     let mut frames = 0;
     let a = run_attempt(world, camera, &mut Source::Perception(Box::new(FixedGrasp(g))), &cfg, &mut frames);
     a.reason.map(|r| format!("{}: {}", r.as_str(), a.detail))

@@ -7,3 +7,4 @@ pub mod placement;
 pub mod select;
 pub mod world_grasp;
 pub mod source;
+pub mod workspace;

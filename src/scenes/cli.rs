@@ -13,13 +13,13 @@ use crate::tools::Split;
 /// Which scene to build: a generated one (seeded) or a restored state.
 #[derive(Debug, Args, Clone)]
 pub struct SceneSource {
-    /// Scene: single, clutter (generated) or a file scene (empty, bar, bin).
+    /// Scene: single, clutter, bin (generated) or a file scene (empty, bar, drop-bin).
     #[arg(long, default_value = "clutter")]
     pub scene: String,
     /// Seed: the only input that decides tools, drop poses and the settled state.
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
-    /// Number of tools (clutter: 1..=12, default 6).
+    /// Number of tools (clutter and bin: 1..=12, default 6).
     #[arg(long)]
     pub objects: Option<usize>,
     /// Use this catalogue tool (see `sim tools list`).

@@ -91,6 +91,10 @@ pub struct SceneConfig {
     pub includes: Vec<String>,
     /// Drop region on the table (centre, full size), m.
     pub region: Region,
+    /// Where grasps may be (centre, full size on the table, m): the pick bin's interior less a
+    /// margin. Absent: anywhere the camera sees.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub workspace: Option<Region>,
     /// Tool centres are drawn within this fraction of the region's half-size.
     pub spread: f64,
     pub objects: ObjectsCfg,

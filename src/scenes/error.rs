@@ -16,7 +16,7 @@ pub enum ScenesError {
     UnknownScene(String, String),
     #[error("{path}: {why}")]
     File { path: String, why: String },
-    #[error("only a generated scene (single, clutter) can be settled or saved")]
+    #[error("only a generated scene (single, clutter, bin) can be settled or saved")]
     NotGenerated,
     #[error("scene did not settle within {0} s")]
     NotSettled(f64),
@@ -27,7 +27,7 @@ pub enum ScenesError {
 impl From<crate::assets::SceneError> for ScenesError {
     fn from(e: crate::assets::SceneError) -> Self {
         match e {
-            crate::assets::SceneError::Unknown(n, k) => ScenesError::UnknownScene(n, format!("single, clutter, {k}")),
+            crate::assets::SceneError::Unknown(n, k) => ScenesError::UnknownScene(n, format!("single, clutter, bin, {k}")),
             crate::assets::SceneError::Mujoco(e) => ScenesError::Mujoco(e),
         }
     }

@@ -32,7 +32,14 @@ pub use world::{Generated, World, WorldObject};
 pub const GENERATED_SCENES: &[(&str, &str)] = &[
     ("single", "one tool lying on the table, seeded choice and pose (--tool, --split)"),
     ("clutter", "--objects N tools (1-12, default 6) dropped onto the table and settled"),
+    ("bin", "--objects N tools (1-12, default 6) dropped into a walled tray (models/pick_bin.xml) and settled"),
 ];
+
+/// Whether a generated scene kind holds several tools (`--objects`), which trials pick one
+/// after another until none is left.
+pub fn takes_objects(kind: &str) -> bool {
+    config(kind).is_ok_and(|c| c.objects.max > 1)
+}
 /// The camera every generated scene adds: straight down over the drop region.
 pub const TOP_CAMERA: &str = "scene_top";
 /// A close oblique view of the drop region, for pictures.

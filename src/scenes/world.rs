@@ -151,6 +151,11 @@ impl World {
         Ok(World::from_model(crate::assets::load_scene(&src.scene)?)?)
     }
 
+    /// Where grasps may be, if the scene's kind says (`scenes/<kind>.json`, `workspace`).
+    pub fn workspace(&self) -> Option<super::Region> {
+        self.generated.as_ref().and_then(|g| config(&g.spec.scene).ok()).and_then(|c| c.workspace)
+    }
+
     /// An independent copy in the same state (sharing the compiled model).
     pub fn try_clone(&self) -> Result<World, MjError> {
         World::assemble(self.model.clone(), self.data.clone(), self.objects.clone(), self.drop_xy, self.generated.clone())

@@ -50,6 +50,8 @@ pub struct AttemptConfig {
     pub wall_limit_s: f64,
     /// How far the robot trusts its camera's mounting.
     pub hand_eye: HandEye,
+    /// Grasps outside this (world x-y) are dropped (`grasp::workspace`).
+    pub workspace: Option<crate::scenes::Region>,
 }
 
 /// The default wall-clock guard per attempt, seconds.
@@ -69,7 +71,8 @@ impl Default for AttemptConfig {
             sensor: SensorSpec::resolve(crate::sensor::DEFAULT_SENSOR).expect("the shipped default sensor parses"),
             height: HeightSource::Depth,
             wall_limit_s: DEFAULT_WALL_LIMIT_S,
-            hand_eye: HandEye::Nominal,
+            hand_eye: HandEye::default(),
+            workspace: None,
         }
     }
 }
@@ -222,7 +225,10 @@ fn approach_and_grasp(
         if update {
             let coms = if source.needs_truth() { world.coms() } else { Vec::new() };
             let truth = labels.map(|l| GroundTruth { exact: &capture.exact, labels: l, com: &coms });
-            let maps = source.maps(frame, truth).map_err(MjError::Invalid)?;
+            let mut maps = source.maps(frame, truth).map_err(MjError::Invalid)?;
+            if let Some(ws) = &cfg.workspace {
+                crate::grasp::workspace::crop(&mut maps, frame, ws.center, ws.size);
+            }
             let cands = peaks(&maps, &cfg.peaks);
             let close = target.map_or(false, |g| camera_distance(frame, &g) < 0.3);
             match selector.choose(frame, &cands, close) {

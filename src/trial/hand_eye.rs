@@ -6,17 +6,21 @@ use serde::{Deserialize, Serialize};
 /// millimetre (the hand–eye error `--randomise` draws): every frame re-levels the camera on
 /// the table plane (`robot::table_calibration`), and the descent aims `TOUCH_OVERTRAVEL` lower
 /// and stops where the fingers first press on something (a wrist force reading).
+/// `self-correct` is the default: it is what a real arm with a wrist force reading does, and it
+/// is what development seeds favoured (docs/sensors.md).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize, clap::ValueEnum)]
 #[serde(rename_all = "kebab-case")]
 pub enum HandEye {
-    #[default]
     Nominal,
+    #[default]
     SelfCorrect,
 }
 
 impl HandEye {
-    pub fn is_nominal(&self) -> bool {
-        *self == HandEye::Nominal
+    /// What a result line without the field means: it was written before `--hand-eye`
+    /// existed or while `nominal` was the default, which never wrote the field.
+    pub fn absent() -> Self {
+        HandEye::Nominal
     }
 }
 

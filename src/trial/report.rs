@@ -102,7 +102,7 @@ pub struct TrialResult {
     pub move_object: bool,
     pub placement: crate::grasp::placement::Placement,
     /// How far the robot trusted its camera's mounting (absent: nominal).
-    #[serde(default, skip_serializing_if = "crate::trial::hand_eye::HandEye::is_nominal")]
+    #[serde(default = "crate::trial::hand_eye::HandEye::absent")]
     pub hand_eye: crate::trial::hand_eye::HandEye,
     /// The wrist camera's sensor model (`ideal`: exact depth).
     pub sensor: String,

@@ -26,9 +26,10 @@ pub struct TrialOptions {
     /// published).
     #[arg(long, value_enum, default_value_t = Placement::PadFit)]
     pub placement: Placement,
-    /// How far the robot trusts its wrist camera's mounting: nominal, or self-correct (re-level
-    /// the camera on the table plane every frame, and descend until the fingers touch).
-    #[arg(long, value_enum, default_value_t = HandEye::Nominal)]
+    /// How far the robot trusts its wrist camera's mounting: self-correct (re-level the camera
+    /// on the table plane every frame, and descend until the fingers touch), or nominal (trust
+    /// the calibrated mounting and the depth's height).
+    #[arg(long, value_enum, default_value_t = HandEye::SelfCorrect)]
     pub hand_eye: HandEye,
 }
 
@@ -39,10 +40,14 @@ pub struct RunArgs {
     /// Grasp source: oracle, or a network name (see `sim nets`).
     #[arg(long, default_value = "oracle")]
     pub grasp: String,
-    /// Network weights (Burn record written by this project, or imported); without them a
-    /// network runs with seeded random weights.
+    /// Network weights (Burn record written by this project, or imported); default
+    /// weights/NET.bpk.
     #[arg(long)]
     pub weights: Option<PathBuf>,
+    /// Run a network with seeded random weights instead of weights/NET.bpk (a library caller
+    /// leaving `weights` empty gets these too).
+    #[arg(long, conflicts_with = "weights")]
+    pub random_weights: bool,
     /// Backend for networks: cpu, or wgpu in builds with the `wgpu` feature.
     #[arg(long, default_value = "cpu")]
     pub backend: String,
@@ -98,7 +103,7 @@ pub fn trial(args: &RunArgs) -> Result<TrialResult, Box<dyn std::error::Error>> 
         scene: &args.src.scene,
         seed: args.src.seed,
         clutter: world.objects.len() > 1,
-        attempt: AttemptConfig { open_loop: args.options.open_loop, move_object: args.options.move_object.then_some(args.src.seed), frames_dir: args.frames.clone(), placement: args.options.placement, sensor, height: args.height, wall_limit_s: args.wall_limit, hand_eye: args.options.hand_eye, ..Default::default() },
+        attempt: AttemptConfig { open_loop: args.options.open_loop, move_object: args.options.move_object.then_some(args.src.seed), frames_dir: args.frames.clone(), placement: args.options.placement, sensor, height: args.height, wall_limit_s: args.wall_limit, hand_eye: args.options.hand_eye, workspace: world.workspace(), ..Default::default() },
     };
     Ok(run_trial(&mut world, &mut source, &spec)?)
 }
@@ -110,6 +115,7 @@ impl RunArgs {
             src: crate::scenes::cli::SceneSource { scene: scene.into(), seed, objects: None, tool: None, split: None, load: None, randomise: false },
             grasp: grasp.into(),
             weights: None,
+            random_weights: false,
             backend: "cpu".into(),
             options: TrialOptions::default(),
             sensing: Default::default(),

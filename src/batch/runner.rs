@@ -100,7 +100,7 @@ pub fn plan(cfg: &BatchConfig) -> Result<(Sweep, Vec<Weights>), String> {
         return Err("--objects is for --scene clutter or bin".into());
     }
     let weights: Vec<Weights> =
-        cfg.grasp.iter().map(|g| Weights::resolve(g, &cfg.weights_dir, cfg.random_weights)).collect::<Result<_, _>>()?;
+        cfg.grasp.iter().map(|g| Weights::resolve(g, &cfg.weights_dir, cfg.random_weights, "--weights-dir DIR")).collect::<Result<_, _>>()?;
     // Catch bad scene options and weight files now, not once per trial.
     let opts = crate::scenes::SceneOptions { objects: cfg.objects, tool: None, split: Some(cfg.split), randomise: cfg.randomise };
     crate::scenes::layout(&cfg.scene, cfg.seed, &opts).map_err(|e| e.to_string())?;

@@ -165,8 +165,9 @@ pub enum Weights {
 
 impl Weights {
     /// The rule: the oracle needs none; with `--random-weights` every net runs with seeded
-    /// random weights; otherwise net NET needs `DIR/NET.bpk`.
-    pub fn resolve(net: &str, dir: &Path, random: bool) -> Result<Weights, String> {
+    /// random weights; otherwise net NET needs `DIR/NET.bpk`. `elsewhere` is the flag that
+    /// points somewhere else (named in the error).
+    pub fn resolve(net: &str, dir: &Path, random: bool, elsewhere: &str) -> Result<Weights, String> {
         if net == "oracle" {
             return Ok(Weights::None);
         }
@@ -180,7 +181,7 @@ impl Weights {
         let file = dir.join(format!("{net}.bpk"));
         if !file.is_file() {
             return Err(format!(
-                "no weights for net '{net}': {} not found (pass --weights-dir DIR, or --random-weights to run with seeded random weights)",
+                "no weights for net '{net}': {} not found (pass {elsewhere}, or --random-weights to run with seeded random weights)",
                 file.display()
             ));
         }

@@ -2,13 +2,13 @@
 # How the shipped weights in weights/ were made (on 2 CPU cores): datasets, then training.
 # Usage: scripts/train-shipped.sh [DATA_DIR]   (default: data/)
 # WEIGHTS=DIR writes the weights (and their checkpoints) there instead of weights/.
-# The shipped weights were trained on exact depth (SENSOR=ideal, the default here, so this
-# reproduces them); SENSOR=d435 makes the same datasets through the realistic sensor model
-# (labels stay exact) for nets that learn to read it.
+# The shipped weights were trained on the default d435 sensor's images (SENSOR=d435, the default
+# here; labels stay exact). SENSOR=ideal makes the same scenes in exact depth, which the previous
+# weights were trained on.
 set -euo pipefail
 SIM=${SIM:-${CARGO_TARGET_DIR:-$HOME/.cache/graspsim-target}/release/sim}
 DATA=${1:-data}
-SENSOR=${SENSOR:-ideal}
+SENSOR=${SENSOR:-d435}
 WEIGHTS=${WEIGHTS:-weights}
 mkdir -p "$DATA" "$WEIGHTS"
 gen() { [ -f "$DATA/$1/index.json" ] || "$SIM" dataset "${@:2}" --sensor "$SENSOR" --out "$DATA/$1"; }

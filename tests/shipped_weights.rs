@@ -1,5 +1,6 @@
 //! The weights in weights/ load and reach their rectangle-metric accuracy floor on a small,
-//! freshly generated set of 81 images of unseen tools (seeds no dataset in weights/README.md uses).
+//! freshly generated set of 81 images of unseen tools (seeds no dataset in weights/README.md uses),
+//! rendered through the default d435 sensor the weights were trained on.
 use std::path::Path;
 
 use burn::tensor::Device;
@@ -10,17 +11,18 @@ use graspsim::nets::weights;
 use graspsim::tools::Split;
 use graspsim::training::eval::evaluate;
 
-/// Each shipped net and the accuracy it must reach here. Measured when the weights shipped:
-/// hggcnn-s 64/80, ggcnn 64/80, ggcnn2 66/80 (weights/README.md). On 80 images the binomial σ
-/// is 4.5 points at 80 % and 4.2 at 82.5 %, so the floors (70 %, 73 %) sit 2.2σ below the
-/// measured rates; the 373-image unseen test set gives 85.5 / 78.0 / 83.7 %.
-const SHIPPED: [(&str, f64); 3] = [("hggcnn-s", 0.70), ("ggcnn", 0.70), ("ggcnn2", 0.73)];
+/// Each shipped net and the accuracy it must reach here. Measured with the d435-trained weights:
+/// hggcnn-s 68/80, ggcnn 61/80, ggcnn2 68/80 (the exact-depth weights before them: 64, 64 and 66
+/// of 80 on exact-depth images). On 80 images the binomial σ is 4.0 points at 85 % and 4.8 at
+/// 76 %, so the floors (76 %, 65 %) sit 2.2σ or more below the measured rates; the 364-image
+/// unseen test set gives 89.6 / 79.4 / 81.3 % (weights/README.md).
+const SHIPPED: [(&str, f64); 3] = [("hggcnn-s", 0.76), ("ggcnn", 0.65), ("ggcnn2", 0.76)];
 
 #[test]
 fn shipped_weights_reach_their_floor_on_unseen_tools() {
     let dir = std::env::temp_dir().join(format!("graspsim-shipped-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
-    let spec = GenSpec { scene: "single".into(), count: 81, seed: 7_000_000, split: Split::Unseen, objects: None, rgb: false, views: 3, check_every: 0, sensor: graspsim::sensor::SensorSpec::resolve("ideal").unwrap(), randomise: false };
+    let spec = GenSpec { scene: "single".into(), count: 81, seed: 7_000_000, split: Split::Unseen, objects: None, rgb: false, views: 3, check_every: 0, sensor: graspsim::sensor::SensorSpec::resolve("d435").unwrap(), randomise: false };
     generate(&spec, &dir, &|_| {}).unwrap();
     let data = Dataset::load(&dir).unwrap();
     let test = select(&data, SplitKind::Object, true).unwrap();

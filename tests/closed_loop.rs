@@ -212,9 +212,10 @@ fn self_correct_survives_the_hand_eye_error_randomise_draws() {
 }
 
 /// Picking out of the bin's tray with the shipped `hggcnn-s` (d435, the default sensor):
-/// measured 8/24 tools over development seeds 12-15 with the d435-trained weights (the
-/// exact-depth weights before them: 15/24); p 0.33, σ 2.3, so the floor of 3 is 2.2σ below.
-/// Without the workspace crop it cleared 0 of 18 (seeds 10, 12, 13): the rim's peaks won.
+/// measured 16/24 tools over development seeds 12-15; p 0.67, σ 2.3, so the floor of 11 is 2.1σ
+/// below. Without the levelled input it cleared 8/24, nearly every failure `no_grasp` (the walls
+/// shift the input's mean by about a tool's height); without the grasp crop, 0 of 18 (seeds 10,
+/// 12, 13): the rim's peaks won.
 #[test]
 fn shipped_hggcnn_s_picks_tools_out_of_the_bin() {
     let weights = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("weights/hggcnn-s.bpk");
@@ -224,5 +225,5 @@ fn shipped_hggcnn_s_picks_tools_out_of_the_bin() {
     });
     assert!(results.iter().all(|r| r.objects == 6));
     let cleared: usize = results.iter().map(|r| r.cleared).sum();
-    assert!(cleared >= 3, "cleared {cleared}/24 (measured 8/24)");
+    assert!(cleared >= 11, "cleared {cleared}/24 (measured 16/24)");
 }

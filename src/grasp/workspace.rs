@@ -1,7 +1,11 @@
-//! The workspace crop: a scene may say where its tools can be (the pick bin's interior), and
+//! The workspace crop: a scene may say where its tools can be (the pick bin's interior). A net
+//! sees the camera image with everything outside it levelled to the workspace's floor, and
 //! grasps outside it are dropped before peak picking, as a real bin-picking cell crops its
-//! camera to the bin it knows. Without it a net reads the bin's rim as a long thin tool edge,
-//! and the rim's peaks crowd out the tools'.
+//! camera to the bin it knows. Without the grasp crop a net reads the bin's rim as a long thin
+//! tool edge, and the rim's peaks crowd out the tools'; without the levelled input the walls,
+//! 40 mm nearer the camera over a sixth of the image, shift the mean the net's depth input is
+//! taken about by millimetres, as much as a tool stands, and the nets place their grasps along
+//! the tools instead of across them.
 use nalgebra::Point3;
 
 use super::maps::GraspMaps;
@@ -18,22 +22,53 @@ fn seen_at(frame: &Frame, u: usize, v: usize) -> Option<Point3<f64>> {
     })
 }
 
+/// For each pixel, whether it looks inside the rectangle of world x-y `center` and full `size` (m).
+fn inside(frame: &Frame, center: [f64; 2], size: [f64; 2]) -> Vec<bool> {
+    let half = [0.5 * size[0], 0.5 * size[1]];
+    let (w, h) = (frame.width(), frame.height());
+    (0..h)
+        .flat_map(|v| (0..w).map(move |u| (u, v)))
+        .map(|(u, v)| seen_at(frame, u, v).is_some_and(|p| (p.x - center[0]).abs() <= half[0] && (p.y - center[1]).abs() <= half[1]))
+        .collect()
+}
+
 /// Zero the quality of every pixel that looks outside the rectangle of world x-y `center` and
 /// full `size` (m).
 pub fn crop(maps: &mut GraspMaps, frame: &Frame, center: [f64; 2], size: [f64; 2]) {
     if maps.size != frame.width() || maps.size != frame.height() {
         return;
     }
-    let half = [0.5 * size[0], 0.5 * size[1]];
-    for v in 0..maps.size {
-        for u in 0..maps.size {
-            let inside = seen_at(frame, u, v)
-                .is_some_and(|p| (p.x - center[0]).abs() <= half[0] && (p.y - center[1]).abs() <= half[1]);
-            if !inside {
-                maps.quality[v * maps.size + u] = 0.0;
-            }
+    for (q, inside) in maps.quality.iter_mut().zip(inside(frame, center, size)) {
+        if !inside {
+            *q = 0.0;
         }
     }
+}
+
+/// The frame a net reads: every pixel that looks outside the rectangle gets the median of the
+/// valid depth readings inside it, and the median colour; holes inside stay holes. The frame
+/// unchanged when nothing inside has a reading.
+pub fn levelled(frame: &Frame, center: [f64; 2], size: [f64; 2]) -> Frame {
+    let mask = inside(frame, center, size);
+    let mut depths: Vec<f32> = frame.depth.iter().zip(&mask).filter(|(&z, &i)| i && z > 0.0).map(|(&z, _)| z).collect();
+    if depths.is_empty() {
+        return frame.clone();
+    }
+    let mid = depths.len() / 2;
+    let floor = *depths.select_nth_unstable_by(mid, f32::total_cmp).1;
+    let colour: Vec<u8> = (0..3)
+        .map(|c| {
+            let mut ch: Vec<u8> = frame.rgb.chunks_exact(3).zip(&mask).filter(|(_, &i)| i).map(|(px, _)| px[c]).collect();
+            let mid = ch.len() / 2;
+            *ch.select_nth_unstable(mid).1
+        })
+        .collect();
+    let mut out = frame.clone();
+    for (i, _) in mask.iter().enumerate().filter(|(_, &i)| !i) {
+        out.depth[i] = floor;
+        out.rgb[3 * i..3 * i + 3].copy_from_slice(&colour);
+    }
+    out
 }
 
 #[cfg(test)]
@@ -68,5 +103,26 @@ mod tests {
             assert!(centre && !corner && (n as f64 - want).abs() < 0.05 * want, "{n} kept, want about {want:.0}");
         }
         assert_eq!(kept(&looking_down(0.4), 1.0).0, 300 * 300);
+    }
+
+    #[test]
+    fn levelled_frames_read_the_workspace_median_outside_it() {
+        // A 0.1 m square workspace on a table 0.4 m away, with a 40 mm wall all round outside it.
+        let mut frame = looking_down(0.4);
+        let n = frame.width();
+        let mask = inside(&frame, [0.5, 0.0], [0.1, 0.1]);
+        for (i, &m) in mask.iter().enumerate() {
+            if !m {
+                frame.depth[i] = 0.36;
+                frame.rgb[3 * i] = 255;
+            }
+        }
+        frame.depth[150 * n + 150] = 0.0; // a hole inside stays a hole
+        let out = levelled(&frame, [0.5, 0.0], [0.1, 0.1]);
+        assert_eq!(out.depth[0], 0.4);
+        assert_eq!(out.rgb[0], 0);
+        assert_eq!(out.depth[150 * n + 150], 0.0);
+        assert_eq!(out.depth[150 * n + 151], 0.4);
+        assert_eq!(out.pose, frame.pose);
     }
 }

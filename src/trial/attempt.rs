@@ -225,7 +225,11 @@ fn approach_and_grasp(
         if update {
             let coms = if source.needs_truth() { world.coms() } else { Vec::new() };
             let truth = labels.map(|l| GroundTruth { exact: &capture.exact, labels: l, com: &coms });
-            let mut maps = source.maps(frame, truth).map_err(MjError::Invalid)?;
+            let levelled = match &cfg.workspace {
+                Some(ws) if !source.needs_truth() => Some(crate::grasp::workspace::levelled(frame, ws.center, ws.size)),
+                _ => None,
+            };
+            let mut maps = source.maps(levelled.as_ref().unwrap_or(frame), truth).map_err(MjError::Invalid)?;
             if let Some(ws) = &cfg.workspace {
                 crate::grasp::workspace::crop(&mut maps, frame, ws.center, ws.size);
             }

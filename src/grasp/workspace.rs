@@ -56,17 +56,25 @@ pub fn levelled(frame: &Frame, center: [f64; 2], size: [f64; 2]) -> Frame {
     }
     let mid = depths.len() / 2;
     let floor = *depths.select_nth_unstable_by(mid, f32::total_cmp).1;
-    let colour: Vec<u8> = (0..3)
-        .map(|c| {
-            let mut ch: Vec<u8> = frame.rgb.chunks_exact(3).zip(&mask).filter(|(_, &i)| i).map(|(px, _)| px[c]).collect();
-            let mid = ch.len() / 2;
-            *ch.select_nth_unstable(mid).1
-        })
-        .collect();
+    // A frame may come without colour (a depth-only capture); then only depth is levelled.
+    let has_rgb = frame.rgb.len() == 3 * frame.depth.len();
+    let colour: Vec<u8> = if has_rgb {
+        (0..3)
+            .map(|c| {
+                let mut ch: Vec<u8> = frame.rgb.chunks_exact(3).zip(&mask).filter(|(_, &i)| i).map(|(px, _)| px[c]).collect();
+                let mid = ch.len() / 2;
+                *ch.select_nth_unstable(mid).1
+            })
+            .collect()
+    } else {
+        Vec::new()
+    };
     let mut out = frame.clone();
     for (i, _) in mask.iter().enumerate().filter(|(_, &i)| !i) {
         out.depth[i] = floor;
-        out.rgb[3 * i..3 * i + 3].copy_from_slice(&colour);
+        if has_rgb {
+            out.rgb[3 * i..3 * i + 3].copy_from_slice(&colour);
+        }
     }
     out
 }

@@ -22,8 +22,9 @@ fn seen_at(frame: &Frame, u: usize, v: usize) -> Option<Point3<f64>> {
     })
 }
 
-/// For each pixel, whether it looks inside the rectangle of world x-y `center` and full `size` (m).
-fn inside(frame: &Frame, center: [f64; 2], size: [f64; 2]) -> Vec<bool> {
+/// For each pixel, whether it looks inside the rectangle of world x-y `center` and full `size`
+/// (m); `levelled` and `crop` take it, so one network update computes it once.
+pub fn inside(frame: &Frame, center: [f64; 2], size: [f64; 2]) -> Vec<bool> {
     let half = [0.5 * size[0], 0.5 * size[1]];
     let (w, h) = (frame.width(), frame.height());
     (0..h)
@@ -32,25 +33,23 @@ fn inside(frame: &Frame, center: [f64; 2], size: [f64; 2]) -> Vec<bool> {
         .collect()
 }
 
-/// Zero the quality of every pixel that looks outside the rectangle of world x-y `center` and
-/// full `size` (m).
-pub fn crop(maps: &mut GraspMaps, frame: &Frame, center: [f64; 2], size: [f64; 2]) {
-    if maps.size != frame.width() || maps.size != frame.height() {
+/// Zero the quality of every pixel outside the workspace (`mask`, from `inside`).
+pub fn crop(maps: &mut GraspMaps, mask: &[bool]) {
+    if maps.quality.len() != mask.len() {
         return;
     }
-    for (q, inside) in maps.quality.iter_mut().zip(inside(frame, center, size)) {
+    for (q, &inside) in maps.quality.iter_mut().zip(mask) {
         if !inside {
             *q = 0.0;
         }
     }
 }
 
-/// The frame a net reads: every pixel that looks outside the rectangle gets the median of the
-/// valid depth readings inside it, and the median colour; holes inside stay holes. The frame
-/// unchanged when nothing inside has a reading.
-pub fn levelled(frame: &Frame, center: [f64; 2], size: [f64; 2]) -> Frame {
-    let mask = inside(frame, center, size);
-    let mut depths: Vec<f32> = frame.depth.iter().zip(&mask).filter(|(&z, &i)| i && z > 0.0).map(|(&z, _)| z).collect();
+/// The frame a net reads: every pixel outside the workspace (`mask`, from `inside`) gets the
+/// median of the valid depth readings inside it, and the median colour; holes inside stay
+/// holes. The frame unchanged when nothing inside has a reading.
+pub fn levelled(frame: &Frame, mask: &[bool]) -> Frame {
+    let mut depths: Vec<f32> = frame.depth.iter().zip(mask).filter(|(&z, &i)| i && z > 0.0).map(|(&z, _)| z).collect();
     if depths.is_empty() {
         return frame.clone();
     }
@@ -61,7 +60,7 @@ pub fn levelled(frame: &Frame, center: [f64; 2], size: [f64; 2]) -> Frame {
     let colour: Vec<u8> = if has_rgb {
         (0..3)
             .map(|c| {
-                let mut ch: Vec<u8> = frame.rgb.chunks_exact(3).zip(&mask).filter(|(_, &i)| i).map(|(px, _)| px[c]).collect();
+                let mut ch: Vec<u8> = frame.rgb.chunks_exact(3).zip(mask).filter(|(_, &i)| i).map(|(px, _)| px[c]).collect();
                 let mid = ch.len() / 2;
                 *ch.select_nth_unstable(mid).1
             })
@@ -96,7 +95,7 @@ mod tests {
     fn kept(frame: &Frame, size: f64) -> (usize, bool, bool) {
         let n = frame.width();
         let mut maps = GraspMaps { size: n, quality: vec![1.0; n * n], angle: vec![0.0; n * n], width_px: vec![0.0; n * n] };
-        crop(&mut maps, frame, [0.5, 0.0], [size, size]);
+        crop(&mut maps, &inside(frame, [0.5, 0.0], [size, size]));
         let centre = maps.quality[150 * n + 150] > 0.0;
         let corner = maps.quality[0] > 0.0;
         (maps.quality.iter().filter(|&&q| q > 0.0).count(), centre, corner)
@@ -126,7 +125,7 @@ mod tests {
             }
         }
         frame.depth[150 * n + 150] = 0.0; // a hole inside stays a hole
-        let out = levelled(&frame, [0.5, 0.0], [0.1, 0.1]);
+        let out = levelled(&frame, &mask);
         assert_eq!(out.depth[0], 0.4);
         assert_eq!(out.rgb[0], 0);
         assert_eq!(out.depth[150 * n + 150], 0.0);

@@ -21,6 +21,7 @@ use crate::grasp::oracle::GroundTruth;
 use crate::grasp::select::{peaks, DepthNoise, Placement, Selector};
 use crate::grasp::world_grasp::WorldGrasp;
 use crate::grasp::source::Source;
+use crate::grasp::workspace;
 use crate::mujoco::MjError;
 use crate::robot::MAX_OPENING;
 use crate::sensor::SensorSpec;
@@ -225,13 +226,11 @@ fn approach_and_grasp(
         if update {
             let coms = if source.needs_truth() { world.coms() } else { Vec::new() };
             let truth = labels.map(|l| GroundTruth { exact: &capture.exact, labels: l, com: &coms });
-            let levelled = match &cfg.workspace {
-                Some(ws) if !source.needs_truth() => Some(crate::grasp::workspace::levelled(frame, ws.center, ws.size)),
-                _ => None,
-            };
+            let mask = cfg.workspace.as_ref().map(|ws| workspace::inside(frame, ws.center, ws.size));
+            let levelled = mask.as_deref().filter(|_| !source.needs_truth()).map(|m| workspace::levelled(frame, m));
             let mut maps = source.maps(levelled.as_ref().unwrap_or(frame), truth).map_err(MjError::Invalid)?;
-            if let Some(ws) = &cfg.workspace {
-                crate::grasp::workspace::crop(&mut maps, frame, ws.center, ws.size);
+            if let Some(m) = &mask {
+                workspace::crop(&mut maps, m);
             }
             let cands = peaks(&maps, &cfg.peaks);
             let close = target.map_or(false, |g| camera_distance(frame, &g) < 0.3);

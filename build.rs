@@ -19,6 +19,8 @@ fn main() {
         );
     }
 
+    println!("cargo:rustc-env=GRASPSIM_BURN_VERSION={}", locked_version("burn"));
+
     cc::Build::new().file(c_dir.join("shim.c")).warnings(true).compile("graspsim_shim");
 
     let bindings = bindgen::Builder::default()
@@ -41,4 +43,20 @@ fn main() {
 
     println!("cargo:rustc-link-lib=mujoco");
     println!("cargo:rustc-link-lib=OSMesa");
+}
+
+/// The version of `package` that Cargo.lock pins, for `sim --version`; "unknown" without a lock file.
+fn locked_version(package: &str) -> String {
+    println!("cargo:rerun-if-changed=Cargo.lock");
+    let lock = std::fs::read_to_string("Cargo.lock").unwrap_or_default();
+    let name = format!("name = \"{package}\"");
+    let mut lines = lock.lines();
+    while let Some(line) = lines.next() {
+        if line.trim() == name {
+            if let Some(v) = lines.next().and_then(|l| l.trim().strip_prefix("version = ")) {
+                return v.trim_matches('"').to_string();
+            }
+        }
+    }
+    "unknown".to_string()
 }

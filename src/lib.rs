@@ -7,6 +7,7 @@ pub mod cli;
 pub mod control;
 pub mod dataset;
 pub mod faults;
+pub mod files;
 pub mod fingerprint;
 pub mod grasp;
 pub mod images;

@@ -161,6 +161,7 @@ impl Appender {
     /// Open (or create) `path` for appending and lock it.
     pub fn open(path: &Path) -> Result<Appender, String> {
         let err = |e: std::io::Error| format!("{}: {e}", path.display());
+        crate::files::create_parent(path).map_err(err)?;
         let file = OpenOptions::new().create(true).read(true).append(true).open(path).map_err(err)?;
         match file.try_lock() {
             Ok(()) => {}

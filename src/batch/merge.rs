@@ -59,7 +59,7 @@ pub fn merge(inputs: &[PathBuf], out: &Path) -> Result<Merged, String> {
     }
     // Written beside the target and renamed, so `--out` may also be one of the inputs.
     let tmp = out.with_extension("merge-tmp");
-    std::fs::write(&tmp, text).map_err(|e| format!("{}: {e}", tmp.display()))?;
+    crate::files::write(&tmp, text).map_err(|e| format!("{}: {e}", tmp.display()))?;
     std::fs::rename(&tmp, out).map_err(|e| format!("{}: {e}", out.display()))?;
     Ok(Merged { trials: by_trial.len(), missing: sweep.len() - by_trial.len(), sweep })
 }

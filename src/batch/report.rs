@@ -325,7 +325,7 @@ pub fn write_all(s: &Summary, sources: &[String], paths: &ReportPaths) -> Result
 /// `write_all` with the markdown report starting with `preamble`.
 pub fn write_all_with(s: &Summary, sources: &[String], paths: &ReportPaths, preamble: &str) -> Result<Vec<PathBuf>, String> {
     let chart_name = paths.chart.file_name().map_or("chart.png".into(), |n| n.to_string_lossy().into_owned());
-    let write = |p: &Path, text: String| std::fs::write(p, text).map_err(|e| format!("{}: {e}", p.display()));
+    let write = |p: &Path, text: String| crate::files::write(p, text).map_err(|e| format!("{}: {e}", p.display()));
     write(&paths.success_csv, success_csv(s))?;
     write(&paths.clutter_csv, clutter_csv(s))?;
     write(&paths.failures_csv, failures_csv(s))?;

@@ -10,18 +10,23 @@ use crate::training::eval::evaluate;
 
 #[derive(Args, Debug)]
 pub struct EvalArgs {
+    /// Net architecture of the weights (see `sim nets`).
     #[arg(long)]
     pub net: String,
+    /// Weights to score (a graspsim .bpk file).
     #[arg(long)]
     pub weights: PathBuf,
+    /// Dataset directory (Cornell or Jacquard layout).
     #[arg(long)]
     pub data: PathBuf,
     /// Test part: every fifth image (image), or images of held-out tools (object; a dataset of
     /// unseen tools is all test).
     #[arg(long, value_enum, default_value_t = SplitKind::Object)]
     pub split: SplitKind,
+    /// Inference backend: cpu, or wgpu when built with the `wgpu` feature.
     #[arg(long, default_value = "cpu")]
     pub backend: String,
+    /// Print the accuracy as JSON.
     #[arg(long)]
     pub json: bool,
 }

@@ -1,6 +1,7 @@
 //! The `sim` command's subcommands, as library functions so tests can call them too.
 pub mod batch;
 pub mod bench;
+pub mod command;
 pub mod conditions;
 pub mod benchmark;
 pub mod dataset;

@@ -14,7 +14,7 @@ pub fn run(mut args: RunArgs) -> CliResult {
     let args = &args;
     let result = trial(args)?;
     if let Some(path) = &args.save {
-        std::fs::write(path, serde_json::to_string_pretty(&result)? + "\n").map_err(|e| format!("{}: {e}", path.display()))?;
+        crate::files::write(path, serde_json::to_string_pretty(&result)? + "\n").map_err(|e| format!("{}: {e}", path.display()))?;
     }
     if args.json {
         println!("{}", serde_json::to_string(&result)?);

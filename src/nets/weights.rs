@@ -38,6 +38,7 @@ pub fn save_tagged(model: &AnyNet, name: &str, config: &NetConfig, input: Input,
     tmp_name.push(path.file_name().unwrap_or_default());
     tmp_name.push(".tmp");
     let tmp = path.with_file_name(tmp_name);
+    crate::files::create_parent(path).map_err(|e| werr(path, format!("cannot write: {e}")))?;
     let mut store = BurnpackStore::from_file(&tmp)
         .auto_extension(false)
         .overwrite(true)

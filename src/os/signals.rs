@@ -83,3 +83,12 @@ pub fn file_size_limit_is_an_error() {
     // SAFETY: ignoring a signal has no preconditions.
     unsafe { libc::signal(libc::SIGXFSZ, libc::SIG_IGN) };
 }
+
+/// Writing to a closed pipe ends the process quietly, as it does other Unix tools
+/// (`sim tools list | head`), instead of panicking in `println!`. Rust ignores SIGPIPE by
+/// default; results files are regular files, which never raise it.
+pub fn closed_pipe_ends_quietly() {
+    // SAFETY: restores the default disposition of one signal; called at start-up, before any
+    // other thread exists.
+    unsafe { libc::signal(libc::SIGPIPE, libc::SIG_DFL) };
+}

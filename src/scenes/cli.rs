@@ -92,7 +92,7 @@ pub fn run_scene(args: &SceneArgs) -> Result<String, ScenesError> {
     let s = open(&args.src)?;
     let g = s.generated.as_ref().ok_or(ScenesError::NotGenerated)?;
     if let Some(p) = &args.xml {
-        std::fs::write(p, &g.xml).map_err(|e| super::file_err(p, e))?;
+        crate::files::write(p, &g.xml).map_err(|e| super::file_err(p, e))?;
     }
     if let Some(p) = &args.save {
         s.save(p)?;

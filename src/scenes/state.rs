@@ -75,7 +75,7 @@ impl World {
     pub fn save(&self, path: &Path) -> Result<(), ScenesError> {
         let mut text = serde_json::to_string_pretty(&self.state()?).map_err(|e| file_err(path, e))?;
         text.push('\n');
-        std::fs::write(path, text).map_err(|e| file_err(path, e))
+        crate::files::write(path, text).map_err(|e| file_err(path, e))
     }
 
     /// Rebuild the scene a state file describes and restore its exact state.

@@ -21,6 +21,8 @@ fn main() {
 
     println!("cargo:rustc-env=GRASPSIM_BURN_VERSION={}", locked_version("burn"));
 
+    embed_assets();
+
     cc::Build::new().file(c_dir.join("shim.c")).warnings(true).compile("graspsim_shim");
 
     let bindings = bindgen::Builder::default()
@@ -59,4 +61,43 @@ fn locked_version(package: &str) -> String {
         }
     }
     "unknown".to_string()
+}
+
+/// The folders `sim` reads at run time, embedded so an installed binary works once its clone is
+/// gone (src/assets/embedded.rs unpacks them). Writes `embedded_assets.rs`: a table of
+/// (relative path, bytes) and the table's content hash.
+fn embed_assets() {
+    let mut files = Vec::new();
+    for dir in ["models", "scenes", "benchmarks", "weights"] {
+        println!("cargo:rerun-if-changed={dir}");
+        collect(std::path::Path::new(dir), &mut files);
+    }
+    files.retain(|p| !p.ends_with("README.md"));
+    files.sort();
+    let manifest = PathBuf::from(env::var("CARGO_MANIFEST_DIR").unwrap());
+    let mut hash: u64 = 0xcbf29ce484222325;
+    let mut table = String::from("pub const FILES: &[(&str, &[u8])] = &[\n");
+    for f in &files {
+        let rel = f.to_string_lossy().replace('\\', "/");
+        for b in rel.bytes().chain(std::fs::read(f).expect("asset readable")) {
+            hash = (hash ^ b as u64).wrapping_mul(0x100000001b3);
+        }
+        table.push_str(&format!("    ({rel:?}, include_bytes!({:?})),\n", manifest.join(f)));
+    }
+    table.push_str("];\n");
+    table.push_str(&format!("pub const HASH: &str = \"{hash:016x}\";\n"));
+    let out = PathBuf::from(env::var("OUT_DIR").unwrap()).join("embedded_assets.rs");
+    std::fs::write(out, table).expect("could not write the asset table");
+}
+
+fn collect(dir: &std::path::Path, files: &mut Vec<PathBuf>) {
+    let Ok(entries) = std::fs::read_dir(dir) else { return };
+    for e in entries.flatten() {
+        let p = e.path();
+        if p.is_dir() {
+            collect(&p, files);
+        } else if !p.file_name().is_some_and(|n| n.to_string_lossy().starts_with('.')) {
+            files.push(p);
+        }
+    }
 }

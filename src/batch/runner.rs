@@ -64,7 +64,7 @@ impl BatchConfig {
             sensor: Default::default(),
             height: Default::default(),
             randomise: false,
-            weights_dir: PathBuf::from("weights"),
+            weights_dir: crate::assets::shipped_weights(),
             random_weights: false,
             shard: Shard::ALL,
             out: out.into(),

@@ -44,7 +44,7 @@ impl BenchmarkConfig {
             shard: Shard::ALL,
             dev: false,
             max_trials: None,
-            weights_dir: PathBuf::from("weights"),
+            weights_dir: crate::assets::shipped_weights(),
             out: out.into(),
             progress: true,
             sensor: Default::default(),

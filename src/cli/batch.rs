@@ -35,9 +35,10 @@ pub struct BatchArgs {
     pub options: crate::trial::request::TrialOptions,
     #[command(flatten)]
     pub conditions: crate::cli::conditions::SweepConditions,
-    /// Network NET uses DIR/NET.bpk; a missing file is an error unless --random-weights.
-    #[arg(long, default_value = "weights")]
-    pub weights_dir: PathBuf,
+    /// Network NET uses DIR/NET.bpk; a missing file is an error unless --random-weights
+    /// [default: the shipped weights/].
+    #[arg(long)]
+    pub weights_dir: Option<PathBuf>,
     /// Run every network with seeded random weights (weight files are ignored).
     #[arg(long)]
     pub random_weights: bool,
@@ -101,7 +102,7 @@ impl BatchArgs {
             sensor: self.conditions.sensing.clone(),
             height: self.conditions.height,
             randomise: self.conditions.randomise,
-            weights_dir: self.weights_dir.clone(),
+            weights_dir: self.weights_dir.clone().unwrap_or_else(crate::assets::shipped_weights),
             random_weights: self.random_weights,
             shard,
             out: self.out.clone(),

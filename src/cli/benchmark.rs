@@ -30,9 +30,9 @@ pub struct BenchmarkArgs {
     /// At most N trials per scenario and source (a smoke run; the report says so).
     #[arg(long, value_name = "N")]
     pub max_trials: Option<usize>,
-    /// Network NET uses DIR/NET.bpk.
-    #[arg(long, default_value = "weights")]
-    pub weights_dir: PathBuf,
+    /// Network NET uses DIR/NET.bpk [default: the shipped weights/].
+    #[arg(long)]
+    pub weights_dir: Option<PathBuf>,
     /// Results directory (default results/SUITE, or results/SUITE-dev with --dev).
     #[arg(long)]
     pub out: Option<PathBuf>,
@@ -72,7 +72,7 @@ impl BenchmarkArgs {
         };
         cfg.dev = self.dev;
         cfg.max_trials = self.max_trials;
-        cfg.weights_dir = self.weights_dir.clone();
+        cfg.weights_dir = self.weights_dir.clone().unwrap_or_else(crate::assets::shipped_weights);
         cfg.progress = !self.quiet;
         cfg.sensor = self.conditions.sensing.clone();
         cfg.height = self.conditions.height;

@@ -6,7 +6,7 @@ pub use crate::trial::request::{make_source, trial, RunArgs};
 /// does), unless `--random-weights` asks for seeded random ones.
 pub fn run(mut args: RunArgs) -> CliResult {
     if args.weights.is_none() {
-        let w = crate::batch::Weights::resolve(&args.grasp, std::path::Path::new("weights"), args.random_weights, "--weights FILE")?;
+        let w = crate::batch::Weights::resolve(&args.grasp, &crate::assets::shipped_weights(), args.random_weights, "--weights FILE")?;
         if let crate::batch::Weights::File(f) = w {
             args.weights = Some(f);
         }

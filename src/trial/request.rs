@@ -40,11 +40,11 @@ pub struct RunArgs {
     /// Grasp source: oracle, or a network name (see `sim nets`).
     #[arg(long, default_value = "oracle")]
     pub grasp: String,
-    /// Network weights (Burn record written by this project, or imported); default
+    /// Network weights (Burn record written by this project, or imported); default: the shipped
     /// weights/NET.bpk.
     #[arg(long)]
     pub weights: Option<PathBuf>,
-    /// Run a network with seeded random weights instead of weights/NET.bpk (a library caller
+    /// Run a network with seeded random weights instead of the shipped weights (a library caller
     /// leaving `weights` empty gets these too).
     #[arg(long, conflicts_with = "weights")]
     pub random_weights: bool,

@@ -1,5 +1,8 @@
-//! Named scenes: MJCF files under scenes/ that include the shared robot and table models.
+//! Where `sim` finds its models, scenes, benchmark suites and shipped weights, and the named
+//! file scenes: MJCF files under scenes/ that include the shared robot and table models.
 use std::path::{Path, PathBuf};
+
+pub mod embedded;
 
 use crate::mujoco::{MjError, Model};
 
@@ -18,18 +21,35 @@ pub enum SceneError {
     Mujoco(#[from] MjError),
 }
 
-/// The project root holding models/ and scenes/: $GRASPSIM_ROOT, else the crate directory
-/// this binary was built from, else the current directory.
+/// The project root holding models/, scenes/, benchmarks/ and weights/: `$GRASPSIM_ROOT`, else
+/// the checkout this binary was built from (so edits there take effect), else — an installed
+/// binary whose clone is gone — the copy built into the binary, unpacked once (see `embedded`).
 pub fn asset_root() -> PathBuf {
-    if let Ok(root) = std::env::var("GRASPSIM_ROOT") {
-        return PathBuf::from(root);
-    }
-    let built = Path::new(env!("CARGO_MANIFEST_DIR"));
-    if built.join("models").is_dir() {
-        built.to_path_buf()
-    } else {
-        PathBuf::from(".")
-    }
+    static ROOT: std::sync::OnceLock<PathBuf> = std::sync::OnceLock::new();
+    ROOT.get_or_init(|| {
+        if let Ok(root) = std::env::var("GRASPSIM_ROOT") {
+            return PathBuf::from(root);
+        }
+        let built = Path::new(env!("CARGO_MANIFEST_DIR"));
+        if built.join("models/ur5_2f85.xml").is_file() {
+            return built.to_path_buf();
+        }
+        let dir = embedded::unpack_dir();
+        match embedded::unpack(&dir) {
+            Ok(()) => dir,
+            Err(e) => {
+                eprintln!("warning: could not unpack the built-in models into {}: {e}; reading them from the current directory", dir.display());
+                PathBuf::from(".")
+            }
+        }
+    })
+    .clone()
+}
+
+/// The shipped weights, `weights/` under the asset root: where `--grasp NET` finds NET.bpk
+/// unless told otherwise.
+pub fn shipped_weights() -> PathBuf {
+    asset_root().join("weights")
 }
 
 /// A warning when the current directory lies in a graspsim checkout other than the one this

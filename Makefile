@@ -22,10 +22,11 @@ NET ?= hggcnn-s
 run: build
 	rm -rf $(OUT)/frames && mkdir -p $(OUT)/frames
 	$(SIM) render --scene clutter --seed $(SEED) --out $(OUT)/clutter
-	$(SIM) run --scene clutter --seed $(SEED) --grasp $(NET) --weights weights/$(NET).bpk --frames $(OUT)/frames --save $(OUT)/trial.json
+	$(SIM) run --scene clutter --seed $(SEED) --grasp $(NET) --weights weights/$(NET).bpk --frames $(OUT)/frames --save $(OUT)/trial.json --video $(OUT)/trial.gif
 	@echo "wrist camera at the start: $(OUT)/clutter/{rgb.png,depth.png,depth_vis.png,camera.json}"
 	@echo "one picture per control step (depth, $(NET) quality map, chosen grasp): $(OUT)/frames/"
 	@echo "trial result: $(OUT)/trial.json"
+	@echo "video of the trial (overview camera, wrist view inset, outcomes): $(OUT)/trial.gif"
 
 test: deps
 	$(CARGO) test --release

@@ -44,6 +44,9 @@ pub struct BatchConfig {
     pub progress: bool,
     /// Wall-clock guard per attempt (see `AttemptConfig::wall_limit_s`); not part of the sweep.
     pub wall_limit_s: f64,
+    /// Write a video of each trial that did not fully succeed into this folder, named
+    /// `SCENE-SEED-SOURCE.gif`; not part of the sweep.
+    pub video_failures: Option<PathBuf>,
 }
 
 impl BatchConfig {
@@ -70,6 +73,7 @@ impl BatchConfig {
             out: out.into(),
             progress: true,
             wall_limit_s: crate::trial::attempt::DEFAULT_WALL_LIMIT_S,
+            video_failures: None,
         }
     }
 }
@@ -173,7 +177,7 @@ pub fn run_batch(cfg: &BatchConfig) -> Result<BatchOutcome, String> {
             while !abort.load(Ordering::Relaxed) {
                 let i = next.fetch_add(1, Ordering::Relaxed);
                 let Some(t) = todo.get(i) else { break };
-                let line = run_one(&sweep, &weights, t, cfg.wall_limit_s);
+                let line = run_one(&sweep, &weights, t, cfg);
                 let record: Record = serde_json::from_str(&line).map_err(|e| format!("internal: {e}"))?;
                 appender.append(&line)?;
                 ran.fetch_add(1, Ordering::Relaxed);
@@ -218,7 +222,7 @@ pub fn run_batch(cfg: &BatchConfig) -> Result<BatchOutcome, String> {
 
 /// Run one trial and return its JSONL line. A trial that cannot run (a scene or MuJoCo error,
 /// even a panic) becomes a line with an `error` field.
-fn run_one(sweep: &Sweep, weights: &[Weights], t: &TrialId, wall_limit_s: f64) -> String {
+fn run_one(sweep: &Sweep, weights: &[Weights], t: &TrialId, cfg: &BatchConfig) -> String {
     let net = &sweep.grasp[t.net];
     let w = &weights[t.net];
     let mut args = RunArgs::new(&sweep.scene, t.seed, net);
@@ -229,7 +233,11 @@ fn run_one(sweep: &Sweep, weights: &[Weights], t: &TrialId, wall_limit_s: f64) -
     args.sensing.sensor = sweep.sensor_arg();
     args.height = sweep.height;
     args.src.randomise = sweep.randomise;
-    args.wall_limit = wall_limit_s;
+    args.wall_limit = cfg.wall_limit_s;
+    if let Some(dir) = &cfg.video_failures {
+        args.video = Some(dir.join(format!("{}-{}-{net}.gif", sweep.scene, t.seed)));
+        args.video_only_failures = true;
+    }
     let start = Instant::now();
     let outcome = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| trial(&args).map_err(|e| e.to_string())));
     let wall_s = start.elapsed().as_secs_f64();

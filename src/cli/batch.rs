@@ -54,6 +54,10 @@ pub struct BatchArgs {
     /// Wall-clock guard per attempt, seconds (see `sim run --wall-limit`).
     #[arg(long, default_value_t = crate::trial::attempt::DEFAULT_WALL_LIMIT_S, value_name = "SECONDS")]
     pub wall_limit: f64,
+    /// Write a video (animated GIF, as `sim run --video`) of every trial that did not fully
+    /// succeed into this folder, as SCENE-SEED-SOURCE.gif.
+    #[arg(long, value_name = "DIR")]
+    pub video_failures: Option<PathBuf>,
 }
 
 #[derive(Args, Debug)]
@@ -108,6 +112,7 @@ impl BatchArgs {
             out: self.out.clone(),
             progress: !self.quiet,
             wall_limit_s: self.wall_limit,
+            video_failures: self.video_failures.clone(),
         })
     }
 }

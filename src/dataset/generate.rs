@@ -302,7 +302,7 @@ fn physics_check(world: &mut World, camera: &mut WristSensing, g: GraspCandidate
     // A label's height is exact geometry, so there is no camera error to correct; nominal also
     // keeps datasets made before self-correct became the default reproducible.
     let cfg = AttemptConfig { open_loop: true, sensor: sensor.clone(), hand_eye: HandEye::Nominal, ..Default::default() };
-    let mut frames = 0;
-    let a = run_attempt(world, camera, &mut Source::Perception(Box::new(FixedGrasp(g))), &cfg, &mut frames);
+    let mut pictures = crate::trial::frames::Pictures::default();
+    let a = run_attempt(world, camera, &mut Source::Perception(Box::new(FixedGrasp(g))), &cfg, &mut pictures);
     a.reason.map(|r| format!("{}: {}", r.as_str(), a.detail))
 }

@@ -30,11 +30,22 @@ pub struct BufferUse {
     pub stack: usize,
 }
 
+/// Joint positions sampled while stepping, at most one per `period` of simulated time: enough
+/// to replay a trial for a video (`trial::video`) without touching its physics.
+#[derive(Debug, Clone, Default)]
+pub struct Trajectory {
+    pub period: f64,
+    next: f64,
+    /// (simulated time, qpos) in time order.
+    pub samples: Vec<(f64, Vec<f64>)>,
+}
+
 /// Simulation state for one model. Not shared between threads; each worker makes its own.
 pub struct Data {
     model: Arc<Model>,
     // Invariant: non-null, made by mj_makeData for `model`, freed only in Drop.
     ptr: *mut sys::mjData,
+    recording: Option<Trajectory>,
 }
 
 // SAFETY: an mjData is plain memory owned by this struct; moving it to another thread is
@@ -64,7 +75,7 @@ impl Data {
         if rc != 0 || ptr.is_null() {
             return Err(MjError::Fatal(format!("mj_makeData: {}", last_error())));
         }
-        Ok(Data { model, ptr })
+        Ok(Data { model, ptr, recording: None })
     }
 
     pub fn model(&self) -> &Arc<Model> {
@@ -94,7 +105,30 @@ impl Data {
         if rc != 0 {
             return Err(MjError::Fatal(last_error()));
         }
-        self.check_warnings(start)
+        self.check_warnings(start)?;
+        self.sample();
+        Ok(())
+    }
+
+    /// From now on keep qpos every `period` seconds of simulated time (and now).
+    pub fn start_recording(&mut self, period: f64) {
+        self.recording = Some(Trajectory { period, next: self.time(), samples: Vec::new() });
+        self.sample();
+    }
+
+    /// Stop recording and hand over what was kept.
+    pub fn take_recording(&mut self) -> Option<Trajectory> {
+        self.recording.take()
+    }
+
+    fn sample(&mut self) {
+        let time = self.time();
+        if self.recording.as_ref().is_some_and(|r| time + 1e-9 >= r.next) {
+            let q = self.qpos().to_vec();
+            let r = self.recording.as_mut().expect("checked above");
+            r.samples.push((time, q));
+            r.next = time + r.period;
+        }
     }
 
     /// Compute positions, velocities, contacts and forces without advancing time.
@@ -238,7 +272,7 @@ impl Clone for Data {
         // SAFETY: mj_copyData with a null destination allocates a new mjData copy.
         let ptr = unsafe { sys::mj_copyData(std::ptr::null_mut(), self.model.ptr, self.ptr) };
         assert!(!ptr.is_null(), "mj_copyData out of memory");
-        Data { model: self.model.clone(), ptr }
+        Data { model: self.model.clone(), ptr, recording: None }
     }
 }
 

@@ -17,7 +17,7 @@ mod sys;
 use std::ffi::CStr;
 use std::sync::Once;
 
-pub use data::{BufferUse, Contact, Data};
+pub use data::{BufferUse, Contact, Data, Trajectory};
 pub use error::{MjError, ObjKind};
 pub use gl::GlRenderer;
 pub use model::Model;

@@ -5,7 +5,7 @@ use std::time::Instant;
 use nalgebra::{Point3, UnitQuaternion, Vector3};
 use rand::{Rng, SeedableRng};
 
-use super::frames::save_frame;
+use super::frames::{overlay, save_frame, Pictures};
 use super::latency::Latency;
 use super::report::{Attempt, Cause, Reason, StepTimes};
 use super::judge::{held_object, nearest_object, robot_collides, stall_cause};
@@ -125,17 +125,17 @@ struct Push {
 /// A push lasts this many control steps (0.5 s at 50 Hz).
 const PUSH_STEPS: usize = 25;
 
-/// Run one attempt from the arm's current pose. `frame_index` numbers the saved frames.
+/// Run one attempt from the arm's current pose; its pictures (if asked for) go to `pictures`.
 pub fn run_attempt(
     world: &mut World,
     camera: &mut WristSensing,
     source: &mut Source,
     cfg: &AttemptConfig,
-    frame_index: &mut usize,
+    pictures: &mut Pictures,
 ) -> Attempt {
     let t_start = world.data.time();
     let mut clock = Clock::new();
-    let result = approach_and_grasp(world, camera, source, cfg, frame_index, &mut clock);
+    let result = approach_and_grasp(world, camera, source, cfg, pictures, &mut clock);
     let (tool, success, reason, cause, grasp, detail) = match result {
         Ok(o) => (o.tool, o.reason.is_none(), o.reason, o.cause, o.grasp, o.detail),
         Err(e) => {
@@ -175,7 +175,7 @@ fn approach_and_grasp(
     camera: &mut WristSensing,
     source: &mut Source,
     cfg: &AttemptConfig,
-    frame_index: &mut usize,
+    pictures: &mut Pictures,
     clock: &mut Clock,
 ) -> Result<Outcome, MjError> {
     let robot = world.robot.clone();
@@ -265,8 +265,11 @@ fn approach_and_grasp(
             clock.latency.source.add_since(t);
         }
         if let Some(dir) = &cfg.frames_dir {
-            save_frame(dir, *frame_index, frame, shown.as_ref(), target.map(|g| in_image(frame, &g)));
-            *frame_index += 1;
+            save_frame(dir, pictures.next_frame, frame, shown.as_ref(), target.map(|g| in_image(frame, &g)));
+            pictures.next_frame += 1;
+        }
+        if let Some(video) = pictures.video.as_mut().filter(|v| v.wants_inset(world.data.time())) {
+            video.inset(world.data.time(), &overlay(frame, shown.as_ref(), target.map(|g| in_image(frame, &g))));
         }
 
         // Act.

@@ -50,6 +50,14 @@ fn draw_line(img: &mut RgbImage, a: (f32, f32), b: (f32, f32), colour: Rgb<u8>) 
     }
 }
 
+/// Where a trial's pictures go: numbered `--frames` PNGs and the video's wrist insets.
+#[derive(Debug, Default)]
+pub struct Pictures {
+    /// Number of the next `frame_NNNNN.png`.
+    pub next_frame: usize,
+    pub video: Option<super::video::VideoLog>,
+}
+
 /// Write `frame_NNNNN.png` into `dir`; failures to write are reported once on stderr and
 /// do not stop the trial.
 pub fn save_frame(dir: &Path, index: usize, frame: &Frame, maps: Option<&GraspMaps>, grasp: Option<GraspCandidate>) {

@@ -9,7 +9,8 @@ pub mod report;
 pub mod request;
 pub mod run;
 pub mod sensing;
+pub mod video;
 
 pub use attempt::{run_attempt, AttemptConfig};
 pub use report::{Attempt, Reason, StepTimes, TrialResult};
-pub use run::{run_trial, TrialSpec};
+pub use run::{record_trial, run_trial, TrialSpec};

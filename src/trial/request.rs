@@ -4,7 +4,7 @@ use std::path::PathBuf;
 
 use clap::Args;
 
-use super::{run_trial, AttemptConfig, TrialResult, TrialSpec};
+use super::{record_trial, run_trial, AttemptConfig, TrialResult, TrialSpec};
 use crate::scenes::World;
 use crate::grasp::colour_seg::HeightSource;
 use crate::grasp::oracle::Oracle;
@@ -72,6 +72,13 @@ pub struct RunArgs {
     /// Also write the JSON result to this file.
     #[arg(long)]
     pub save: Option<PathBuf>,
+    /// Write a video of the trial here (animated GIF): the overview camera, with the wrist
+    /// depth, quality map and chosen grasp inset and each attempt's outcome written on it.
+    #[arg(long, value_name = "FILE.gif")]
+    pub video: Option<PathBuf>,
+    /// Write the video only if the trial did not fully succeed (`sim batch --video-failures`).
+    #[arg(skip)]
+    pub video_only_failures: bool,
 }
 
 /// The grasp source `--grasp` names: the oracle or a network.
@@ -105,7 +112,23 @@ pub fn trial(args: &RunArgs) -> Result<TrialResult, Box<dyn std::error::Error>> 
         clutter: world.objects.len() > 1,
         attempt: AttemptConfig { open_loop: args.options.open_loop, move_object: args.options.move_object.then_some(args.src.seed), frames_dir: args.frames.clone(), placement: args.options.placement, sensor, height: args.height, wall_limit_s: args.wall_limit, hand_eye: args.options.hand_eye, workspace: world.workspace(), ..Default::default() },
     };
-    Ok(run_trial(&mut world, &mut source, &spec)?)
+    let Some(path) = &args.video else {
+        return Ok(run_trial(&mut world, &mut source, &spec)?);
+    };
+    if path.extension().is_none_or(|e| !e.eq_ignore_ascii_case("gif")) {
+        return Err(format!("--video {}: videos are animated GIFs; name the file FILE.gif", path.display()).into());
+    }
+    let (result, recording) = record_trial(&mut world, &mut source, &spec, true)?;
+    let failed = result.attempts.is_empty() || result.cleared < result.objects;
+    if let Some(rec) = recording.filter(|_| failed || !args.video_only_failures) {
+        match super::video::write_gif(&world.model, &rec, path) {
+            Ok(()) => {}
+            // A batch keeps the trial's result even when its video cannot be written.
+            Err(e) if args.video_only_failures => eprintln!("warning: video not written: {e}"),
+            Err(e) => return Err(e.into()),
+        }
+    }
+    Ok(result)
 }
 
 impl RunArgs {
@@ -124,6 +147,8 @@ impl RunArgs {
             json: false,
             wall_limit: super::attempt::DEFAULT_WALL_LIMIT_S,
             save: None,
+            video: None,
+            video_only_failures: false,
         }
     }
 }

@@ -3,6 +3,8 @@
 use nalgebra::Point3;
 
 use super::attempt::{run_attempt, AttemptConfig};
+use super::frames::Pictures;
+use super::video::{Recording, VideoLog};
 use super::judge::on_table;
 use super::report::TrialResult;
 use super::sensing::WristSensing;
@@ -25,11 +27,36 @@ pub struct TrialSpec<'a> {
 }
 
 pub fn run_trial(world: &mut World, source: &mut Source, spec: &TrialSpec) -> Result<TrialResult, MjError> {
+    record_trial(world, source, spec, false).map(|(r, _)| r)
+}
+
+/// `run_trial`, also keeping what a video of it needs when `video` is set (`trial::video`).
+/// Recording reads the simulation and never changes it: the result is the same either way.
+pub fn record_trial(world: &mut World, source: &mut Source, spec: &TrialSpec, video: bool) -> Result<(TrialResult, Option<Recording>), MjError> {
+    let mut pictures = Pictures::default();
+    if video {
+        world.data.start_recording(1.0 / super::video::FPS);
+        pictures.video = Some(VideoLog::new(format!("{} seed {} - {}", spec.scene, spec.seed, source.name())));
+    }
+    let result = trial_loop(world, source, spec, &mut pictures);
+    let recording = match (world.data.take_recording(), pictures.video) {
+        (Some(trajectory), Some(log)) => Some(Recording { trajectory, log }),
+        _ => None,
+    };
+    Ok((result?, recording))
+}
+
+fn caption(pictures: &mut Pictures, world: &World, text: String) {
+    if let Some(v) = pictures.video.as_mut() {
+        v.caption(world.data.time(), text);
+    }
+}
+
+fn trial_loop(world: &mut World, source: &mut Source, spec: &TrialSpec, pictures: &mut Pictures) -> Result<TrialResult, MjError> {
     let mut camera = WristSensing::new(world, &spec.attempt.sensor, spec.attempt.frame_size, spec.seed)?;
     let on_table_at_start = (0..world.objects.len()).filter(|&i| on_table(world, i)).count();
     let mut attempts = Vec::new();
     let mut failures_in_row = 0;
-    let mut frame_index = 0;
     let mut stopped = None;
     let max_attempts = if spec.clutter { 2 * on_table_at_start + MAX_FAILURES_IN_ROW } else { 1 };
     while attempts.len() < max_attempts {
@@ -38,7 +65,13 @@ pub fn run_trial(world: &mut World, source: &mut Source, spec: &TrialSpec) -> Re
         }
         let mut cfg = spec.attempt.clone();
         cfg.move_object = spec.attempt.move_object.map(|s| s.wrapping_mul(1000).wrapping_add(attempts.len() as u64));
-        let attempt = run_attempt(world, &mut camera, source, &cfg, &mut frame_index);
+        caption(pictures, world, format!("attempt {}: approaching", attempts.len() + 1));
+        let attempt = run_attempt(world, &mut camera, source, &cfg, pictures);
+        let outcome = match attempt.reason {
+            None => "success".to_string(),
+            Some(r) => r.as_str().to_string(),
+        };
+        caption(pictures, world, format!("attempt {}: {outcome}  {}", attempts.len() + 1, attempt.detail));
         let success = attempt.success;
         let unstable = attempt.reason == Some(super::Reason::Unstable);
         attempts.push(attempt);
@@ -72,6 +105,9 @@ pub fn run_trial(world: &mut World, source: &mut Source, spec: &TrialSpec) -> Re
     } else {
         attempts.iter().filter(|a| a.success).count()
     };
+    if spec.clutter {
+        caption(pictures, world, format!("cleared {cleared} of {on_table_at_start} in {} attempts", attempts.len()));
+    }
     Ok(TrialResult {
         scene: spec.scene.into(),
         seed: spec.seed,

@@ -183,6 +183,8 @@ pub fn write_report(suite: &Suite, dir: &Path) -> Result<Vec<PathBuf>, String> {
     }
     o.push_str("\n## Scenarios\n\n");
     o.push_str(&tables::scenario_table(&by_scenario));
+    o.push_str("\n## Wall time\n\nEach trial timed alone; a worker (`--jobs J` runs J) runs one trial at a time.\n\n");
+    o.push_str(&tables::wall_table(&by_scenario));
     o.push('\n');
     let paths = ReportPaths::with_prefix(&dir.join("report"));
     let sources: Vec<String> = by_scenario.iter().map(|(n, _)| results::scenario_file(dir, n).display().to_string()).collect();

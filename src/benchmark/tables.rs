@@ -45,6 +45,27 @@ pub fn scenario_table(by_scenario: &[(String, Vec<Record>)]) -> String {
     o
 }
 
+/// Per scenario and grasp source: trials, their summed wall time, and the rate one worker
+/// runs them at (`--jobs J` runs J workers; a trial is single-threaded).
+pub fn wall_table(by_scenario: &[(String, Vec<Record>)]) -> String {
+    let mut o = String::from(
+        "| scenario | grasp source | trials | wall time, worker-hours | s per trial | trials per hour per worker |\n\
+         |---|---|---|---|---|---|\n",
+    );
+    for (name, records) in by_scenario {
+        let mut sources: Vec<&str> = records.iter().map(|r| r.grasp.as_str()).collect();
+        sources.sort();
+        sources.dedup();
+        for g in sources {
+            let (n, s) = records.iter().filter(|r| r.grasp == g).fold((0usize, 0.0f64), |(n, s), r| (n + 1, s + r.wall_s));
+            let per = s / n.max(1) as f64;
+            let rate = if per > 0.0 { format!("{:.0}", 3600.0 / per) } else { "—".into() };
+            writeln!(o, "| {name} | {g} | {n} | {:.2} | {per:.1} | {rate} |", s / 3600.0).unwrap();
+        }
+    }
+    o
+}
+
 /// What goes between a block's markers for `paths`: a benchmark results directory (its
 /// scenarios in suite order), or results files and directories of them (each file a row group
 /// named by its stem).
@@ -66,6 +87,8 @@ pub fn block(paths: &[PathBuf]) -> Result<String, String> {
             }
             o.push_str(". Regenerate with `make tables`._\n\n");
             o.push_str(&scenario_table(&by_scenario));
+            o.push_str("\nWall time (each trial timed alone; a worker runs one trial at a time):\n\n");
+            o.push_str(&wall_table(&by_scenario));
             return Ok(o);
         }
     }

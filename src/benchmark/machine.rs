@@ -3,7 +3,7 @@ use std::path::Path;
 use std::process::Command;
 
 /// `git rev-parse HEAD` of the source tree, with ` (uncommitted changes)` when tracked files
-/// differ from it; `unknown` without git.
+/// other than results and markdown differ from it; `unknown` without git.
 pub fn commit(root: &Path) -> String {
     let git = |args: &[&str]| {
         Command::new("git")
@@ -16,7 +16,8 @@ pub fn commit(root: &Path) -> String {
             .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_string())
     };
     match git(&["rev-parse", "HEAD"]) {
-        Some(hash) if !hash.is_empty() => match git(&["status", "--porcelain", "--untracked-files=no"]) {
+        // Results and prose being rewritten (a report, `sim tables`) change no trial.
+        Some(hash) if !hash.is_empty() => match git(&["status", "--porcelain", "--untracked-files=no", "--", ".", ":(exclude)results", ":(exclude)*.md"]) {
             Some(s) if !s.is_empty() => format!("{hash} (uncommitted changes)"),
             _ => hash,
         },

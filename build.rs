@@ -68,11 +68,18 @@ fn locked_version(package: &str) -> String {
 /// (relative path, bytes) and the table's content hash.
 fn embed_assets() {
     let mut files = Vec::new();
-    for dir in ["models", "scenes", "benchmarks", "weights"] {
+    for dir in ["models", "scenes", "benchmarks"] {
         println!("cargo:rerun-if-changed={dir}");
         collect(std::path::Path::new(dir), &mut files);
     }
     files.retain(|p| !p.ends_with("README.md"));
+    // The shipped weights only: not training checkpoints (weights/NET.bpk.ckpt/) or half-written
+    // files, and no rebuild each time a checkpoint is written.
+    let shipped = std::fs::read_dir("weights").into_iter().flatten().flatten().map(|e| e.path());
+    for p in shipped.filter(|p| p.is_file() && p.extension().is_some_and(|x| x == "bpk")) {
+        println!("cargo:rerun-if-changed={}", p.display());
+        files.push(p);
+    }
     files.sort();
     let manifest = PathBuf::from(env::var("CARGO_MANIFEST_DIR").unwrap());
     let mut hash: u64 = 0xcbf29ce484222325;

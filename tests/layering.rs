@@ -6,7 +6,7 @@ use std::path::Path;
 
 /// Top-level modules by layer, lowest first.
 const LAYERS: &[&[&str]] = &[
-    &["mujoco", "os", "fingerprint", "faults"],
+    &["mujoco", "os", "fingerprint", "faults", "files"],
     &["robot", "assets"],
     &["control", "tools", "sensor", "images"],
     &["scenes"],

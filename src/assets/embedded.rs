@@ -32,13 +32,20 @@ pub fn unpack(dir: &Path) -> std::io::Result<()> {
     }
     let parent = dir.parent().unwrap_or(Path::new("."));
     std::fs::create_dir_all(parent)?;
-    let tmp = parent.join(format!(".unpacking-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&tmp);
+    // Unique among processes that share the folder, even across PID namespaces.
+    let nanos = std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map_or(0, |d| d.as_nanos());
+    let tmp = parent.join(format!(".unpacking-{}-{nanos}", std::process::id()));
     for (rel, bytes) in files() {
         crate::files::write(&tmp.join(rel), bytes)?;
     }
     std::fs::write(tmp.join(".complete"), table::HASH)?;
-    match std::fs::rename(&tmp, dir) {
+    let mut result = std::fs::rename(&tmp, dir);
+    if result.is_err() && !done.is_file() && dir.is_dir() {
+        // A copy left half-made (no `.complete`): replace it.
+        let _ = std::fs::remove_dir_all(dir);
+        result = std::fs::rename(&tmp, dir);
+    }
+    match result {
         Ok(()) => Ok(()),
         Err(_) if done.is_file() => std::fs::remove_dir_all(&tmp),
         Err(e) => {
@@ -67,7 +74,10 @@ mod tests {
     #[test]
     fn unpacks_once_and_whole() {
         let dir = std::env::temp_dir().join(format!("graspsim-unpack-{}", std::process::id())).join("assets");
+        // A copy left half-made by an interrupted unpack is replaced.
+        crate::files::write(&dir.join("models/stray.xml"), "half").unwrap();
         unpack(&dir).unwrap();
+        assert!(!dir.join("models/stray.xml").exists());
         for (rel, bytes) in files() {
             assert_eq!(std::fs::read(dir.join(rel)).unwrap(), *bytes, "{rel}");
         }

@@ -2,7 +2,6 @@
 //! over one scene and several grasp sources, run in parallel, appended to a JSONL file as
 //! they finish (resumable, kill-safe), summarised with Wilson intervals and reported as CSV,
 //! markdown and a PNG chart. Shards of a sweep can run on different machines and be merged.
-pub mod font;
 pub mod jsonl;
 pub mod merge;
 pub mod progress;

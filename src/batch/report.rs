@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 
 use image::{Rgb, RgbImage};
 
-use super::font::{draw_text, text_width};
+use crate::images::font::{draw_text, text_width};
 use super::summary::{Key, Summary};
 
 /// Where the report files of `prefix` go: PREFIX.csv (success), PREFIX_clutter.csv,

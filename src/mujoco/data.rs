@@ -127,7 +127,11 @@ impl Data {
             let q = self.qpos().to_vec();
             let r = self.recording.as_mut().expect("checked above");
             r.samples.push((time, q));
-            r.next = time + r.period;
+            // On a fixed grid, so a timestep that does not divide the period does not drift.
+            r.next += r.period;
+            if r.next <= time {
+                r.next = time + r.period;
+            }
         }
     }
 

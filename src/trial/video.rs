@@ -11,7 +11,7 @@ use std::sync::Arc;
 
 use image::{imageops, Rgb, RgbImage};
 
-use crate::batch::font;
+use crate::images::font;
 use crate::mujoco::{Data, Model, Trajectory};
 use crate::robot::camera::Renderer;
 
@@ -50,8 +50,10 @@ impl VideoLog {
         self.insets.push((time, Arc::new(small)));
     }
 
-    /// Show `text` from `time` on.
+    /// Show `text` from `time` on. Times stay in order even when MuJoCo resets an unstable
+    /// simulation's clock to 0: the caption then follows the one before.
     pub fn caption(&mut self, time: f64, text: impl Into<String>) {
+        let time = self.captions.last().map_or(time, |(t, _)| time.max(*t));
         self.captions.push((time, text.into()));
     }
 }

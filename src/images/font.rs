@@ -1,4 +1,4 @@
-//! A 5×7 bitmap font (lower case, digits, a little punctuation) for chart labels.
+//! A 5×7 bitmap font (lower case, digits, a little punctuation) for chart labels and video captions.
 
 /// Rows of `#` (ink) and `.`, 7 rows of 5 columns; None for characters it lacks.
 pub fn glyph(c: char) -> Option<[&'static str; 7]> {

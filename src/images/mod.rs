@@ -1,5 +1,8 @@
-//! PNG export of camera frames: 16-bit millimetre depth, colour-mapped depth preview, RGB.
+//! PNG export of camera frames: 16-bit millimetre depth, colour-mapped depth preview, RGB;
+//! and the bitmap font charts and videos write their labels with.
 use std::path::Path;
+
+pub mod font;
 
 use image::{ImageBuffer, Luma, Rgb, RgbImage};
 

@@ -171,9 +171,16 @@ impl Weights {
         if net == "oracle" {
             return Ok(Weights::None);
         }
+        // An ONNX net carries its weights: the model file is what the sweep fingerprints.
+        if let Some(file) = crate::nets::onnx::file_of(net) {
+            if !file.is_file() {
+                return Err(format!("--grasp {net}: {} not found", file.display()));
+            }
+            return Ok(Weights::File(file.to_path_buf()));
+        }
         let known = crate::nets::registry::names();
         if !known.contains(&net) {
-            return Err(format!("unknown net '{net}' in --grasp (known: oracle, {})", known.join(", ")));
+            return Err(format!("unknown net '{net}' in --grasp (known: oracle, {}, or onnx:FILE.onnx)", known.join(", ")));
         }
         if random {
             return Ok(Weights::Random);

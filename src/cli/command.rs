@@ -88,7 +88,8 @@ mod examples {
   sim run --scene single --split unseen --seed 42 --grasp hggcnn-s --json
   sim run --scene single --tool scalpel_s01 --grasp ggcnn --sensor ideal --frames out/frames
   sim run --scene clutter --grasp hggcnn-s --height colour-seg --randomise
-  sim run --scene single --seed 7 --grasp hggcnn-s --video out/trial.gif";
+  sim run --scene single --seed 7 --grasp hggcnn-s --video out/trial.gif
+  sim run --scene single --seed 7 --grasp onnx:my-ggcnn.onnx";
     pub const BATCH: &str = "Examples:
   sim batch --scene single --split unseen --trials 100 --grasp oracle,hggcnn-s --jobs 2 --out results/unseen.jsonl
   sim batch --scene clutter --objects 6 --trials 10 --grasp ggcnn --move-object --out results/moved.jsonl
@@ -112,7 +113,8 @@ mod examples {
     pub const NETS: &str = "Examples:
   sim nets
   sim nets --run hggcnn-s --weights weights/hggcnn-s.bpk
-  sim nets --import ggcnn_epoch_23.pt --net ggcnn --out weights/ggcnn-cornell.bpk";
+  sim nets --import ggcnn_epoch_23.pt --net ggcnn --out weights/ggcnn-cornell.bpk
+  sim nets --export hggcnn-s --out out/hggcnn-s.onnx";
     pub const DATASET: &str = "Examples:
   sim dataset --scene single --count 500 --seed 1000000 --out data/single-seen
   sim dataset --scene clutter --split unseen --count 100 --seed 2000000 --rgb --out data/clutter-unseen";

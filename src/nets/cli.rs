@@ -1,4 +1,4 @@
-//! `sim nets [--json]`.
+//! `sim nets`: list the nets, run one once, import PyTorch weights, export ONNX.
 
 use std::path::{Path, PathBuf};
 
@@ -47,9 +47,13 @@ pub struct NetsArgs {
     /// Net of --import (ggcnn or ggcnn2).
     #[arg(long)]
     pub net: Option<String>,
-    /// Output path of --import.
+    /// Output path of --import or --export.
     #[arg(long)]
     pub out: Option<PathBuf>,
+    /// Export this net as ONNX to --out (with --weights, else its shipped weights/NET.bpk), for
+    /// onnxruntime, tract, OpenCV or TensorRT; `--grasp onnx:FILE` runs it back in trials.
+    #[arg(long, value_name = "NET", requires = "out", conflicts_with = "import")]
+    pub export: Option<String>,
 }
 
 /// Entry point for the `nets` subcommand.
@@ -59,6 +63,13 @@ pub fn run(args: &NetsArgs) -> Result<(), NetError> {
         let n = super::import::import_pytorch(net, pt, &device)?;
         super::weights::save(&n, out)?;
         println!("imported {} into {}", pt.display(), out.display());
+        return Ok(());
+    }
+    if let (Some(name), Some(out)) = (&args.export, &args.out) {
+        let weights = args.weights.clone().unwrap_or_else(|| crate::assets::shipped_weights().join(format!("{name}.bpk")));
+        let net = super::weights::load(name, &weights, &Device::flex())?;
+        crate::files::write(out, &super::onnx::to_onnx(&net)).map_err(|e| NetError::Io { path: out.clone(), source: e })?;
+        println!("exported {name} ({}) to {}", weights.display(), out.display());
         return Ok(());
     }
     if let Some(name) = &args.run {

@@ -45,7 +45,7 @@ pub fn upsample2_align_corners(x: Tensor<4>) -> Tensor<4> {
 }
 
 /// Row-major `[out, inp]` linear-interpolation matrix with aligned corners.
-fn interp_matrix(inp: usize, out: usize) -> Vec<f32> {
+pub(crate) fn interp_matrix(inp: usize, out: usize) -> Vec<f32> {
     let mut m = vec![0.0f32; out * inp];
     for o in 0..out {
         let src = if out > 1 { o as f64 * (inp - 1) as f64 / (out - 1) as f64 } else { 0.0 };

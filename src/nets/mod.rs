@@ -28,4 +28,5 @@ pub mod weights;
 pub use postprocess::{GraspCandidate, GraspMaps, PeakParams};
 pub use source::NetGraspSource;
 pub mod import;
+pub mod onnx;
 pub mod train;

@@ -32,7 +32,8 @@ pub struct NetsArgs {
     /// Print a JSON list of {name, params, macs}.
     #[arg(long)]
     pub json: bool,
-    /// Run this net once on a synthetic depth image and print its best grasps and timing.
+    /// Run this net (or onnx:FILE.onnx) once on a synthetic depth image and print its best
+    /// grasps and timing.
     #[arg(long, value_name = "NET")]
     pub run: Option<String>,
     /// Backend for --run.
@@ -78,9 +79,8 @@ pub fn run(args: &NetsArgs) -> Result<(), NetError> {
     list(args.json)
 }
 
-/// One synthetic forward: a table-top with a box, 0.5 m away.
+/// One synthetic forward: a table-top with a box, 0.5 m away. `name` may be `onnx:FILE`.
 fn run_once(name: &str, backend: Backend, weights: Option<&Path>) -> Result<(), NetError> {
-    let mut src = NetGraspSource::new(name, weights, backend)?;
     let s = super::INPUT_SIZE;
     let mut depth = vec![0.5f32; s * s];
     for r in 120..180 {
@@ -89,12 +89,28 @@ fn run_once(name: &str, backend: Backend, weights: Option<&Path>) -> Result<(), 
         }
     }
     depth[0] = f32::NAN;
-    let _ = src.predict(&depth)?;
+    let mut predict: Box<dyn FnMut() -> Result<super::GraspMaps, NetError>> = match super::onnx::file_of(name) {
+        Some(file) => {
+            let net = super::onnx::OnnxNet::load(file).map_err(NetError::Onnx)?;
+            let depth = depth.clone();
+            Box::new(move || {
+                let raw = net.raw_image(&depth, None).map_err(NetError::Onnx)?;
+                Ok(super::postprocess::postprocess(&raw, s))
+            })
+        }
+        None => {
+            let mut src = NetGraspSource::new(name, weights, backend)?;
+            let depth = depth.clone();
+            Box::new(move || src.predict(&depth))
+        }
+    };
+    let _ = predict()?;
     let t = std::time::Instant::now();
-    let maps = src.predict(&depth)?;
+    let maps = predict()?;
     let ms = t.elapsed().as_secs_f64() * 1e3;
-    let grasps = super::postprocess::find_grasps(&maps, &src.peaks);
-    println!("{name} on {}: {ms:.1} ms (forward + post-processing)", backend.name());
+    let grasps = super::postprocess::find_grasps(&maps, &super::PeakParams::default());
+    let on = if super::onnx::file_of(name).is_some() { "tract" } else { backend.name() };
+    println!("{name} on {on}: {ms:.1} ms (forward + post-processing)");
     for g in grasps.iter().take(5) {
         println!(
             "  grasp row {} col {} angle {:.3} rad width {:.1} px quality {:.3}",

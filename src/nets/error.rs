@@ -41,4 +41,7 @@ pub enum NetError {
     },
     #[error("tensor readback failed: {0}")]
     Readback(String),
+    /// An ONNX net's load or run failed (the message names the file).
+    #[error("{0}")]
+    Onnx(String),
 }

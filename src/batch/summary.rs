@@ -327,13 +327,17 @@ impl Summary {
     /// Plain-text tables for the terminal.
     pub fn to_text(&self) -> String {
         let mut o = String::new();
+        // The source column is as wide as its longest label (an `onnx:PATH` can be long).
+        let labels = self.success.iter().map(|r| &r.key).chain(self.clutter.iter().map(|c| &c.key));
+        let labels = labels.chain(self.failures.iter().map(|(k, _)| k)).chain(self.timing.iter().map(|t| &t.key));
+        let nw = labels.map(|k| self.label(k).chars().count()).max().unwrap_or(0).max(16);
         writeln!(o, "{} trials ({} could not run)", self.trials, self.errors).unwrap();
         writeln!(o, "\nsuccess per attempt (Wilson 95% interval)").unwrap();
-        writeln!(o, "  {:<16} {:<8} {:<7} {:<20} {:>9} {:>6}  {:<15}", "net", "scene", "split", "tool type", "k/n", "rate", "95% CI").unwrap();
+        writeln!(o, "  {:<nw$} {:<8} {:<7} {:<20} {:>9} {:>6}  {:<15}", "net", "scene", "split", "tool type", "k/n", "rate", "95% CI").unwrap();
         for r in &self.success {
             writeln!(
                 o,
-                "  {:<16} {:<8} {:<7} {:<20} {:>9} {:>6.3}  [{:.3}, {:.3}]",
+                "  {:<nw$} {:<8} {:<7} {:<20} {:>9} {:>6.3}  [{:.3}, {:.3}]",
                 self.label(&r.key),
                 r.key.scene,
                 r.key.split,
@@ -350,7 +354,7 @@ impl Summary {
             for c in &self.clutter {
                 writeln!(
                     o,
-                    "  {:<16} {:<7} {} trials: cleared {}/{} = {:.3} [{:.3}, {:.3}], {:.2} attempts per object",
+                    "  {:<nw$} {:<7} {} trials: cleared {}/{} = {:.3} [{:.3}, {:.3}], {:.2} attempts per object",
                     self.label(&c.key),
                     c.key.split,
                     c.trials,
@@ -368,14 +372,14 @@ impl Summary {
         for (k, reasons) in &self.failures {
             let list: Vec<String> = reasons.iter().map(|(r, n)| format!("{r} {n}")).collect();
             let list = if list.is_empty() { "none".into() } else { list.join(", ") };
-            writeln!(o, "  {:<16} {:<8} {:<7} {}", self.label(k), k.scene, k.split, list).unwrap();
+            writeln!(o, "  {:<nw$} {:<8} {:<7} {}", self.label(k), k.scene, k.split, list).unwrap();
         }
         writeln!(o, "\ncontrol step, ms: mean (render + grasp source + control + physics); approach steps p50 / p95 / max; grasp source p50 / p95 / max")
             .unwrap();
         for t in &self.timing {
             writeln!(
                 o,
-                "  {:<16} {:<8} {:<7} {:>7.2} = {:.2} + {:.2} + {:.2} + {:.2}  ({} steps); {}; {}",
+                "  {:<nw$} {:<8} {:<7} {:>7.2} = {:.2} + {:.2} + {:.2} + {:.2}  ({} steps); {}; {}",
                 self.label(&t.key),
                 t.key.scene,
                 t.key.split,

@@ -97,14 +97,6 @@ impl OnnxNet {
         }
     }
 
-    pub fn path(&self) -> &Path {
-        &self.path
-    }
-
-    pub fn input(&self) -> Input {
-        self.input
-    }
-
     /// The four raw maps `[4, 300, 300]` for input planes `x` (`Input::channels` × 300²).
     pub fn forward(&self, x: Vec<f32>) -> Result<Vec<f32>, String> {
         let s = INPUT_SIZE;

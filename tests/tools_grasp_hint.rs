@@ -102,7 +102,7 @@ fn pinch(t: &Tool) -> Result<(), String> {
 }
 
 fn check(chunk: usize) {
-    let cat = tools::catalog();
+    let cat = tools::builtin_catalog();
     let failures: Vec<String> =
         cat.iter().skip(9 * chunk).take(9).filter_map(|t| pinch(t).err()).collect();
     assert!(failures.is_empty(), "{failures:#?}");

@@ -7,7 +7,7 @@ use graspsim::tools::{self, Shape, Split, ToolKind};
 
 #[test]
 fn catalogue_has_fixed_split_covering_every_type() {
-    let cat = tools::catalog();
+    let cat = tools::builtin_catalog();
     assert!(cat.len() >= 36);
     let seen: Vec<_> = cat.iter().filter(|t| t.split == Split::Seen).collect();
     let unseen: Vec<_> = cat.iter().filter(|t| t.split == Split::Unseen).collect();
@@ -35,6 +35,7 @@ fn signature(t: &tools::Tool) -> BTreeMap<(String, &'static str), usize> {
             Shape::Capsule { .. } => "capsule",
             Shape::Cylinder { .. } => "cylinder",
             Shape::Ellipsoid { .. } => "ellipsoid",
+            Shape::Hull(_) => "mesh",
         };
         *m.entry((p.role.to_string(), ty)).or_insert(0) += 1;
     }
@@ -43,7 +44,7 @@ fn signature(t: &tools::Tool) -> BTreeMap<(String, &'static str), usize> {
 
 #[test]
 fn unseen_tools_differ_in_shape_not_only_scale() {
-    let cat = tools::catalog();
+    let cat = tools::builtin_catalog();
     for u in cat.iter().filter(|t| t.split == Split::Unseen) {
         for s in cat.iter().filter(|t| t.split == Split::Seen && t.kind == u.kind) {
             assert_ne!(u.style, s.style, "{} vs {}", u.name, s.name);
@@ -54,7 +55,7 @@ fn unseen_tools_differ_in_shape_not_only_scale() {
 
 #[test]
 fn dimensions_are_those_of_real_instruments() {
-    for t in tools::catalog() {
+    for t in tools::builtin_catalog() {
         let i = t.info();
         assert!((100.0..=250.0).contains(&i.length_mm), "{} length {}", t.name, i.length_mm);
         assert!((1.5..=8.0).contains(&i.thickness_mm), "{} thickness {}", t.name, i.thickness_mm);
@@ -94,7 +95,7 @@ fn committed_files_are_byte_identical_to_generation() {
 #[test]
 fn every_tool_file_loads_in_stock_mujoco_with_its_indexed_mass() {
     let index = tools::load_index().unwrap();
-    assert_eq!(index.len(), tools::catalog().len());
+    assert_eq!(index.len(), tools::builtin_catalog().len());
     for i in &index {
         let path = graspsim::assets::asset_root().join(&i.file);
         let m = Model::from_file(&path).unwrap_or_else(|e| panic!("{e}"));
@@ -109,13 +110,16 @@ fn every_tool_file_loads_in_stock_mujoco_with_its_indexed_mass() {
 #[test]
 fn listing_shows_every_tool() {
     let table = tools::cli::list(false, None);
+    // The built-in 36 and the imported example (models/tools/imported/).
     for t in tools::catalog() {
         let line = table.lines().find(|l| l.starts_with(&t.name)).unwrap_or_else(|| panic!("{} missing", t.name));
         assert!(line.contains(t.kind.as_str()) && line.contains(t.split.as_str()));
     }
+    assert!(table.lines().any(|l| l.starts_with("ring_elevator") && l.contains("imported")));
     let json: serde_json::Value = serde_json::from_str(&tools::cli::list(true, None)).unwrap();
     let arr = json.as_array().unwrap();
-    assert_eq!(arr.len(), 36);
+    assert_eq!(arr.len(), tools::catalog().len());
+    assert_eq!(tools::builtin_catalog().len(), 36);
     for o in arr {
         for k in ["name", "type", "split", "length_mm", "thickness_mm", "mass_kg", "bbox_mm", "grasp_hint"] {
             assert!(o.get(k).is_some(), "missing {k}");

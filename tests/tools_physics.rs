@@ -12,7 +12,7 @@ fn gen(w: &World) -> &Generated {
 /// Drop 12 tools (alternately face up and face down) from 2 cm onto the table in a 3 x 4
 /// grid, simulate 2 s with no help (no speed caps), check every one is at rest on the table.
 fn settle_chunk(chunk: usize) {
-    let cat = tools::catalog();
+    let cat = tools::builtin_catalog();
     let tools: Vec<_> = cat.iter().skip(12 * chunk).take(12).collect();
     let mut objects = Vec::new();
     for (i, t) in tools.iter().enumerate() {
@@ -67,7 +67,7 @@ fn every_tool_settles_on_the_table_chunk2() {
 fn depth_camera_sees_thickness_of_every_type() {
     let mut checked = Vec::new();
     for kind in ToolKind::ALL {
-        let t = tools::catalog().into_iter().find(|t| t.kind == kind && t.split == Split::Seen).unwrap();
+        let t = tools::builtin_catalog().into_iter().find(|t| t.kind == kind && t.split == Split::Seen).unwrap();
         let spec = SceneSpec {
             scene: "single".into(),
             seed: 0,

@@ -75,7 +75,8 @@ mod examples {
     pub const TOOLS: &str = "Examples:
   sim tools list --split unseen
   sim tools list --json
-  sim tools generate --check";
+  sim tools generate --check
+  sim tools import models/tools/examples/ring_elevator.stl --name my_elevator";
     pub const SCENE: &str = "Examples:
   sim scene --scene clutter --objects 12 --seed 7 --save out/pile.json
   sim scene --load out/pile.json --json
@@ -165,7 +166,7 @@ pub fn dispatch(cmd: Cmd) -> CliResult {
         Cmd::Benchmark(args) => super::benchmark::run_benchmark(&args),
         Cmd::Tables(args) => super::benchmark::run_tables(&args),
         Cmd::Nets(args) => crate::nets::cli::run(&args).map_err(Into::into),
-        Cmd::Tools(args) => crate::tools::cli::run(&args).map_err(Into::into),
+        Cmd::Tools(args) => super::tools::run(&args).map_err(Into::into),
         Cmd::Scene(args) => crate::scenes::cli::run_scene(&args).map(|s| print!("{s}")).map_err(Into::into),
         Cmd::Views(args) => crate::scenes::cli::run_render(&args)
             .map(|v| v.iter().for_each(|p| println!("wrote {}", p.display())))

@@ -10,6 +10,7 @@ pub mod info;
 pub mod progress;
 pub mod render;
 pub mod run;
+pub mod tools;
 pub mod train;
 
 /// Errors reported to the user as one line.

@@ -24,6 +24,25 @@ pub fn compose(spec: &SceneSpec) -> Result<String, ScenesError> {
         let name = super::table_texture::TABLE_TEXTURE;
         writeln!(s, r#"  <asset><texture name="{name}" type="2d" builtin="flat" rgb1="1 1 1" width="{n}" height="{n}"/></asset>"#).unwrap();
     }
+    // Look every tool up once; imported ones bring mesh assets (built-in ones none, so their
+    // scenes' text is what it always was).
+    let mut tools_used: Vec<tools::Tool> = Vec::new();
+    for o in &spec.objects {
+        if !tools_used.iter().any(|t| t.name == o.tool) {
+            tools_used.push(tools::find(&o.tool).ok_or_else(|| ScenesError::UnknownTool(o.tool.clone()))?);
+        }
+    }
+    let meshes: String = tools_used.iter().map(|t| t.asset_xml("    ")).collect();
+    if !meshes.is_empty() {
+        // MuJoCo collides a mesh with the general convex-convex test (MPR), which makes one
+        // contact point per pair; a pad pinching a flat hull then holds it at one point that
+        // jumps between the corners of the overlap step to step, rocking the tool out of the
+        // grip. multiccd makes the test return several points over the contact patch, as the
+        // dedicated box-box test does for the built-in tools. Scenes of built-in tools only are
+        // left as they were (multiccd would also change their ellipsoid and cylinder contacts).
+        writeln!(s, "  <option><flag multiccd=\"enable\"/></option>").unwrap();
+        writeln!(s, "  <asset>\n{meshes}  </asset>").unwrap();
+    }
     writeln!(s, "  <worldbody>").unwrap();
     for c in &cfg.cameras {
         writeln!(
@@ -39,7 +58,7 @@ pub fn compose(spec: &SceneSpec) -> Result<String, ScenesError> {
         .unwrap();
     }
     for o in &spec.objects {
-        let t = tools::find(&o.tool).ok_or_else(|| ScenesError::UnknownTool(o.tool.clone()))?;
+        let t = tools_used.iter().find(|t| t.name == o.tool).expect("looked up above");
         s.push_str(&t.body_xml(&o.instance, o.pos, o.quat, "    "));
     }
     writeln!(s, "  </worldbody>\n</mujoco>").unwrap();

@@ -25,6 +25,8 @@ pub enum ToolKind {
     NeedleHolder,
     Retractor,
     Probe,
+    /// An imported instrument of none of the types above.
+    Other,
 }
 
 impl ToolKind {
@@ -51,7 +53,13 @@ impl ToolKind {
             ToolKind::NeedleHolder => "needle_holder",
             ToolKind::Retractor => "retractor",
             ToolKind::Probe => "probe",
+            ToolKind::Other => "other",
         }
+    }
+
+    /// The kind named `s` (as written by `as_str`).
+    pub fn parse(s: &str) -> Option<ToolKind> {
+        ToolKind::ALL.into_iter().chain([ToolKind::Other]).find(|k| k.as_str() == s)
     }
 
     /// The shape family used for the seen tools and the one held out for unseen tools.
@@ -66,6 +74,7 @@ impl ToolKind {
             ToolKind::NeedleHolder => ("Mayo-Hegar, ring handles", "Castroviejo spring handle"),
             ToolKind::Retractor => ("Senn: rake and blade", "Army-Navy: two blades, window handle"),
             ToolKind::Probe => ("straight, eye and handle", "S-bent, double bulb"),
+            ToolKind::Other => ("imported", "imported"),
         }
     }
 }
@@ -98,6 +107,7 @@ pub fn design(kind: ToolKind, unseen: bool, rng: &mut ChaCha8Rng, variant: usize
         ToolKind::NeedleHolder => needle_holder(rng, unseen),
         ToolKind::Retractor => retractor(rng, unseen),
         ToolKind::Probe => probe(rng, unseen),
+        ToolKind::Other => unreachable!("the catalogue designs only ToolKind::ALL"),
     }
 }
 

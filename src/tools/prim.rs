@@ -3,7 +3,8 @@
 //!
 //! Every primitive lies "flat": boxes and ellipsoids turn only about z, capsules run parallel
 //! to the xy plane, cylinders stand on their axis along z. That keeps bounding boxes, masses
-//! and the MJCF text exact and simple.
+//! and the MJCF text exact and simple. Imported tools add `Hull`: a convex piece of a user's
+//! mesh, its own MuJoCo mesh asset.
 use std::fmt::Write;
 
 /// One convex primitive (all lengths in mm).
@@ -17,6 +18,24 @@ pub enum Shape {
     Cylinder { c: [f64; 3], r: f64, hh: f64 },
     /// Ellipsoid centred at `c`, semi-axes `radii`, turned `yaw` about z.
     Ellipsoid { c: [f64; 3], radii: [f64; 3], yaw: f64 },
+    /// A convex hull of an imported mesh, a MuJoCo mesh asset of its own.
+    Hull(std::sync::Arc<Hull>),
+}
+
+/// One convex piece of an imported tool: the mesh asset `name` (tool frame, mm).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Hull {
+    pub name: String,
+    pub mesh: super::mesh::TriMesh,
+}
+
+impl Hull {
+    /// The `<mesh>` asset, vertices in metres.
+    pub fn asset_xml(&self) -> String {
+        let v: Vec<String> = self.mesh.verts.iter().map(|p| v3(*p)).collect();
+        let f: Vec<String> = self.mesh.tris.iter().map(|t| format!("{} {} {}", t[0], t[1], t[2])).collect();
+        format!(r#"<mesh name="{}" vertex="{}" face="{}"/>"#, self.name, v.join("  "), f.join("  "))
+    }
 }
 
 /// A named part of a tool (several primitives may share a role such as "ring" or "blade").
@@ -47,6 +66,7 @@ impl Shape {
                 let ey = ((radii[0] * s).powi(2) + (radii[1] * co).powi(2)).sqrt();
                 ([c[0] - ex, c[1] - ey, c[2] - radii[2]], [c[0] + ex, c[1] + ey, c[2] + radii[2]])
             }
+            Shape::Hull(ref h) => h.mesh.aabb(),
         }
     }
 
@@ -61,6 +81,7 @@ impl Shape {
             }
             Shape::Cylinder { r, hh, .. } => PI * r * r * 2.0 * hh,
             Shape::Ellipsoid { radii, .. } => 4.0 / 3.0 * PI * radii[0] * radii[1] * radii[2],
+            Shape::Hull(ref h) => super::mesh::mass::mass_props(&h.mesh).volume,
         }
     }
 
@@ -71,6 +92,10 @@ impl Shape {
             Shape::Capsule { r, .. } => 2.0 * r,
             Shape::Cylinder { r, hh, .. } => 2.0 * r.min(hh),
             Shape::Ellipsoid { radii, .. } => 2.0 * radii[0].min(radii[1]).min(radii[2]),
+            Shape::Hull(ref h) => {
+                let (lo, hi) = h.mesh.aabb();
+                (0..3).map(|k| hi[k] - lo[k]).fold(f64::MAX, f64::min)
+            }
         }
     }
 
@@ -85,6 +110,10 @@ impl Shape {
                 mv(a);
                 mv(b);
             }
+            Shape::Hull(h) => std::sync::Arc::make_mut(h).mesh.map_verts(|mut p| {
+                mv(&mut p);
+                p
+            }),
         }
     }
 
@@ -110,6 +139,7 @@ impl Shape {
                     write!(s, r#" quat="{}""#, yaw_quat(yaw)).unwrap();
                 }
             }
+            Shape::Hull(ref h) => write!(s, r#"type="mesh" mesh="{}""#, h.name).unwrap(),
         }
         s
     }

@@ -6,6 +6,7 @@ pub mod hand_eye;
 pub mod judge;
 pub mod latency;
 pub mod report;
+pub mod graspable;
 pub mod request;
 pub mod run;
 pub mod sensing;

@@ -94,6 +94,10 @@ pub enum Placement {
     /// GG-CNN as published: the predicted centre and width; the pads go down to the highest
     /// surface under their footprint that lies below the grasp's top.
     AsPredicted,
+    /// The PyBullet reproduction's rule (paper 003): the predicted centre, the width widened by
+    /// 10 pixels, and the grasp at half the height the depth image gives at the centre: the
+    /// pads' lower edges go to half the tool's top above the table, whatever lies under them.
+    ZHalf,
 }
 
 impl Placement {
@@ -101,6 +105,7 @@ impl Placement {
         match self {
             Placement::PadFit => "pad-fit",
             Placement::AsPredicted => "as-predicted",
+            Placement::ZHalf => "z-half",
         }
     }
 }
@@ -223,6 +228,7 @@ pub fn to_world(view: &DepthView, g: &GraspCandidate, placement: Placement, nois
     match placement {
         Placement::PadFit => pad_fit(view.filtered, view.raw, g, false, noise),
         Placement::AsPredicted => as_predicted(view.filtered, g, noise),
+        Placement::ZHalf => z_half(view.filtered, g, noise),
     }
 }
 
@@ -434,6 +440,21 @@ fn as_predicted(frame: &Frame, g: &GraspCandidate, noise: &DepthNoise) -> Option
     Some(WorldGrasp { position: [centre.x, centre.y, centre.z], yaw, opening, floor_z: floor_z.min(centre.z), quality: g.quality, pixel: *g })
 }
 
+/// Pixels the z/2 rule widens the predicted width by (paper 003: "increased the predicted grasp
+/// width in pixel by 10 pixels").
+pub const Z_HALF_EXTRA_WIDTH_PX: f64 = 10.0;
+
+fn z_half(frame: &Frame, g: &GraspCandidate, noise: &DepthNoise) -> Option<WorldGrasp> {
+    let z = centre_depth(frame, g, noise)?;
+    let centre = frame.pose * frame.intrinsics.deproject(g.col as f64, g.row as f64, z);
+    let px_per_m = frame.intrinsics.fx / z;
+    let (_, yaw) = closing_axis(frame, g.angle);
+    let opening = ((g.width_px as f64 + Z_HALF_EXTRA_WIDTH_PX) / px_per_m).clamp(0.0, MAX_OPENING);
+    // The table top is world z = 0; the pads stop PAD_CLEARANCE above `floor_z`.
+    let floor_z = 0.5 * centre.z - crate::robot::gripper::PAD_CLEARANCE;
+    Some(WorldGrasp { position: [centre.x, centre.y, centre.z], yaw, opening, floor_z, quality: g.quality, pixel: *g })
+}
+
 #[cfg(test)]
 mod tests {
     use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
@@ -463,6 +484,16 @@ mod tests {
 
     fn candidate(col: usize) -> GraspCandidate {
         GraspCandidate { row: 150, col, angle: 0.0, width_px: 30.0, quality: 0.9 }
+    }
+
+    #[test]
+    fn z_half_grasps_at_half_the_height_with_ten_pixels_more() {
+        let f = frame(&[147..=152]);
+        let g = to_world(&DepthView::exact(&f), &candidate(148), Placement::ZHalf, &DepthNoise::EXACT).unwrap();
+        let px_per_m = f.intrinsics.fx / (CAMERA_HEIGHT as f64 - 0.005);
+        assert!((g.opening - 40.0 / px_per_m).abs() < 1e-9, "opening {}", g.opening);
+        // Pads' lower edges (PAD_CLEARANCE above floor_z) at half the bar's 5 mm.
+        assert!((g.floor_z + crate::robot::gripper::PAD_CLEARANCE - 0.0025).abs() < 1e-6, "{g:?}");
     }
 
     #[test]

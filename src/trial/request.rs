@@ -22,8 +22,9 @@ pub struct TrialOptions {
     #[arg(long)]
     pub move_object: bool,
     /// How pixel grasps become world grasps: pad-fit (re-centre and re-size on the depth
-    /// image and refuse grasps whose pads would land on the tool) or as-predicted (GG-CNN as
-    /// published).
+    /// image and refuse grasps whose pads would land on the tool), as-predicted (GG-CNN as
+    /// published) or z-half (the PyBullet reproduction's rule: half the observed height, the
+    /// width plus 10 px).
     #[arg(long, value_enum, default_value_t = Placement::PadFit)]
     pub placement: Placement,
     /// How far the robot trusts its wrist camera's mounting: self-correct (re-level the camera

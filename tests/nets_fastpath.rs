@@ -32,7 +32,13 @@ fn every_net_matches_its_stock_path() {
         let burn_ops = outputs(model, &x, Kernels::FastBurnOps);
         let host_kernels = outputs(model, &x, Kernels::Fast);
         let (a, b) = (max_abs_diff(&stock, &burn_ops), max_abs_diff(&stock, &host_kernels));
-        assert!(a < 1e-4, "{name}: fast (Burn ops) vs stock max abs diff {a}");
-        assert!(b < 1e-4, "{name}: fast (host kernels) vs stock max abs diff {b}");
+        // f32 through a deep net, summed in a different order by each path (and by each CPU's
+        // SIMD width): the error scales with the outputs, up to 107 for the shipped hggcnn-s.
+        // Measured worst: 1.0e-6 of the largest output (hggcnn-s, host kernels, on an AVX2
+        // EPYC; an AVX-512 Xeon gave less), 6e-8 absolute on the seeded nets (outputs ≤ 0.22).
+        let scale = stock.iter().fold(1.0f32, |m, v| m.max(v.abs()));
+        let tol = 5e-6 * scale;
+        assert!(a < tol, "{name}: fast (Burn ops) vs stock max abs diff {a} (tolerance {tol})");
+        assert!(b < tol, "{name}: fast (host kernels) vs stock max abs diff {b} (tolerance {tol})");
     }
 }

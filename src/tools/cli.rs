@@ -162,15 +162,28 @@ fn run_import(opts: &ImportOptions, out: Option<&std::path::Path>) -> Result<(),
         rec.inertial.mass_kg * 1000.0,
         rec.density_kg_m3
     );
+    let volumes = if rec.source.closed {
+        format!(
+            "volume {:.1} mm^3 (hulls together {:.1}, {:+.1} %)",
+            imported.mesh_volume_mm3,
+            imported.hull_volume_mm3,
+            100.0 * (imported.hull_volume_mm3 / imported.mesh_volume_mm3 - 1.0)
+        )
+    } else {
+        format!("volume of the hulls {:.1} mm^3 (an open mesh has no volume of its own)", imported.hull_volume_mm3)
+    };
     println!(
-        "  volume {:.1} mm^3 (hulls together {:.1}, +{:.1} %); grasp hint at ({:.1}, {:.1}) mm, {:.1} mm across",
-        imported.mesh_volume_mm3,
-        imported.hull_volume_mm3,
-        100.0 * (imported.hull_volume_mm3 / imported.mesh_volume_mm3 - 1.0),
+        "  {volumes}; grasp hint at ({:.1}, {:.1}) mm, {:.1} mm across",
         rec.grasp_hint.pos_mm[0],
         rec.grasp_hint.pos_mm[1],
         rec.grasp_hint.width_mm
     );
+    if !rec.source.closed {
+        println!(
+            "  warning: the mesh is not one closed surface; the decomposition fills it from its surface and may miss \
+             parts of its inside: close the mesh first for exact mass and hulls"
+        );
+    }
     for p in &written {
         println!("  wrote {}", p.display());
     }

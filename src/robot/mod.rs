@@ -7,6 +7,7 @@ use crate::mujoco::{Data, MjError, Model, ObjKind};
 pub mod camera;
 pub mod gripper;
 pub mod table_calibration;
+pub mod urdf;
 
 pub use gripper::MAX_OPENING;
 

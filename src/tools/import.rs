@@ -105,13 +105,15 @@ pub fn import(opts: &ImportOptions) -> Result<Imported, ImportError> {
     }
     let hull_props = combine(&hulls.iter().map(mass_props).collect::<Vec<_>>());
     // An open mesh has no inside to integrate over; its hulls stand in for it.
-    let props = if open_edges == 0 { mass_props(&mesh) } else { hull_props };
+    let mesh_props = mass_props(&mesh);
+    let props = if open_edges == 0 { mesh_props } else { hull_props };
     let grasp = grasp_hint(&mesh, props.com).ok_or_else(|| {
         ImportError::Invalid(format!(
             "{file}: no part of the tool is narrower than the 2F-85 can pinch ({MAX_PINCH_MM} mm across under its {PAD_LENGTH_MM} mm pads)"
         ))
     })?;
     let inertial = inertial(&props, d);
+    let fits: Vec<_> = hulls.iter().map(|h| box_of(h, opts.decompose.box_tolerance)).collect();
     let record = ImportedRecord {
         name: opts.name.clone(),
         kind: opts.kind,
@@ -127,18 +129,19 @@ pub fn import(opts: &ImportOptions) -> Result<Imported, ImportError> {
         decomposition: Decomposition::from((&opts.decompose, orient_name(opts.orient))),
         inertial,
         grasp_hint: grasp,
-        boxes: hulls
+        boxes: fits
             .iter()
-            .filter_map(|h| box_of(h, opts.decompose.box_tolerance))
+            .flatten()
             .map(|b| BoxRecord { center_mm: b.c, half_mm: b.half, yaw_rad: b.yaw })
             .collect(),
         hulls: hulls
             .iter()
-            .filter(|h| box_of(h, opts.decompose.box_tolerance).is_none())
-            .map(|h| HullRecord { vertices_mm: h.verts.clone(), faces: h.tris.clone() })
+            .zip(&fits)
+            .filter(|(_, fit)| fit.is_none())
+            .map(|(h, _)| HullRecord { vertices_mm: h.verts.clone(), faces: h.tris.clone() })
             .collect(),
     };
-    Ok(Imported { record, hull_volume_mm3: hull_props.volume, mesh_volume_mm3: mass_props(&mesh).volume, open_edges })
+    Ok(Imported { record, hull_volume_mm3: hull_props.volume, mesh_volume_mm3: mesh_props.volume, open_edges })
 }
 
 /// Write NAME.json (the record the catalogue reads) and NAME.xml (standalone MJCF) into `dir`.

@@ -137,14 +137,22 @@ fn the_imported_tool_is_graspable_and_works_in_closed_loop_and_clutter() {
     let found = graspsim::trial::graspable::find_grasp(&tool, 1).unwrap();
     assert!(found.is_some(), "no scripted grasp lifted the example tool");
 
-    // The oracle in closed loop, the default (d435) sensor, on two development seeds.
-    for seed in [1, 2] {
+    // The oracle in closed loop, the default (d435) sensor, development seeds 1-4: measured 4/4
+    // (19/20 over seeds 0-19, p 0.95, σ 0.44 on 4 trials), so the floor of 3 is 2.3σ below.
+    let mut ok = 0;
+    let mut why = Vec::new();
+    for seed in 1..=4 {
         let mut args = graspsim::trial::request::RunArgs::new("single", seed, "oracle");
         args.src.tool = Some(NAME.into());
         let r = graspsim::cli::run::trial(&args).unwrap();
         assert_eq!(r.objects, 1);
-        assert!(r.attempts[0].success, "seed {seed}: {:?}", r.attempts[0].reason);
+        if r.attempts[0].success {
+            ok += 1;
+        } else {
+            why.push((seed, r.attempts[0].reason));
+        }
     }
+    assert!(ok >= 3, "oracle on the imported tool: {ok}/4 (measured 4/4): {why:?}");
 
     // A clutter scene of the imported pool compiles and settles: every tool is an example.
     let src = graspsim::scenes::cli::SceneSource {

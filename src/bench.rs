@@ -3,7 +3,6 @@ use std::time::Instant;
 
 use crate::robot::camera::{Renderer, WRIST_CAMERA};
 use crate::mujoco::MjError;
-use crate::robot::HOME_Q;
 use crate::assets::{self, SceneError};
 use crate::scenes::World;
 
@@ -39,8 +38,9 @@ pub fn core(scene_name: &str, steps: usize, frame_size: usize, frames: usize, se
     let mut sim = World::from_model(assets::load_scene(scene_name)?)?;
     let robot = sim.robot.clone();
     let t = Instant::now();
+    let still = vec![0.0; robot.dof()];
     for _ in 0..steps {
-        robot.command_arm(&mut sim.data, &HOME_Q, &[0.0; 6]);
+        robot.command_arm(&mut sim.data, &robot.home_q, &still);
         sim.data.step()?;
     }
     let physics_steps_per_s = steps as f64 / t.elapsed().as_secs_f64();

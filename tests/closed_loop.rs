@@ -149,7 +149,7 @@ fn a_tool_out_of_reach_ends_as_unreachable() {
     use graspsim::trial::{run_trial, AttemptConfig, TrialSpec};
     // The bar scene with the arm looking down from the edge of its reach and the bar on the
     // table further out, in view but beyond any top-down grasp.
-    let src = graspsim::scenes::cli::SceneSource { scene: "bar".into(), seed: 0, objects: None, tool: None, split: None, load: None, randomise: false };
+    let src = graspsim::scenes::cli::SceneSource { scene: "bar".into(), seed: 0, objects: None, tool: None, split: None, load: None, randomise: false, robot: Default::default() };
     let mut world = World::open(&src).unwrap();
     let robot = world.robot.clone();
     let mut scratch = graspsim::mujoco::Data::new(world.model.clone()).unwrap();
@@ -176,7 +176,7 @@ fn an_unstable_simulation_ends_the_trial_as_unstable() {
     use graspsim::grasp::oracle::Oracle;
     use graspsim::scenes::World;
     use graspsim::trial::{run_trial, AttemptConfig, TrialSpec};
-    let src = graspsim::scenes::cli::SceneSource { scene: "bar".into(), seed: 0, objects: None, tool: None, split: None, load: None, randomise: false };
+    let src = graspsim::scenes::cli::SceneSource { scene: "bar".into(), seed: 0, objects: None, tool: None, split: None, load: None, randomise: false, robot: Default::default() };
     let mut world = World::open(&src).unwrap();
     let bar = world.objects[0].clone();
     world.data.qvel_mut()[bar.dof_adr + 2] = 1e200;

@@ -31,7 +31,7 @@ fn pick(model: Model, body: &str, tcp_height: f64) -> Outcome {
     let p0 = common::body_pos(d, obj);
     let mut scratch = Data::new(m.clone()).unwrap();
     let rot = top_down_rotation(0.0);
-    let ik = |s: &mut Data, z: f64, seed: &[f64; 6]| solve_ik(s, &robot, robot.tcp_site, &Point3::new(p0.x, p0.y, z), &rot, seed).unwrap();
+    let ik = |s: &mut Data, z: f64, seed: &[f64]| solve_ik(s, &robot, robot.tcp_site, &Point3::new(p0.x, p0.y, z), &rot, seed).unwrap();
     let above = ik(&mut scratch, 0.15, &HOME_Q);
     let at = ik(&mut scratch, tcp_height, &above);
     let lifted = ik(&mut scratch, tcp_height + 0.10, &at);

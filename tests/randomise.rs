@@ -5,7 +5,7 @@ use graspsim::scenes::randomise::{FRICTION_SCALE, MASS_SCALE};
 use graspsim::scenes::World;
 
 fn open(seed: u64, randomise: bool) -> World {
-    let src = SceneSource { scene: "clutter".into(), seed, objects: Some(3), tool: None, split: None, load: None, randomise };
+    let src = SceneSource { scene: "clutter".into(), seed, objects: Some(3), tool: None, split: None, load: None, randomise, robot: Default::default() };
     World::open(&src).unwrap()
 }
 

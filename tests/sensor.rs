@@ -157,7 +157,7 @@ fn colour_segmentation_recovers_the_tool_masks() {
     use graspsim::trial::sensing::WristSensing;
     // Single tools and a pile, through the d435 model's colour noise and exposure.
     for (scene, seed) in [("single", 3u64), ("single", 11), ("clutter", 4)] {
-        let src = graspsim::scenes::cli::SceneSource { scene: scene.into(), seed, objects: None, tool: None, split: None, load: None, randomise: false };
+        let src = graspsim::scenes::cli::SceneSource { scene: scene.into(), seed, objects: None, tool: None, split: None, load: None, randomise: false, robot: Default::default() };
         let mut world = graspsim::scenes::World::open(&src).unwrap();
         let mut camera = WristSensing::new(&world, &SensorSpec::resolve("d435").unwrap(), 300, seed).unwrap();
         let cap = camera.capture(&mut world, true).unwrap();

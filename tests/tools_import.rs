@@ -163,6 +163,7 @@ fn the_imported_tool_is_graspable_and_works_in_closed_loop_and_clutter() {
         split: Some(Split::Imported),
         load: None,
         randomise: false,
+        robot: Default::default(),
     };
     let world = graspsim::scenes::World::open(&src).unwrap();
     assert_eq!(world.objects.len(), 4);

@@ -115,7 +115,7 @@ fn one_line(e: &ScenesError) -> String {
 }
 
 fn src(scene: &str) -> SceneSource {
-    SceneSource { scene: scene.into(), seed: 1, objects: None, tool: None, split: None, load: None, randomise: false }
+    SceneSource { scene: scene.into(), seed: 1, objects: None, tool: None, split: None, load: None, randomise: false, robot: Default::default() }
 }
 
 #[test]

@@ -1,7 +1,9 @@
 //! Arms from URDF (issue 18, first step): models/panda/panda.urdf, written from Franka's
 //! published modified-DH table, becomes MJCF that MuJoCo compiles, with the published joint
 //! limits, and its flange pose matches that DH table's forward kinematics at seeded joint
-//! vectors; unsupported URDF is a one-line error naming the file.
+//! vectors; unsupported URDF is a one-line error naming the file. Composed with the 2F-85
+//! (`--robot panda`), it meets the UR5's pile to the last bit, starts at the same home pose,
+//! and grasps in the closed loop.
 use std::f64::consts::FRAC_PI_2;
 
 use graspsim::assets::asset_root;
@@ -78,6 +80,12 @@ fn unsupported_urdf_is_a_one_line_error_naming_the_file() {
         ("mesh.urdf", r#"<robot name="r"><link name="a"><collision><geometry><mesh filename="a.stl"/></geometry></collision></link></robot>"#, "mesh"),
         ("two_roots.urdf", r#"<robot name="r"><link name="a"/><link name="b"/></robot>"#, "one root link"),
         ("planar.urdf", r#"<robot name="r"><link name="a"/><link name="b"/><joint name="j" type="planar"><parent link="a"/><child link="b"/></joint></robot>"#, "Planar"),
+        ("missing_link.urdf", r#"<robot name="r"><link name="a"/><joint name="j" type="revolute"><parent link="a"/><child link="b"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint></robot>"#, "link 'b'"),
+        (
+            "branch.urdf",
+            r#"<robot name="r"><link name="a"/><link name="b"/><link name="c"/><joint name="j" type="fixed"><parent link="a"/><child link="b"/></joint><joint name="k" type="fixed"><parent link="a"/><child link="c"/></joint></robot>"#,
+            "one chain",
+        ),
         ("broken.urdf", "<robot name=", ""),
     ];
     for (name, text, needle) in cases {
@@ -89,4 +97,67 @@ fn unsupported_urdf_is_a_one_line_error_naming_the_file() {
     let err = model_xml(&dir.join("missing.urdf")).unwrap_err().to_string();
     assert!(err.contains("missing.urdf"), "{err}");
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+fn single(seed: u64, robot: &str) -> graspsim::scenes::cli::SceneSource {
+    graspsim::scenes::cli::SceneSource {
+        scene: "single".into(),
+        seed,
+        objects: None,
+        tool: None,
+        split: Some(graspsim::tools::Split::Unseen),
+        load: None,
+        randomise: false,
+        robot: robot.parse().unwrap(),
+    }
+}
+
+#[test]
+fn the_panda_with_the_2f85_meets_the_ur5s_scene_at_the_same_home_pose() {
+    use graspsim::scenes::World;
+    let ur5 = World::open(&single(2, "ur5")).unwrap();
+    let panda = World::open(&single(2, "panda")).unwrap();
+    assert_eq!(panda.robot.dof(), 7);
+    assert_eq!(ur5.robot.dof(), 6);
+    let (a, b) = (&ur5.objects[0], &panda.objects[0]);
+    assert_eq!(a.name, b.name);
+    assert_eq!(ur5.data.qpos()[a.qpos_adr..a.qpos_adr + 7], panda.data.qpos()[b.qpos_adr..b.qpos_adr + 7]);
+    for w in [&ur5, &panda] {
+        let p = w.robot.tcp_position(&w.data);
+        assert!((p - nalgebra::Point3::new(0.5, 0.05, 0.36)).norm() < 1e-4, "home TCP at {p}");
+        let down = w.robot.tcp_rotation(&w.data) * Vector3::z();
+        assert!((down + Vector3::z()).norm() < 1e-3, "home approach axis {down}");
+    }
+    // The arm's links, the 2F-85 (0.8 kg body, two 0.05 kg fingers) and nothing else.
+    let mass: f64 = panda.robot.robot_bodies.iter().map(|&b| panda.model.body_mass(b)).sum();
+    assert!((mass - 18.6).abs() < 1e-9, "robot mass {mass}");
+    assert!(panda.robot.max_joint_speed > 0.5 && panda.robot.max_joint_speed < 2.175);
+}
+
+#[test]
+fn the_panda_grasps_in_the_closed_loop() {
+    // Development seeds of the single unseen scene on which the oracle's grasp is in view
+    // (measured: 3/3 lifted with the Panda, as with the UR5).
+    let mut lifted = 0;
+    let mut why = Vec::new();
+    for seed in [0, 2, 4] {
+        let mut args = graspsim::trial::request::RunArgs::new("single", seed, "oracle");
+        args.src = single(seed, "panda");
+        let r = graspsim::trial::request::trial(&args).unwrap();
+        assert_eq!(r.robot.as_deref(), Some("panda"));
+        lifted += r.cleared;
+        why.push(r.attempts[0].detail.clone());
+    }
+    assert!(lifted >= 2, "the oracle lifted {lifted}/3 with the Panda: {why:?}");
+}
+
+#[test]
+fn a_bad_robot_is_a_one_line_error() {
+    let err = "kuka".parse::<graspsim::robot::arm::Arm>().unwrap_err();
+    assert!(err.contains("unknown robot 'kuka'") && err.contains("panda"), "{err}");
+    let err = "nowhere/arm.urdf".parse::<graspsim::robot::arm::Arm>().unwrap_err();
+    assert!(err.contains("nowhere/arm.urdf"), "{err}");
+    let src = graspsim::scenes::cli::SceneSource { scene: "bar".into(), ..single(0, "panda") };
+    let err = graspsim::scenes::World::open(&src).err().unwrap().to_string();
+    assert!(err.contains("--robot panda") && err.contains("bar") && !err.contains('\n'), "{err}");
 }

@@ -36,6 +36,8 @@ pub struct BatchConfig {
     pub sensor: crate::sensor::cli::SensorArgs,
     pub height: crate::grasp::colour_seg::HeightSource,
     pub randomise: bool,
+    /// The arm (the UR5 unless asked).
+    pub robot: crate::robot::arm::Arm,
     pub weights_dir: PathBuf,
     pub random_weights: bool,
     pub shard: Shard,
@@ -67,6 +69,7 @@ impl BatchConfig {
             sensor: Default::default(),
             height: Default::default(),
             randomise: false,
+            robot: Default::default(),
             weights_dir: crate::assets::shipped_weights(),
             random_weights: false,
             shard: Shard::ALL,
@@ -105,7 +108,8 @@ pub fn plan(cfg: &BatchConfig) -> Result<(Sweep, Vec<Weights>), String> {
     }
     let weights: Vec<Weights> =
         cfg.grasp.iter().map(|g| Weights::resolve(g, &cfg.weights_dir, cfg.random_weights, "--weights-dir DIR")).collect::<Result<_, _>>()?;
-    // Catch bad scene options and weight files now, not once per trial.
+    // Catch bad scene options, arms and weight files now, not once per trial.
+    crate::robot::arm::sections(&cfg.robot).map_err(|e| e.to_string())?;
     let opts = crate::scenes::SceneOptions { objects: cfg.objects, tool: None, split: Some(cfg.split), randomise: cfg.randomise };
     crate::scenes::layout(&cfg.scene, cfg.seed, &opts).map_err(|e| e.to_string())?;
     for (g, w) in cfg.grasp.iter().zip(&weights) {
@@ -129,6 +133,7 @@ pub fn plan(cfg: &BatchConfig) -> Result<(Sweep, Vec<Weights>), String> {
         sensor: cfg.sensor.identity()?,
         height: cfg.height,
         randomise: cfg.randomise,
+        robot: cfg.robot.name().to_string(),
     };
     Ok((sweep, weights))
 }
@@ -233,6 +238,7 @@ fn run_one(sweep: &Sweep, weights: &[Weights], t: &TrialId, cfg: &BatchConfig) -
     args.sensing.sensor = sweep.sensor_arg();
     args.height = sweep.height;
     args.src.randomise = sweep.randomise;
+    args.src.robot = cfg.robot.clone();
     args.wall_limit = cfg.wall_limit_s;
     if let Some(dir) = &cfg.video_failures {
         args.video = Some(dir.join(format!("{}-{}-{net}.gif", sweep.scene, t.seed)));
@@ -271,5 +277,6 @@ fn failed_result(sweep: &Sweep, net: &str, seed: u64) -> TrialResult {
         attempts: Vec::new(),
         stopped: None,
         buffers: Default::default(),
+        robot: (!sweep.is_ur5()).then(|| sweep.robot.clone()),
     }
 }

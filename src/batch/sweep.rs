@@ -50,6 +50,17 @@ pub struct Sweep {
     /// How far the robot trusts its camera's mounting (`--hand-eye`; absent: nominal).
     #[serde(default = "crate::trial::hand_eye::HandEye::absent")]
     pub hand_eye: HandEye,
+    /// The arm (`--robot`; absent: the UR5).
+    #[serde(default = "ur5", skip_serializing_if = "is_ur5")]
+    pub robot: String,
+}
+
+fn ur5() -> String {
+    "ur5".into()
+}
+
+fn is_ur5(robot: &str) -> bool {
+    robot == "ur5"
 }
 
 fn is_depth(h: &crate::grasp::colour_seg::HeightSource) -> bool {
@@ -75,6 +86,10 @@ pub struct TrialId {
 }
 
 impl Sweep {
+    pub fn is_ur5(&self) -> bool {
+        is_ur5(&self.robot)
+    }
+
     /// What `--sensor` takes to run this sweep's sensor again.
     pub fn sensor_arg(&self) -> String {
         self.sensor.split_once("@fnv1a64:").map_or(self.sensor.clone(), |(file, _)| file.to_string())

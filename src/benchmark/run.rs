@@ -32,6 +32,7 @@ pub struct BenchmarkConfig {
     /// Randomise every scenario (a scenario can also ask for it itself).
     pub randomise: bool,
     pub hand_eye: crate::trial::hand_eye::HandEye,
+    pub robot: crate::robot::arm::Arm,
 }
 
 impl BenchmarkConfig {
@@ -51,6 +52,7 @@ impl BenchmarkConfig {
             height: Default::default(),
             randomise: false,
             hand_eye: Default::default(),
+            robot: Default::default(),
         }
     }
 
@@ -76,6 +78,7 @@ impl BenchmarkConfig {
         b.height = self.height;
         b.randomise = self.randomise || s.randomise;
         b.hand_eye = self.hand_eye;
+        b.robot = self.robot.clone();
         b
     }
 }

@@ -106,6 +106,7 @@ impl BatchArgs {
             sensor: self.conditions.sensing.clone(),
             height: self.conditions.height,
             randomise: self.conditions.randomise,
+            robot: self.conditions.robot.clone(),
             weights_dir: self.weights_dir.clone().unwrap_or_else(crate::assets::shipped_weights),
             random_weights: self.random_weights,
             shard,

@@ -77,6 +77,7 @@ impl BenchmarkArgs {
         cfg.sensor = self.conditions.sensing.clone();
         cfg.height = self.conditions.height;
         cfg.randomise = self.conditions.randomise;
+        cfg.robot = self.conditions.robot.clone();
         cfg.hand_eye = self.hand_eye;
         Ok(cfg)
     }

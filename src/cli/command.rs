@@ -90,12 +90,14 @@ mod examples {
   sim run --scene single --tool scalpel_s01 --grasp ggcnn --sensor ideal --frames out/frames
   sim run --scene clutter --grasp hggcnn-s --height colour-seg --randomise
   sim run --scene single --seed 7 --grasp hggcnn-s --video out/trial.gif
-  sim run --scene single --seed 7 --grasp onnx:my-ggcnn.onnx";
+  sim run --scene single --seed 7 --grasp onnx:my-ggcnn.onnx
+  sim run --scene clutter --grasp hggcnn-s --robot panda";
     pub const BATCH: &str = "Examples:
   sim batch --scene single --split unseen --trials 100 --grasp oracle,hggcnn-s --jobs 2 --out results/unseen.jsonl
   sim batch --scene clutter --objects 6 --trials 10 --grasp ggcnn --move-object --out results/moved.jsonl
   sim batch --scene single --trials 200 --grasp ggcnn2 --shard 1/4 --out results/shard1.jsonl
-  sim batch --scene clutter --trials 10 --grasp hggcnn-s --video-failures out/failures --out results/clutter.jsonl";
+  sim batch --scene clutter --trials 10 --grasp hggcnn-s --video-failures out/failures --out results/clutter.jsonl
+  sim batch --scene single --split unseen --trials 50 --grasp hggcnn-s --robot my_arm.urdf --out results/my_arm.jsonl";
     pub const REPORT: &str = "Examples:
   sim report results/unseen.jsonl
   sim report results/a.jsonl results/b.jsonl --out results/both";

@@ -12,4 +12,7 @@ pub struct SweepConditions {
     /// Domain randomisation drawn from each trial's seed (see `sim run --randomise`).
     #[arg(long)]
     pub randomise: bool,
+    /// The arm: ur5, panda, or your own FILE.urdf (see `sim run --robot`).
+    #[arg(long, default_value = "ur5")]
+    pub robot: crate::robot::arm::Arm,
 }

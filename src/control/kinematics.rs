@@ -1,16 +1,16 @@
 //! Differential kinematics on MuJoCo's site Jacobian: damped least squares, pose errors and a
 //! numerical inverse-kinematics solver built on them.
-use nalgebra::{Matrix6, Point3, Rotation3, UnitQuaternion, Vector3, Vector6};
+use nalgebra::{DMatrix, DVector, Matrix6, Point3, Rotation3, UnitQuaternion, Vector3, Vector6};
 
 use crate::mujoco::{Data, MjError};
 use crate::robot::{site_position, site_rotation, Robot};
 
-/// 6×6 Jacobian of a site with respect to the arm's joints: rows 0–2 linear, 3–5 angular
+/// 6×n Jacobian of a site with respect to the arm's n joints: rows 0–2 linear, 3–5 angular
 /// velocity in the world frame. Needs up-to-date kinematics in `data`.
-pub fn arm_jacobian(data: &Data, robot: &Robot, site: usize) -> Result<Matrix6<f64>, MjError> {
+pub fn arm_jacobian(data: &Data, robot: &Robot, site: usize) -> Result<DMatrix<f64>, MjError> {
     let (jacp, jacr) = data.jac_site(site)?;
     let nv = data.model().nv();
-    let mut j = Matrix6::zeros();
+    let mut j = DMatrix::zeros(6, robot.dof());
     for (col, &dof) in robot.dof_adr.iter().enumerate() {
         for row in 0..3 {
             j[(row, col)] = jacp[row * nv + dof];
@@ -32,17 +32,57 @@ pub fn pose_error(p: &Point3<f64>, r: &Rotation3<f64>, p_target: &Point3<f64>, r
 
 /// Damped least squares: joint motion that best produces twist `e`, with damping that grows
 /// near singularities (where the smallest singular value of J drops below `sigma_min`).
-pub fn dls(j: &Matrix6<f64>, e: &Vector6<f64>, lambda_max: f64, sigma_min: f64) -> Vector6<f64> {
+pub fn dls(j: &DMatrix<f64>, e: &Vector6<f64>, lambda_max: f64, sigma_min: f64) -> DVector<f64> {
+    let n = j.ncols();
     if !j.iter().chain(e.iter()).all(|x| x.is_finite()) {
-        return Vector6::zeros();
+        return DVector::zeros(n);
     }
-    let smallest = j.singular_values().min();
-    let lambda = if smallest >= sigma_min { 1e-4 } else { lambda_max * (1.0 - (smallest / sigma_min).powi(2)).max(1e-4) };
+    if n == 6 {
+        // A six-joint arm in fixed-size arithmetic, the same operations (to the last bit) as
+        // before arms other than the UR5 existed, which keeps its committed trials reproducible.
+        let dq = dls6(&Matrix6::from_column_slice(j.as_slice()), e, lambda_max, sigma_min);
+        return DVector::from_column_slice(dq.as_slice());
+    }
+    let jjt = j * j.transpose();
+    let smallest = jjt.symmetric_eigenvalues().min().max(0.0).sqrt();
+    let lambda = damping(smallest, lambda_max, sigma_min);
+    let damped = jjt + DMatrix::identity(6, 6) * (lambda * lambda);
+    match damped.cholesky() {
+        Some(ch) => j.transpose() * ch.solve(&DVector::from_column_slice(e.as_slice())),
+        None => DVector::zeros(n),
+    }
+}
+
+fn damping(smallest_singular_value: f64, lambda_max: f64, sigma_min: f64) -> f64 {
+    if smallest_singular_value >= sigma_min {
+        1e-4
+    } else {
+        lambda_max * (1.0 - (smallest_singular_value / sigma_min).powi(2)).max(1e-4)
+    }
+}
+
+fn dls6(j: &Matrix6<f64>, e: &Vector6<f64>, lambda_max: f64, sigma_min: f64) -> Vector6<f64> {
+    let lambda = damping(j.singular_values().min(), lambda_max, sigma_min);
     let jjt = j * j.transpose() + Matrix6::identity() * (lambda * lambda);
     match jjt.cholesky() {
         Some(ch) => j.transpose() * ch.solve(e),
         None => Vector6::zeros(),
     }
+}
+
+/// Joint velocity towards `rest` that moves the site as little as first order allows: the
+/// pull `gain (rest - q)` projected into the Jacobian's null space. Zero for arms with six
+/// joints or fewer; it keeps a redundant arm's elbow from drifting towards its limits.
+pub fn null_space_pull(j: &DMatrix<f64>, q: &[f64], rest: &[f64], gain: f64) -> DVector<f64> {
+    let n = j.ncols();
+    if n <= 6 {
+        return DVector::zeros(n);
+    }
+    let pull = DVector::from_iterator(n, q.iter().zip(rest).map(|(q, r)| gain * (r - q)));
+    let jjt = j * j.transpose();
+    let Some(ch) = (jjt + DMatrix::identity(6, 6) * 1e-6).cholesky() else { return DVector::zeros(n) };
+    let along = j.transpose() * ch.solve(&(j * &pull));
+    pull - along
 }
 
 #[derive(Debug, thiserror::Error)]
@@ -60,9 +100,9 @@ pub fn solve_ik(
     site: usize,
     target_p: &Point3<f64>,
     target_r: &Rotation3<f64>,
-    seed: &[f64; 6],
-) -> Result<[f64; 6], IkError> {
-    let mut q = *seed;
+    seed: &[f64],
+) -> Result<Vec<f64>, IkError> {
+    let mut q = seed.to_vec();
     let mut err = Vector6::zeros();
     for _ in 0..200 {
         robot.set_arm_q(scratch, &q);
@@ -79,7 +119,7 @@ pub fn solve_ik(
         let j = arm_jacobian(scratch, robot, site).map_err(|_| IkError { pos_err_mm: f64::NAN, rot_err_deg: f64::NAN })?;
         let dq = dls(&j, &err, 0.05, 0.02);
         let scale = (0.5 / dq.amax()).min(1.0);
-        for i in 0..6 {
+        for i in 0..robot.dof() {
             q[i] = (q[i] + scale * dq[i]).clamp(robot.limits[i].0, robot.limits[i].1);
         }
     }

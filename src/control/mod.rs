@@ -6,9 +6,9 @@ pub mod motion;
 
 use nalgebra::{Point3, Vector6};
 
-use crate::control::kinematics::{arm_jacobian, dls, pose_error};
+use crate::control::kinematics::{arm_jacobian, dls, null_space_pull, pose_error};
 use crate::mujoco::{Data, MjError};
-use crate::robot::{top_down_rotation, Robot, MAX_JOINT_SPEED};
+use crate::robot::{top_down_rotation, Robot};
 
 /// A gripper pose pointing straight down: TCP position and the fingers' closing direction.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -32,6 +32,8 @@ pub struct ControllerConfig {
     pub sigma_min: f64,
     /// Stop a joint this close (rad) to its limit from moving further towards it.
     pub limit_margin: f64,
+    /// Gain (1/s) of a redundant arm's null-space pull towards its home pose.
+    pub posture_gain: f64,
 }
 
 impl Default for ControllerConfig {
@@ -45,6 +47,7 @@ impl Default for ControllerConfig {
             lambda_max: 0.05,
             sigma_min: 0.02,
             limit_margin: 0.05,
+            posture_gain: 1.0,
         }
     }
 }
@@ -58,13 +61,13 @@ pub struct Tracking {
 
 pub struct ResolvedRate {
     pub config: ControllerConfig,
-    q_ref: [f64; 6],
+    q_ref: Vec<f64>,
 }
 
 impl ResolvedRate {
     /// Start from the servo's current targets, so control takes over without a jump.
     pub fn new(config: ControllerConfig, data: &Data, robot: &Robot) -> ResolvedRate {
-        ResolvedRate { config, q_ref: robot.act.map(|a| data.ctrl()[a]) }
+        ResolvedRate { config, q_ref: robot.arm_ctrl(data) }
     }
 
     pub fn substeps(&self, timestep: f64) -> usize {
@@ -90,20 +93,23 @@ impl ResolvedRate {
     }
 
     /// Joint velocities for a twist: DLS, then joint-limit blocking and uniform speed clipping.
-    pub fn joint_velocity(&self, data: &Data, robot: &Robot, twist: &Vector6<f64>) -> Result<[f64; 6], MjError> {
+    pub fn joint_velocity(&self, data: &Data, robot: &Robot, twist: &Vector6<f64>) -> Result<Vec<f64>, MjError> {
         let j = arm_jacobian(data, robot, robot.tcp_site)?;
-        let dq = dls(&j, twist, self.config.lambda_max, self.config.sigma_min);
         let q = robot.arm_q(data);
-        let mut out = [0.0; 6];
-        for i in 0..6 {
+        let mut dq = dls(&j, twist, self.config.lambda_max, self.config.sigma_min);
+        if robot.dof() > 6 {
+            dq += null_space_pull(&j, &q, &robot.home_q, self.config.posture_gain);
+        }
+        let mut out = vec![0.0; robot.dof()];
+        for i in 0..robot.dof() {
             let (lo, hi) = robot.limits[i];
             let m = self.config.limit_margin;
             let blocked = (q[i] <= lo + m && dq[i] < 0.0) || (q[i] >= hi - m && dq[i] > 0.0);
             out[i] = if blocked { 0.0 } else { dq[i] };
         }
         let fastest = out.iter().fold(0.0f64, |a, v| a.max(v.abs()));
-        if fastest > MAX_JOINT_SPEED {
-            out.iter_mut().for_each(|v| *v *= MAX_JOINT_SPEED / fastest);
+        if fastest > robot.max_joint_speed {
+            out.iter_mut().for_each(|v| *v *= robot.max_joint_speed / fastest);
         }
         Ok(out)
     }
@@ -122,7 +128,7 @@ impl ResolvedRate {
         let qdot = self.joint_velocity(data, robot, &twist)?;
         let dt = data.model().timestep();
         for _ in 0..self.substeps(dt) {
-            for i in 0..6 {
+            for i in 0..robot.dof() {
                 let (lo, hi) = robot.limits[i];
                 self.q_ref[i] = (self.q_ref[i] + qdot[i] * dt).clamp(lo, hi);
             }

@@ -12,15 +12,16 @@ fn min_jerk(t: f64, duration: f64) -> (f64, f64) {
 
 /// Move the arm from its current servo target to `q_goal` over `duration` seconds (minimum-jerk
 /// profile), stepping physics; the gripper keeps its current command.
-pub fn move_joints(data: &mut Data, robot: &Robot, q_goal: &[f64; 6], duration: f64) -> Result<(), MjError> {
-    let q_start: [f64; 6] = robot.act.map(|a| data.ctrl()[a]);
+pub fn move_joints(data: &mut Data, robot: &Robot, q_goal: &[f64], duration: f64) -> Result<(), MjError> {
+    let n = robot.dof();
+    let q_start = robot.arm_ctrl(data);
     let dt = data.model().timestep();
     let steps = (duration / dt).ceil().max(1.0) as usize;
     for k in 1..=steps {
         let (s, ds) = min_jerk(k as f64 * dt, duration);
-        let mut q = [0.0; 6];
-        let mut qd = [0.0; 6];
-        for i in 0..6 {
+        let mut q = vec![0.0; n];
+        let mut qd = vec![0.0; n];
+        for i in 0..n {
             q[i] = q_start[i] + s * (q_goal[i] - q_start[i]);
             qd[i] = ds * (q_goal[i] - q_start[i]);
         }
@@ -32,10 +33,11 @@ pub fn move_joints(data: &mut Data, robot: &Robot, q_goal: &[f64; 6], duration: 
 
 /// Hold the arm at its current servo target for `duration` seconds.
 pub fn hold(data: &mut Data, robot: &Robot, duration: f64) -> Result<(), MjError> {
-    let q: [f64; 6] = robot.act.map(|a| data.ctrl()[a]);
+    let q = robot.arm_ctrl(data);
+    let still = vec![0.0; robot.dof()];
     let dt = data.model().timestep();
     for _ in 0..(duration / dt).ceil() as usize {
-        robot.command_arm(data, &q, &[0.0; 6]);
+        robot.command_arm(data, &q, &still);
         data.step()?;
     }
     Ok(())

@@ -154,7 +154,7 @@ impl From<DataError> for SceneFailure {
 
 fn scene_views(spec: &GenSpec, k: usize) -> Result<Vec<View>, SceneFailure> {
     let seed = scene_seed(spec.seed, k);
-    let src = SceneSource { scene: spec.scene.clone(), seed, objects: spec.objects, tool: None, split: Some(spec.split), load: None, randomise: spec.randomise };
+    let src = SceneSource { scene: spec.scene.clone(), seed, objects: spec.objects, tool: None, split: Some(spec.split), load: None, randomise: spec.randomise, robot: Default::default() };
     let mut world = World::open(&src).map_err(|e| match e {
         crate::scenes::ScenesError::NotSettled(_) | crate::scenes::ScenesError::Mujoco(_) => SceneFailure::Unusable,
         e => SceneFailure::Fatal(DataError::Other(format!("scene {} seed {seed}: {e}", spec.scene))),

@@ -10,6 +10,8 @@ pub enum ObjKind {
     Camera,
     Actuator,
     Texture,
+    /// A `<custom><numeric>` entry: named model data.
+    Numeric,
 }
 
 impl ObjKind {
@@ -23,6 +25,7 @@ impl ObjKind {
             ObjKind::Camera => mjOBJ_CAMERA,
             ObjKind::Actuator => mjOBJ_ACTUATOR,
             ObjKind::Texture => mjOBJ_TEXTURE,
+            ObjKind::Numeric => mjOBJ_NUMERIC,
         }) as i32
     }
 }
@@ -37,6 +40,7 @@ impl fmt::Display for ObjKind {
             ObjKind::Camera => "camera",
             ObjKind::Actuator => "actuator",
             ObjKind::Texture => "texture",
+            ObjKind::Numeric => "numeric",
         })
     }
 }

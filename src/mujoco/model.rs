@@ -91,6 +91,7 @@ impl Model {
             ObjKind::Camera => self.ncam(),
             ObjKind::Actuator => self.nu(),
             ObjKind::Texture => self.raw().ntex as usize,
+            ObjKind::Numeric => self.raw().nnumeric as usize,
         }
     }
 
@@ -117,6 +118,7 @@ impl Model {
             ObjKind::Camera => m.name_camadr,
             ObjKind::Actuator => m.name_actuatoradr,
             ObjKind::Texture => m.name_texadr,
+            ObjKind::Numeric => m.name_numericadr,
         };
         // SAFETY: the address table has count(kind) entries (id checked above), each an
         // offset of a NUL-terminated string inside m.names (nnames bytes).
@@ -141,8 +143,19 @@ impl Model {
         limited.then(|| (r[2 * joint], r[2 * joint + 1]))
     }
     pub fn jnt_body(&self, joint: usize) -> usize { self.slice_i32(self.raw().jnt_bodyid, self.njnt())[joint] as usize }
+    /// Viscous damping of a degree of freedom (N m s/rad or N s/m).
+    pub fn dof_damping(&self, dof: usize) -> f64 { self.slice_f64(self.raw().dof_damping, self.nv())[dof] }
+    /// The data of a named `<custom><numeric>` entry, if the model has one.
+    pub fn numeric(&self, name: &str) -> Option<&[f64]> {
+        let id = self.id(ObjKind::Numeric, name).ok()?;
+        let n = self.count(ObjKind::Numeric);
+        let adr = self.slice_i32(self.raw().numeric_adr, n)[id] as usize;
+        let size = self.slice_i32(self.raw().numeric_size, n)[id] as usize;
+        Some(&self.slice_f64(self.raw().numeric_data, self.raw().nnumericdata as usize)[adr..adr + size])
+    }
     pub fn body_mass(&self, body: usize) -> f64 { self.slice_f64(self.raw().body_mass, self.nbody())[body] }
     pub fn body_parent(&self, body: usize) -> usize { self.slice_i32(self.raw().body_parentid, self.nbody())[body] as usize }
+    pub fn site_body(&self, site: usize) -> usize { self.slice_i32(self.raw().site_bodyid, self.nsite())[site] as usize }
     pub fn geom_body(&self, geom: usize) -> usize { self.slice_i32(self.raw().geom_bodyid, self.ngeom())[geom] as usize }
     /// Geom type as MuJoCo's mjtGeom (0 plane, 2 sphere, 3 capsule, 4 ellipsoid, 5 cylinder, 6 box, 7 mesh).
     pub fn geom_type(&self, geom: usize) -> i32 { self.slice_i32(self.raw().geom_type, self.ngeom())[geom] }

@@ -35,6 +35,11 @@ pub struct SceneSource {
     /// reflectance, the wrist camera's mounting, tool friction and mass (recorded in results).
     #[arg(long)]
     pub randomise: bool,
+    /// The arm carrying the 2F-85 and the wrist camera: ur5, panda, or your own FILE.urdf.
+    /// The pile is the same for every arm: it settles with the UR5 parked, then the arm is
+    /// swapped in.
+    #[arg(long, default_value = "ur5")]
+    pub robot: crate::robot::arm::Arm,
 }
 
 #[derive(Debug, Args, Clone)]

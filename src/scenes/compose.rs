@@ -1,6 +1,7 @@
 //! A layout composed into MJCF text with the table, robot, bin and cameras.
 
 use crate::assets::asset_root;
+use crate::robot::arm::{self, Arm, UR5_MODEL};
 use crate::tools;
 use std::fmt::Write;
 
@@ -8,14 +9,23 @@ use super::*;
 
 /// The scene's MJCF text (includes by absolute path, so it compiles from a string).
 pub fn compose(spec: &SceneSpec) -> Result<String, ScenesError> {
+    compose_with_arm(spec, &Arm::Ur5)
+}
+
+/// The scene's MJCF text with `arm` in place of the UR5 (the same text for the UR5).
+pub fn compose_with_arm(spec: &SceneSpec, arm: &Arm) -> Result<String, ScenesError> {
     let cfg = config(&spec.scene)?;
+    let arm_sections = arm::sections(arm)?;
     let root = asset_root();
     let root = root.canonicalize().unwrap_or(root);
     let mut s = String::new();
     writeln!(s, "<!-- graspsim generated scene '{}', seed {} ({} split, {} tools). -->", spec.scene, spec.seed, spec.split, spec.objects.len()).unwrap();
     writeln!(s, r#"<mujoco model="{}_seed{}">"#, spec.scene, spec.seed).unwrap();
     for inc in &cfg.includes {
-        writeln!(s, r#"  <include file="{}"/>"#, root.join(inc).display()).unwrap();
+        match &arm_sections {
+            Some(sections) if inc == UR5_MODEL => s.push_str(sections),
+            _ => writeln!(s, r#"  <include file="{}"/>"#, root.join(inc).display()).unwrap(),
+        }
     }
     writeln!(s, r#"  <size nconmax="{}" njmax="{}"/>"#, cfg.size.nconmax, cfg.size.njmax).unwrap();
     if spec.randomise.is_some() {

@@ -22,6 +22,10 @@ pub enum ScenesError {
     NotSettled(f64),
     #[error(transparent)]
     Mujoco(#[from] MjError),
+    #[error(transparent)]
+    Arm(#[from] crate::robot::arm::ArmError),
+    #[error("--robot {0}: the {1} scene is a file that includes the UR5; other arms go on generated scenes (single, clutter, bin)")]
+    ArmOnFileScene(String, String),
 }
 
 impl From<crate::assets::SceneError> for ScenesError {

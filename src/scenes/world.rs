@@ -5,11 +5,13 @@ use std::sync::Arc;
 use nalgebra::Point3;
 
 use crate::mujoco::{Data, MjError, Model, ObjKind};
-use crate::robot::{Robot, HOME_Q, MAX_OPENING};
+use crate::robot::arm::Arm;
+use crate::robot::{Robot, MAX_OPENING};
 use crate::tools::Split;
 
 use super::cli::{is_generated, SceneSource};
 use super::randomise::{self, Randomisation};
+use super::compose::compose_with_arm;
 use super::{compose, config, layout, SceneOptions, SceneSpec, ScenesError, SettleCfg, SettleReport};
 
 /// Where picked objects go when a scene has no bin: beside the work area.
@@ -145,10 +147,45 @@ impl World {
             // idempotently in the last bit; trials have always started from the settled state
             // after one such pass, and keeping it keeps their results bit for bit.
             world.data.kinematics();
+            if !src.robot.is_ur5() {
+                // Before going home: that renormalises the tools' quaternions once more, which
+                // the swapped-in world then does itself, as the UR5's does.
+                return world.with_arm(&src.robot);
+            }
             world.go_home()?;
             return Ok(world);
         }
+        if !src.robot.is_ur5() {
+            return Err(ScenesError::ArmOnFileScene(src.robot.to_string(), src.scene.clone()));
+        }
         Ok(World::from_model(crate::assets::load_scene(&src.scene)?)?)
+    }
+
+    /// This generated scene with `arm` in place of the UR5: every tool where it is here, to
+    /// the last bit, the arm at its home pose and the gripper open. Scenes settle with the UR5
+    /// parked whatever the arm, so on a seed every arm meets the same pile.
+    pub fn with_arm(&self, arm: &Arm) -> Result<World, ScenesError> {
+        let Some(g) = &self.generated else { return Err(ScenesError::NotGenerated) };
+        let xml = compose_with_arm(&g.spec, arm)?;
+        let mut model = Model::from_xml_str(&xml, &format!("{} seed {} ({arm})", g.spec.scene, g.spec.seed))?;
+        let tool_bodies = self.objects.iter().map(|o| model.id(ObjKind::Body, &o.name)).collect::<Result<Vec<_>, _>>()?;
+        let randomisation = g.spec.randomise.map(|seed| randomise::apply(&mut model, seed, &tool_bodies));
+        let model = Arc::new(model);
+        let mut objects = Vec::new();
+        for (o, &body) in self.objects.iter().zip(&tool_bodies) {
+            let j = model.id(ObjKind::Joint, &format!("{}_free", o.name))?;
+            objects.push(WorldObject { body, qpos_adr: model.jnt_qposadr(j), dof_adr: model.jnt_dofadr(j), ..o.clone() });
+        }
+        let mut data = Data::new(model.clone())?;
+        for (new, old) in objects.iter().zip(&self.objects) {
+            data.qpos_mut()[new.qpos_adr..new.qpos_adr + 7].copy_from_slice(&self.data.qpos()[old.qpos_adr..old.qpos_adr + 7]);
+            data.qvel_mut()[new.dof_adr..new.dof_adr + 6].copy_from_slice(&self.data.qvel()[old.dof_adr..old.dof_adr + 6]);
+        }
+        data.set_time(self.data.time());
+        let generated = Generated { xml, randomisation, hold: Vec::new(), ..g.clone() };
+        let mut world = World::assemble(model, data, objects, self.drop_xy, Some(generated))?;
+        world.go_home()?;
+        Ok(world)
     }
 
     /// Where grasps may be, if the scene's kind says (`scenes/<kind>.json`, `workspace`).
@@ -172,7 +209,8 @@ impl World {
 
     /// The arm at its home pose, the gripper open.
     pub fn go_home(&mut self) -> Result<(), MjError> {
-        self.robot.set_arm_q(&mut self.data, &HOME_Q);
+        let home = self.robot.home_q.clone();
+        self.robot.set_arm_q(&mut self.data, &home);
         self.robot.set_opening(&mut self.data, MAX_OPENING);
         self.data.forward()
     }

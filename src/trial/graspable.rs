@@ -9,7 +9,7 @@ use crate::control::kinematics::solve_ik;
 use crate::control::motion::{hold, move_joints};
 use crate::mujoco::Data;
 use crate::robot::gripper::GRASP_TCP_ABOVE_FLOOR;
-use crate::robot::{top_down_rotation, HOME_Q, MAX_OPENING};
+use crate::robot::{top_down_rotation, MAX_OPENING};
 use crate::scenes::cli::SceneSource;
 use crate::scenes::World;
 use crate::trial::judge::held_object;
@@ -39,6 +39,7 @@ pub fn find_grasp(tool: &Tool, seed: u64) -> Result<Option<Found>, String> {
         split: None,
         load: None,
         randomise: false,
+        robot: Default::default(),
     };
     let start = World::open(&src).map_err(|e| e.to_string())?;
     let body = start.objects[0].body;
@@ -70,7 +71,7 @@ pub fn scripted_pick(world: &mut World, x: f64, y: f64, yaw: f64, opening: f64) 
     let mut scratch = Data::new(world.model.clone()).map_err(|e| e.to_string())?;
     let rot = top_down_rotation(yaw);
     let z = GRASP_TCP_ABOVE_FLOOR;
-    let Ok(above) = solve_ik(&mut scratch, &robot, robot.tcp_site, &Point3::new(x, y, 0.12), &rot, &HOME_Q) else { return Ok(false) };
+    let Ok(above) = solve_ik(&mut scratch, &robot, robot.tcp_site, &Point3::new(x, y, 0.12), &rot, &robot.home_q) else { return Ok(false) };
     let Ok(at) = solve_ik(&mut scratch, &robot, robot.tcp_site, &Point3::new(x, y, z), &rot, &above) else { return Ok(false) };
     let Ok(up) = solve_ik(&mut scratch, &robot, robot.tcp_site, &Point3::new(x, y, z + 0.10), &rot, &at) else { return Ok(false) };
     let err = |e: crate::mujoco::MjError| e.to_string();

@@ -17,7 +17,7 @@ pub fn stall_cause(world: &World, limit_margin: f64) -> Cause {
         return Cause::FingerContact;
     }
     let q = robot.arm_q(&world.data);
-    let at_limit = q.iter().zip(robot.limits).any(|(&q, (lo, hi))| q - lo < 2.0 * limit_margin || hi - q < 2.0 * limit_margin);
+    let at_limit = q.iter().zip(&robot.limits).any(|(&q, &(lo, hi))| q - lo < 2.0 * limit_margin || hi - q < 2.0 * limit_margin);
     if at_limit {
         Cause::JointLimit
     } else {

@@ -123,4 +123,7 @@ pub struct TrialResult {
     /// leave room for.
     #[serde(default)]
     pub buffers: crate::mujoco::BufferUse,
+    /// The arm, when it is not the UR5.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub robot: Option<String>,
 }

@@ -120,13 +120,15 @@ pub fn trial(args: &RunArgs) -> Result<TrialResult, Box<dyn std::error::Error>> 
         clutter: world.objects.len() > 1,
         attempt: AttemptConfig { open_loop: args.options.open_loop, move_object: args.options.move_object.then_some(args.src.seed), frames_dir: args.frames.clone(), placement: args.options.placement, sensor, height: args.height, wall_limit_s: args.wall_limit, hand_eye: args.options.hand_eye, workspace: world.workspace(), ..Default::default() },
     };
+    let robot = (!args.src.robot.is_ur5()).then(|| args.src.robot.name().to_string());
     let Some(path) = &args.video else {
-        return Ok(run_trial(&mut world, &mut source, &spec)?);
+        return Ok(TrialResult { robot, ..run_trial(&mut world, &mut source, &spec)? });
     };
     if path.extension().is_none_or(|e| !e.eq_ignore_ascii_case("gif")) {
         return Err(format!("--video {}: videos are animated GIFs; name the file FILE.gif", path.display()).into());
     }
     let (result, recording) = record_trial(&mut world, &mut source, &spec, true)?;
+    let result = TrialResult { robot, ..result };
     let failed = result.attempts.is_empty() || result.cleared < result.objects;
     if let Some(rec) = recording.filter(|_| failed || !args.video_only_failures) {
         match super::video::write_gif(&world.model, &rec, path) {
@@ -143,7 +145,7 @@ impl RunArgs {
     /// A trial of `scene` with `seed` and the given grasp source, everything else default.
     pub fn new(scene: &str, seed: u64, grasp: &str) -> RunArgs {
         RunArgs {
-            src: crate::scenes::cli::SceneSource { scene: scene.into(), seed, objects: None, tool: None, split: None, load: None, randomise: false },
+            src: crate::scenes::cli::SceneSource { scene: scene.into(), seed, objects: None, tool: None, split: None, load: None, randomise: false, robot: Default::default() },
             grasp: grasp.into(),
             weights: None,
             random_weights: false,

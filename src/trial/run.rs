@@ -13,7 +13,7 @@ use crate::control::{gripper_yaw, ResolvedRate, TopDownPose};
 use crate::grasp::source::Source;
 use crate::control::motion::move_joints;
 use crate::mujoco::MjError;
-use crate::robot::{HOME_Q, MAX_OPENING};
+use crate::robot::MAX_OPENING;
 
 pub const MAX_FAILURES_IN_ROW: usize = 3;
 /// TCP height at which a carried tool is released over the bin (its walls are 60 mm tall).
@@ -125,6 +125,7 @@ fn trial_loop(world: &mut World, source: &mut Source, spec: &TrialSpec, pictures
         attempts,
         stopped,
         buffers: world.data.buffer_use(),
+        robot: None,
     })
 }
 
@@ -159,6 +160,6 @@ fn release_and_retreat(world: &mut World) -> Result<(), MjError> {
 
 fn go_home(world: &mut World) -> Result<(), MjError> {
     let robot = world.robot.clone();
-    move_joints(&mut world.data, &robot, &HOME_Q, 1.5)?;
+    move_joints(&mut world.data, &robot, &robot.home_q, 1.5)?;
     crate::control::motion::hold(&mut world.data, &robot, 0.2)
 }

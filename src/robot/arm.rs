@@ -1,0 +1,189 @@
+//! Which arm carries the 2F-85 and its wrist camera. The UR5 is models/ur5_2f85.xml as it
+//! stands. Any other arm is read from URDF (`--robot panda` is models/panda/panda.urdf;
+//! `--robot FILE.urdf` is the user's own) and composed here with the 2F-85 taken out of that
+//! same file, so every arm carries one and the same gripper, camera and finger drive.
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+use std::sync::{Arc, Mutex, OnceLock};
+
+use nalgebra::Point3;
+
+use super::urdf::{self, ArmMjcf, UrdfError, HAND_MOUNT};
+use super::{top_down_rotation, Robot, HOME_NUMERIC, MAX_JOINT_SPEED, SPEED_NUMERIC};
+use crate::assets::asset_root;
+use crate::control::kinematics::solve_ik;
+use crate::mujoco::{Data, Model};
+
+/// The UR5 + 2F-85 model, relative to the asset root; scenes include it.
+pub const UR5_MODEL: &str = "models/ur5_2f85.xml";
+/// The shipped second arm, relative to the asset root.
+pub const PANDA_URDF: &str = "models/panda/panda.urdf";
+/// Where a composed arm's home pose puts the TCP, pointing down with the fingers closing
+/// along world x: the UR5's home (see `HOME_Q`), the wrist camera 0.45 m above the work area.
+const HOME_TCP: [f64; 3] = [0.5, 0.05, 0.36];
+/// The UR5's rated joint speed (180 deg/s), of which `MAX_JOINT_SPEED` is the derated share;
+/// a URDF arm's slowest joint is derated alike.
+const UR5_RATED_JOINT_SPEED: f64 = std::f64::consts::PI;
+
+#[derive(Debug, Clone, PartialEq, Eq, Default)]
+pub enum Arm {
+    #[default]
+    Ur5,
+    Urdf { name: String, path: PathBuf },
+}
+
+impl Arm {
+    pub fn name(&self) -> &str {
+        match self {
+            Arm::Ur5 => "ur5",
+            Arm::Urdf { name, .. } => name,
+        }
+    }
+
+    pub fn is_ur5(&self) -> bool {
+        *self == Arm::Ur5
+    }
+}
+
+impl std::str::FromStr for Arm {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Arm, String> {
+        match s {
+            "ur5" => Ok(Arm::Ur5),
+            "panda" => Ok(Arm::Urdf { name: "panda".into(), path: asset_root().join(PANDA_URDF) }),
+            _ if s.ends_with(".urdf") => {
+                let path = PathBuf::from(s);
+                if !path.is_file() {
+                    return Err(format!("robot file '{s}' not found"));
+                }
+                let name = path.file_stem().map_or("urdf".into(), |f| f.to_string_lossy().into_owned());
+                Ok(Arm::Urdf { name, path })
+            }
+            _ => Err(format!("unknown robot '{s}' (ur5, panda, or a .urdf file)")),
+        }
+    }
+}
+
+impl std::fmt::Display for Arm {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+#[derive(Debug, thiserror::Error)]
+pub enum ArmError {
+    #[error(transparent)]
+    Urdf(#[from] UrdfError),
+    #[error("{0}: {1}")]
+    Compose(String, String),
+}
+
+/// The arm's MJCF sections (defaults, model data, bodies, contact exclusion, equality,
+/// actuators) that a scene holds in place of the UR5 model's include; None for the UR5.
+/// Composed once per file and process.
+pub fn sections(arm: &Arm) -> Result<Option<String>, ArmError> {
+    let Arm::Urdf { path, .. } = arm else { return Ok(None) };
+    static CACHE: OnceLock<Mutex<HashMap<PathBuf, String>>> = OnceLock::new();
+    let cache = CACHE.get_or_init(Default::default);
+    if let Some(s) = cache.lock().unwrap_or_else(|e| e.into_inner()).get(path) {
+        return Ok(Some(s.clone()));
+    }
+    let s = compose(path)?;
+    cache.lock().unwrap_or_else(|e| e.into_inner()).insert(path.clone(), s.clone());
+    Ok(Some(s))
+}
+
+/// The arm and its 2F-85 as a standalone model (no table, no scene): for tests and for
+/// looking at it in MuJoCo's viewer.
+pub fn standalone_xml(arm: &Arm) -> Result<String, ArmError> {
+    match sections(arm)? {
+        Some(s) => Ok(wrap(arm.name(), &s)),
+        None => std::fs::read_to_string(asset_root().join(UR5_MODEL)).map_err(|e| ArmError::Compose(UR5_MODEL.into(), e.to_string())),
+    }
+}
+
+fn wrap(name: &str, sections: &str) -> String {
+    format!("<mujoco model=\"{name}_2f85\">\n  <compiler angle=\"radian\" autolimits=\"true\"/>\n{sections}</mujoco>\n")
+}
+
+fn compose(path: &Path) -> Result<String, ArmError> {
+    let file = path.display().to_string();
+    let arm = urdf::read(path)?;
+    let hand = Hand::from_ur5_model(&asset_root().join(UR5_MODEL))?;
+    let slowest = arm.joint_speed.iter().copied().filter(|&v| v > 0.0).fold(f64::INFINITY, f64::min);
+    let max_speed = if slowest.is_finite() { slowest * MAX_JOINT_SPEED / UR5_RATED_JOINT_SPEED } else { MAX_JOINT_SPEED };
+    let fail = |m: String| ArmError::Compose(file.clone(), m);
+    // The home pose by inverse kinematics from the middle of the joint ranges, on the composed
+    // model itself (with a placeholder home until it is known).
+    let draft = text(&arm, &hand, &vec![0.0; arm.joint_speed.len()], max_speed);
+    let model = Model::from_xml_str(&wrap(&arm.name, &draft), &file).map_err(|e| fail(e.to_string()))?;
+    let robot = Robot::for_model(&model).map_err(|e| fail(e.to_string()))?;
+    let seed: Vec<f64> = robot.limits.iter().map(|&(lo, hi)| if lo.is_finite() && hi.is_finite() { 0.5 * (lo + hi) } else { 0.0 }).collect();
+    let mut scratch = Data::new(Arc::new(model)).map_err(|e| fail(e.to_string()))?;
+    let target = Point3::from(HOME_TCP);
+    let home = solve_ik(&mut scratch, &robot, robot.tcp_site, &target, &top_down_rotation(0.0), &seed)
+        .map_err(|e| fail(format!("cannot reach the home pose (gripper down, TCP at {HOME_TCP:?}): {e}")))?;
+    Ok(text(&arm, &hand, &home, max_speed))
+}
+
+fn text(arm: &ArmMjcf, hand: &Hand, home: &[f64], max_speed: f64) -> String {
+    let list = |v: &[f64]| v.iter().map(|x| format!("{x}")).collect::<Vec<_>>().join(" ");
+    let bodies = arm.bodies.replacen(HAND_MOUNT, &hand.body, 1);
+    format!(
+        r#"  <!-- Arm '{name}' from URDF with the 2F-85 of {UR5_MODEL} at its flange (src/robot/arm.rs). -->
+  <default>
+    {defaults}
+  </default>
+  <custom>
+    <numeric name="{HOME_NUMERIC}" data="{home}"/>
+    <numeric name="{SPEED_NUMERIC}" data="{max_speed}"/>
+  </custom>
+  <worldbody>
+{bodies}  </worldbody>
+  <contact>
+    <exclude body1="world" body2="{root}"/>
+  </contact>
+  {equality}
+  <actuator>
+{actuators}    {gripper}
+  </actuator>
+"#,
+        name = arm.name,
+        defaults = hand.defaults,
+        home = list(home),
+        root = arm.root,
+        equality = hand.equality,
+        actuators = arm.actuators,
+        gripper = hand.actuator,
+    )
+}
+
+/// The 2F-85's pieces, verbatim from the UR5 model: its default class, its body (camera and
+/// TCP included), the finger coupling and the finger drive.
+struct Hand {
+    defaults: String,
+    body: String,
+    equality: String,
+    actuator: String,
+}
+
+impl Hand {
+    fn from_ur5_model(path: &Path) -> Result<Hand, ArmError> {
+        let file = path.display().to_string();
+        let text = std::fs::read_to_string(path).map_err(|e| ArmError::Compose(file.clone(), e.to_string()))?;
+        let doc = roxmltree::Document::parse(&text).map_err(|e| ArmError::Compose(file.clone(), e.to_string()))?;
+        let element = |tag: &str, attr: Option<(&str, &str)>| {
+            doc.descendants()
+                .find(|n| n.has_tag_name(tag) && attr.is_none_or(|(k, v)| n.attribute(k) == Some(v)))
+                .map(|n| text[n.range()].to_string())
+                .ok_or_else(|| ArmError::Compose(file.clone(), format!("no <{tag}> {} to take the 2F-85 from", attr.map_or(String::new(), |(k, v)| format!("with {k}=\"{v}\"")))))
+        };
+        Ok(Hand {
+            defaults: element("default", Some(("class", "gripper")))?,
+            body: element("body", Some(("name", "gripper")))?,
+            equality: element("equality", None)?,
+            actuator: element("position", Some(("name", "gripper")))?,
+        })
+    }
+}

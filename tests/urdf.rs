@@ -157,7 +157,8 @@ fn a_bad_robot_is_a_one_line_error() {
     assert!(err.contains("unknown robot 'kuka'") && err.contains("panda"), "{err}");
     let err = "nowhere/arm.urdf".parse::<graspsim::robot::arm::Arm>().unwrap_err();
     assert!(err.contains("nowhere/arm.urdf"), "{err}");
+    // File scenes take other arms too, in place of the UR5 they include.
     let src = graspsim::scenes::cli::SceneSource { scene: "bar".into(), ..single(0, "panda") };
-    let err = graspsim::scenes::World::open(&src).err().unwrap().to_string();
-    assert!(err.contains("--robot panda") && err.contains("bar") && !err.contains('\n'), "{err}");
+    let world = graspsim::scenes::World::open(&src).unwrap();
+    assert_eq!((world.robot.dof(), world.objects.len()), (7, 1));
 }

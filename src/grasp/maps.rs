@@ -18,7 +18,7 @@ pub struct GraspMaps {
 }
 
 /// One grasp: a peak of the quality map.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
 pub struct GraspCandidate {
     pub row: usize,
     pub col: usize,

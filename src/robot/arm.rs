@@ -2,6 +2,8 @@
 //! stands. Any other arm is read from URDF (`--robot panda` is models/panda/panda.urdf;
 //! `--robot FILE.urdf` is the user's own) and composed here with the 2F-85 taken out of that
 //! same file, so every arm carries one and the same gripper, camera and finger drive.
+//! `--robot hand` is the 2F-85 alone on an ideal gantry (x, y, z slides and a yaw hinge): no
+//! arm to reach around, collide or run out of joint range, for checking grasps by physics.
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 use std::sync::{Arc, Mutex, OnceLock};
@@ -30,6 +32,7 @@ pub enum Arm {
     #[default]
     Ur5,
     Urdf { name: String, path: PathBuf },
+    Hand,
 }
 
 impl Arm {
@@ -37,6 +40,7 @@ impl Arm {
         match self {
             Arm::Ur5 => "ur5",
             Arm::Urdf { name, .. } => name,
+            Arm::Hand => "hand",
         }
     }
 
@@ -51,6 +55,7 @@ impl std::str::FromStr for Arm {
     fn from_str(s: &str) -> Result<Arm, String> {
         match s {
             "ur5" => Ok(Arm::Ur5),
+            "hand" => Ok(Arm::Hand),
             "panda" => Ok(Arm::Urdf { name: "panda".into(), path: asset_root().join(PANDA_URDF) }),
             _ if s.ends_with(".urdf") => {
                 let path = PathBuf::from(s);
@@ -60,7 +65,7 @@ impl std::str::FromStr for Arm {
                 let name = path.file_stem().map_or("urdf".into(), |f| f.to_string_lossy().into_owned());
                 Ok(Arm::Urdf { name, path })
             }
-            _ => Err(format!("unknown robot '{s}' (ur5, panda, or a .urdf file)")),
+            _ => Err(format!("unknown robot '{s}' (ur5, panda, hand, or a .urdf file)")),
         }
     }
 }
@@ -83,13 +88,21 @@ pub enum ArmError {
 /// actuators) that a scene holds in place of the UR5 model's include; None for the UR5.
 /// Composed once per file and process.
 pub fn sections(arm: &Arm) -> Result<Option<String>, ArmError> {
-    let Arm::Urdf { path, .. } = arm else { return Ok(None) };
+    let path = match arm {
+        Arm::Ur5 => return Ok(None),
+        Arm::Urdf { path, .. } => path.clone(),
+        Arm::Hand => PathBuf::from("hand"),
+    };
+    let path = &path;
     static CACHE: OnceLock<Mutex<HashMap<PathBuf, String>>> = OnceLock::new();
     let cache = CACHE.get_or_init(Default::default);
     if let Some(s) = cache.lock().unwrap_or_else(|e| e.into_inner()).get(path) {
         return Ok(Some(s.clone()));
     }
-    let s = compose(path)?;
+    let s = match arm {
+        Arm::Hand => compose(gantry(), "hand")?,
+        _ => compose(urdf::read(path)?, &path.display().to_string())?,
+    };
     cache.lock().unwrap_or_else(|e| e.into_inner()).insert(path.clone(), s.clone());
     Ok(Some(s))
 }
@@ -107,9 +120,8 @@ fn wrap(name: &str, sections: &str) -> String {
     format!("<mujoco model=\"{name}_2f85\">\n  <compiler angle=\"radian\" autolimits=\"true\"/>\n{sections}</mujoco>\n")
 }
 
-fn compose(path: &Path) -> Result<String, ArmError> {
-    let file = path.display().to_string();
-    let arm = urdf::read(path)?;
+fn compose(arm: ArmMjcf, file: &str) -> Result<String, ArmError> {
+    let file = file.to_string();
     let hand = Hand::from_ur5_model(&asset_root().join(UR5_MODEL))?;
     let slowest = arm.joint_speed.iter().copied().filter(|&v| v > 0.0).fold(f64::INFINITY, f64::min);
     let max_speed = if slowest.is_finite() { slowest * MAX_JOINT_SPEED / UR5_RATED_JOINT_SPEED } else { MAX_JOINT_SPEED };
@@ -125,6 +137,56 @@ fn compose(path: &Path) -> Result<String, ArmError> {
     let home = solve_ik(&mut scratch, &robot, robot.tcp_site, &target, &top_down_rotation(0.0), &seed)
         .map_err(|e| fail(format!("cannot reach the home pose (gripper down, TCP at {HOME_TCP:?}): {e}")))?;
     Ok(text(&arm, &hand, &home, max_speed))
+}
+
+/// Servo gains of the gantry (N/m for the slides, N m/rad for the yaw hinge): stiff enough that
+/// a held tool and a shake barely deflect it.
+const GANTRY_KP: [f64; 2] = [5000.0, 300.0];
+
+/// The hand's gantry: slides along world x, y and z and a yaw hinge, the flange turned to face
+/// down at the end.
+fn gantry() -> ArmMjcf {
+    let [kp_slide, kp_yaw] = GANTRY_KP;
+    let joint = |name: &str, kind: &str, axis: &str, range: &str, kp: f64, armature: f64| {
+        format!(r#"<joint name="{name}" type="{kind}" axis="{axis}" range="{range}" damping="{}" armature="{armature}"/>"#, 0.025 * kp)
+    };
+    let inertial = r#"<inertial pos="0 0 0" mass="1" diaginertia="0.001 0.001 0.001"/>"#;
+    let bodies = format!(
+        r#"    <body name="hand_x">
+      {inertial}
+      {jx}
+      <body name="hand_y">
+        {inertial}
+        {jy}
+        <body name="hand_z">
+          {inertial}
+          {jz}
+          <body name="hand_yaw">
+            {inertial}
+            {jyaw}
+            <body name="hand_flange" quat="0 1 0 0">
+              <site name="flange" pos="0 0 0" size="0.005"/>
+              {HAND_MOUNT}
+            </body>
+          </body>
+        </body>
+      </body>
+    </body>
+"#,
+        jx = joint("hand_x", "slide", "1 0 0", "-1 2", kp_slide, 0.0),
+        jy = joint("hand_y", "slide", "0 1 0", "-1.5 1.5", kp_slide, 0.0),
+        jz = joint("hand_z", "slide", "0 0 1", "0 1.5", kp_slide, 0.0),
+        jyaw = joint("hand_yaw", "hinge", "0 0 1", "-6.2832 6.2832", kp_yaw, 0.01),
+    );
+    let actuators = ["hand_x", "hand_y", "hand_z", "hand_yaw"]
+        .iter()
+        .enumerate()
+        .map(|(i, j)| {
+            let kp = if i < 3 { kp_slide } else { kp_yaw };
+            format!("    <position name=\"{j}\" joint=\"{j}\" kp=\"{kp}\" forcelimited=\"true\" forcerange=\"{} {}\"/>\n", -0.2 * kp, 0.2 * kp)
+        })
+        .collect();
+    ArmMjcf { name: "hand".into(), root: "hand_x".into(), bodies, actuators, joint_speed: vec![UR5_RATED_JOINT_SPEED; 4] }
 }
 
 fn text(arm: &ArmMjcf, hand: &Hand, home: &[f64], max_speed: f64) -> String {

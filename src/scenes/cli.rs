@@ -11,7 +11,7 @@ use crate::mujoco::{Data, Model};
 use crate::tools::Split;
 
 /// Which scene to build: a generated one (seeded) or a restored state.
-#[derive(Debug, Args, Clone)]
+#[derive(Debug, Args, Clone, Default)]
 pub struct SceneSource {
     /// Scene: single, clutter, bin (generated) or a file scene (empty, bar, drop-bin).
     #[arg(long, default_value = "clutter")]

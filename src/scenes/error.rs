@@ -24,8 +24,8 @@ pub enum ScenesError {
     Mujoco(#[from] MjError),
     #[error(transparent)]
     Arm(#[from] crate::robot::arm::ArmError),
-    #[error("--robot {0}: the {1} scene is a file that includes the UR5; other arms go on generated scenes (single, clutter, bin)")]
-    ArmOnFileScene(String, String),
+    #[error("{0}")]
+    ArmScene(String),
 }
 
 impl From<crate::assets::SceneError> for ScenesError {
@@ -33,6 +33,7 @@ impl From<crate::assets::SceneError> for ScenesError {
         match e {
             crate::assets::SceneError::Unknown(n, k) => ScenesError::UnknownScene(n, format!("single, clutter, bin, {k}")),
             crate::assets::SceneError::Mujoco(e) => ScenesError::Mujoco(e),
+            crate::assets::SceneError::Arm(m) => ScenesError::ArmScene(m),
         }
     }
 }

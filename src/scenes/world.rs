@@ -155,10 +155,7 @@ impl World {
             world.go_home()?;
             return Ok(world);
         }
-        if !src.robot.is_ur5() {
-            return Err(ScenesError::ArmOnFileScene(src.robot.to_string(), src.scene.clone()));
-        }
-        Ok(World::from_model(crate::assets::load_scene(&src.scene)?)?)
+        Ok(World::from_model(crate::assets::load_scene_with_arm(&src.scene, &src.robot)?)?)
     }
 
     /// This generated scene with `arm` in place of the UR5: every tool where it is here, to

@@ -4,6 +4,7 @@ pub mod attempt;
 pub mod frames;
 pub mod hand_eye;
 pub mod judge;
+pub mod label_check;
 pub mod latency;
 pub mod report;
 pub mod graspable;

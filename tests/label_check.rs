@@ -1,0 +1,41 @@
+//! The physics label checker (issue 19): the 2F-85 alone on its gantry (`--robot hand`) holds
+//! a steel bar grasped at its middle, not one grasped off its end, and gives the same verdict
+//! for the same candidate and seed.
+use graspsim::grasp::world_grasp::WorldGrasp;
+use graspsim::scenes::cli::SceneSource;
+use graspsim::scenes::World;
+use graspsim::trial::label_check::{check, CheckConfig};
+
+fn bar_with_hand() -> World {
+    let src = SceneSource { scene: "bar".into(), robot: "hand".parse().unwrap(), ..Default::default() };
+    World::open(&src).unwrap()
+}
+
+/// Across the bar (150 mm long, lying along y at x = 0.5), `along` metres from its middle.
+fn across_bar(along: f64) -> WorldGrasp {
+    WorldGrasp { position: [0.5, along, 0.002], yaw: 0.0, opening: 0.03, floor_z: 0.0, quality: 1.0, pixel: Default::default() }
+}
+
+#[test]
+fn the_hand_holds_a_bar_grasped_at_its_middle_and_not_off_its_end() {
+    let world = bar_with_hand();
+    assert_eq!(world.robot.dof(), 4);
+    let cfg = CheckConfig::default();
+    // Measured: 5/5 at the middle, 0/5 with the 22 mm pads 4 mm beyond the bar's end.
+    let middle = check(&world, &across_bar(0.0), 0, 1, &cfg).unwrap();
+    assert!(middle.held[0] && middle.quality() >= 0.8, "middle: {:?}", middle.held);
+    let off_end = check(&world, &across_bar(0.09), 0, 1, &cfg).unwrap();
+    assert!(!off_end.held[0] && off_end.quality() <= 0.2, "off the end: {:?}", off_end.held);
+}
+
+#[test]
+fn the_same_candidate_and_seed_give_the_same_verdict() {
+    let world = bar_with_hand();
+    // Where the pads half overlap the bar's end the tries disagree (3/5 measured on seed 1), so the
+    // verdict depends on every perturbation and every step.
+    let cfg = CheckConfig::default();
+    let a = check(&world, &across_bar(0.085), 0, 7, &cfg).unwrap();
+    let b = check(&world, &across_bar(0.085), 0, 7, &cfg).unwrap();
+    assert_eq!(a, b);
+    assert_eq!(a.held.len(), cfg.tries);
+}

@@ -39,3 +39,27 @@ fn the_same_candidate_and_seed_give_the_same_verdict() {
     assert_eq!(a, b);
     assert_eq!(a.held.len(), cfg.tries);
 }
+
+#[test]
+fn the_oracles_labels_on_single_tools_mostly_hold() {
+    use graspsim::dataset::label_precision::{run, summarize, PrecisionSpec};
+    // Training-set seeds (those `sim dataset` uses), not the benchmark's. Measured on scenes
+    // 1,000,000..1,000,010: 49 of 50 labels held as labelled.
+    let spec = PrecisionSpec {
+        scene: "single".into(),
+        split: graspsim::tools::Split::Seen,
+        objects: None,
+        seed: 1_000_000,
+        scenes: 2,
+        per_image: 5,
+        check: CheckConfig { tries: 2, ..Default::default() },
+        jobs: 2,
+    };
+    let scenes = run(&spec, &|| {}).unwrap();
+    let s = summarize(&scenes);
+    assert_eq!((s.scenes, s.scenes_failed, s.labels), (2, 0, 10));
+    assert!(s.as_labelled >= 0.7, "{s:?}");
+    // Scene order and verdicts do not depend on the number of jobs.
+    let one = run(&PrecisionSpec { jobs: 1, ..spec }, &|| {}).unwrap();
+    assert_eq!(serde_json::to_string(&one).unwrap(), serde_json::to_string(&scenes).unwrap());
+}

@@ -61,6 +61,9 @@ pub enum Cmd {
     /// Rectangle-metric (IoU) accuracy of a network's weights on a dataset.
     #[command(after_help = examples::EVAL)]
     Eval(super::eval::EvalArgs),
+    /// Execute the oracle's dataset labels with the 2F-85 alone (the physics label checker): how many hold.
+    #[command(after_help = examples::LABELS)]
+    Labels(super::labels::LabelsArgs),
 }
 
 /// Every subcommand's examples, as `--help` prints them after the options. Each line that
@@ -84,6 +87,9 @@ mod examples {
     pub const VIEWS: &str = "Examples:
   sim views --scene clutter --seed 3
   sim views --scene bin --camera overview --width 1280 --height 960 --out out/views";
+    pub const LABELS: &str = "Examples:
+  sim labels --scene single --split unseen --scenes 20 --jobs 2
+  sim labels --scene clutter --objects 6 --seed 1000000 --scenes 10 --per-image 10 --out out/labels.jsonl";
     pub const RUN: &str = "Examples:
   sim run --scene clutter
   sim run --scene single --split unseen --seed 42 --grasp hggcnn-s --json
@@ -162,6 +168,7 @@ pub fn dispatch(cmd: Cmd) -> CliResult {
         Cmd::Dataset(args) => super::dataset::run(&args),
         Cmd::Train(args) => super::train::run(&args),
         Cmd::Eval(args) => super::eval::run(&args),
+        Cmd::Labels(args) => super::labels::run_labels(&args),
         Cmd::Batch(args) => super::batch::run_batch(&args),
         Cmd::Report(args) => super::batch::run_report(&args),
         Cmd::Merge(args) => super::batch::run_merge(&args),

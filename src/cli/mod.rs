@@ -7,6 +7,7 @@ pub mod benchmark;
 pub mod dataset;
 pub mod eval;
 pub mod info;
+pub mod labels;
 pub mod progress;
 pub mod render;
 pub mod run;

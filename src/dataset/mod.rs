@@ -6,6 +6,7 @@ pub mod error;
 pub mod generate;
 pub mod index;
 pub mod jacquard;
+pub mod label_precision;
 pub mod loader;
 pub mod rect;
 pub mod split;

@@ -39,11 +39,26 @@ impl Default for CheckConfig {
     }
 }
 
+/// How one try ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum TryOutcome {
+    /// The tool was between the pads, lifted, after the shake.
+    Held,
+    /// The pads came up with another tool.
+    OtherTool,
+    /// The tool was not between the pads at the end (slipped out, or never pinched).
+    Dropped,
+    /// The gantry cannot reach the pose (outside its travel).
+    Unreachable,
+}
+
 /// What the checker found for one candidate.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Verdict {
     /// Per try, whether the tool was still between the pads, lifted, after the shake.
     pub held: Vec<bool>,
+    pub outcomes: Vec<TryOutcome>,
 }
 
 impl Verdict {
@@ -60,7 +75,7 @@ impl Verdict {
 /// world is not changed; the same grasp, target and seed give the same verdict.
 pub fn check(world: &World, grasp: &WorldGrasp, target: usize, seed: u64, cfg: &CheckConfig) -> Result<Verdict, MjError> {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    let mut held = Vec::with_capacity(cfg.tries);
+    let mut outcomes = Vec::with_capacity(cfg.tries);
     for k in 0..cfg.tries {
         let (dx, dy, dyaw, dopen) = if k == 0 {
             (0.0, 0.0, 0.0, 0.0)
@@ -74,12 +89,12 @@ pub fn check(world: &World, grasp: &WorldGrasp, target: usize, seed: u64, cfg: &
             opening: (grasp.opening + dopen).clamp(0.0, MAX_OPENING),
             ..grasp.clone()
         };
-        held.push(try_once(world, &try_grasp, target, cfg)?);
+        outcomes.push(try_once(world, &try_grasp, target, cfg)?);
     }
-    Ok(Verdict { held })
+    Ok(Verdict { held: outcomes.iter().map(|&o| o == TryOutcome::Held).collect(), outcomes })
 }
 
-fn try_once(world: &World, g: &WorldGrasp, target: usize, cfg: &CheckConfig) -> Result<bool, MjError> {
+fn try_once(world: &World, g: &WorldGrasp, target: usize, cfg: &CheckConfig) -> Result<TryOutcome, MjError> {
     let mut w = world.try_clone()?;
     let robot = w.robot.clone();
     let rot = top_down_rotation(g.yaw);
@@ -99,7 +114,7 @@ fn try_once(world: &World, g: &WorldGrasp, target: usize, cfg: &CheckConfig) -> 
                 seed = q.clone();
                 qs.push(q);
             }
-            Err(_) => return Ok(false),
+            Err(_) => return Ok(TryOutcome::Unreachable),
         }
     }
     // Start above the grasp, open, at rest: the hand has no arm to bring it there.
@@ -117,5 +132,10 @@ fn try_once(world: &World, g: &WorldGrasp, target: usize, cfg: &CheckConfig) -> 
         move_joints(&mut w.data, &robot, q, 0.25)?;
     }
     hold(&mut w.data, &robot, 0.3)?;
-    Ok(held_object(&w) == Some(target) && w.object_com(target).z - z0 > 0.8 * cfg.lift_m)
+    let lifted = w.object_com(target).z - z0 > 0.8 * cfg.lift_m;
+    Ok(match held_object(&w) {
+        Some(o) if o == target && lifted => TryOutcome::Held,
+        Some(o) if o != target => TryOutcome::OtherTool,
+        _ => TryOutcome::Dropped,
+    })
 }

@@ -19,8 +19,6 @@ pub enum SceneError {
     Unknown(String, String),
     #[error(transparent)]
     Mujoco(#[from] MjError),
-    #[error("{0}")]
-    Arm(String),
 }
 
 /// The project root holding models/, scenes/, benchmarks/ and weights/: `$GRASPSIM_ROOT`, else
@@ -93,36 +91,3 @@ pub fn load_scene(name: &str) -> Result<Model, SceneError> {
     Ok(Model::from_file(scene_path(name)?)?)
 }
 
-/// A file scene with `arm` in place of the UR5 model it includes: the file's text with that
-/// include replaced by the arm's sections and its other includes made absolute (MuJoCo
-/// resolves them against the top file's folder, which a model compiled from text lacks).
-pub fn load_scene_with_arm(name: &str, arm: &crate::robot::arm::Arm) -> Result<Model, SceneError> {
-    let path = scene_path(name)?;
-    let Some(sections) = crate::robot::arm::sections(arm).map_err(|e| SceneError::Arm(e.to_string()))? else { return load_scene(name) };
-    let file = path.display().to_string();
-    let text = std::fs::read_to_string(&path).map_err(|e| SceneError::Arm(format!("{file}: {e}")))?;
-    let doc = roxmltree::Document::parse(&text).map_err(|e| SceneError::Arm(format!("{file}: {e}")))?;
-    let dir = path.parent().unwrap_or(Path::new("."));
-    let ur5 = asset_root().join(crate::robot::arm::UR5_MODEL);
-    let same = |a: &Path, b: &Path| a.canonicalize().ok().is_some_and(|a| b.canonicalize().ok() == Some(a));
-    let mut out = String::new();
-    let mut at = 0;
-    let mut replaced = false;
-    for inc in doc.descendants().filter(|n| n.has_tag_name("include")) {
-        let Some(f) = inc.attribute("file") else { continue };
-        let target = dir.join(f);
-        out.push_str(&text[at..inc.range().start]);
-        if same(&target, &ur5) {
-            out.push_str(&sections);
-            replaced = true;
-        } else {
-            out.push_str(&format!(r#"<include file="{}"/>"#, target.canonicalize().unwrap_or(target).display()));
-        }
-        at = inc.range().end;
-    }
-    out.push_str(&text[at..]);
-    if !replaced {
-        return Err(SceneError::Arm(format!("{file}: includes no {} to put --robot {arm} in place of", crate::robot::arm::UR5_MODEL)));
-    }
-    Ok(Model::from_xml_str(&out, &file)?)
-}

@@ -109,7 +109,7 @@ pub fn plan(cfg: &BatchConfig) -> Result<(Sweep, Vec<Weights>), String> {
     let weights: Vec<Weights> =
         cfg.grasp.iter().map(|g| Weights::resolve(g, &cfg.weights_dir, cfg.random_weights, "--weights-dir DIR")).collect::<Result<_, _>>()?;
     // Catch bad scene options, arms and weight files now, not once per trial.
-    crate::robot::arm::sections(&cfg.robot).map_err(|e| e.to_string())?;
+    crate::scenes::arm::sections(&cfg.robot).map_err(|e| e.to_string())?;
     let opts = crate::scenes::SceneOptions { objects: cfg.objects, tool: None, split: Some(cfg.split), randomise: cfg.randomise };
     crate::scenes::layout(&cfg.scene, cfg.seed, &opts).map_err(|e| e.to_string())?;
     for (g, w) in cfg.grasp.iter().zip(&weights) {

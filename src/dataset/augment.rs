@@ -126,12 +126,7 @@ fn bilinear(img: &[f32], side: usize, r: f32, c: f32) -> f32 {
     top * (1.0 - fr) + bottom * fr
 }
 
-/// A standard normal draw (Box–Muller).
-pub fn gaussian<R: Rng>(rng: &mut R) -> f32 {
-    let u1: f32 = rng.gen_range(f32::EPSILON..1.0);
-    let u2: f32 = rng.gen();
-    (-2.0 * u1.ln()).sqrt() * (std::f32::consts::TAU * u2).cos()
-}
+pub use crate::sensor::draw::gaussian;
 
 #[cfg(test)]
 mod tests {

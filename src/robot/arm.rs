@@ -4,17 +4,13 @@
 //! same file, so every arm carries one and the same gripper, camera and finger drive.
 //! `--robot hand` is the 2F-85 alone on an ideal gantry (x, y, z slides and a yaw hinge): no
 //! arm to reach around, collide or run out of joint range, for checking grasps by physics.
-use std::collections::HashMap;
+//! The composition itself (home pose by inverse kinematics, the scene text) is
+//! `scenes::arm`, above the controller's layer.
 use std::path::{Path, PathBuf};
-use std::sync::{Arc, Mutex, OnceLock};
 
-use nalgebra::Point3;
-
-use super::urdf::{self, ArmMjcf, UrdfError, HAND_MOUNT};
-use super::{top_down_rotation, Robot, HOME_NUMERIC, MAX_JOINT_SPEED, SPEED_NUMERIC};
+use super::urdf::{ArmMjcf, UrdfError, HAND_MOUNT};
+use super::{HOME_NUMERIC, SPEED_NUMERIC};
 use crate::assets::asset_root;
-use crate::control::kinematics::solve_ik;
-use crate::mujoco::{Data, Model};
 
 /// The UR5 + 2F-85 model, relative to the asset root; scenes include it.
 pub const UR5_MODEL: &str = "models/ur5_2f85.xml";
@@ -22,10 +18,10 @@ pub const UR5_MODEL: &str = "models/ur5_2f85.xml";
 pub const PANDA_URDF: &str = "models/panda/panda.urdf";
 /// Where a composed arm's home pose puts the TCP, pointing down with the fingers closing
 /// along world x: the UR5's home (see `HOME_Q`), the wrist camera 0.45 m above the work area.
-const HOME_TCP: [f64; 3] = [0.5, 0.05, 0.36];
+pub const HOME_TCP: [f64; 3] = [0.5, 0.05, 0.36];
 /// The UR5's rated joint speed (180 deg/s), of which `MAX_JOINT_SPEED` is the derated share;
 /// a URDF arm's slowest joint is derated alike.
-const UR5_RATED_JOINT_SPEED: f64 = std::f64::consts::PI;
+pub const UR5_RATED_JOINT_SPEED: f64 = std::f64::consts::PI;
 
 #[derive(Debug, Clone, PartialEq, Eq, Default)]
 pub enum Arm {
@@ -84,68 +80,13 @@ pub enum ArmError {
     Compose(String, String),
 }
 
-/// The arm's MJCF sections (defaults, model data, bodies, contact exclusion, equality,
-/// actuators) that a scene holds in place of the UR5 model's include; None for the UR5.
-/// Composed once per file and process.
-pub fn sections(arm: &Arm) -> Result<Option<String>, ArmError> {
-    let path = match arm {
-        Arm::Ur5 => return Ok(None),
-        Arm::Urdf { path, .. } => path.clone(),
-        Arm::Hand => PathBuf::from("hand"),
-    };
-    let path = &path;
-    static CACHE: OnceLock<Mutex<HashMap<PathBuf, String>>> = OnceLock::new();
-    let cache = CACHE.get_or_init(Default::default);
-    if let Some(s) = cache.lock().unwrap_or_else(|e| e.into_inner()).get(path) {
-        return Ok(Some(s.clone()));
-    }
-    let s = match arm {
-        Arm::Hand => compose(gantry(), "hand")?,
-        _ => compose(urdf::read(path)?, &path.display().to_string())?,
-    };
-    cache.lock().unwrap_or_else(|e| e.into_inner()).insert(path.clone(), s.clone());
-    Ok(Some(s))
-}
-
-/// The arm and its 2F-85 as a standalone model (no table, no scene): for tests and for
-/// looking at it in MuJoCo's viewer.
-pub fn standalone_xml(arm: &Arm) -> Result<String, ArmError> {
-    match sections(arm)? {
-        Some(s) => Ok(wrap(arm.name(), &s)),
-        None => std::fs::read_to_string(asset_root().join(UR5_MODEL)).map_err(|e| ArmError::Compose(UR5_MODEL.into(), e.to_string())),
-    }
-}
-
-fn wrap(name: &str, sections: &str) -> String {
-    format!("<mujoco model=\"{name}_2f85\">\n  <compiler angle=\"radian\" autolimits=\"true\"/>\n{sections}</mujoco>\n")
-}
-
-fn compose(arm: ArmMjcf, file: &str) -> Result<String, ArmError> {
-    let file = file.to_string();
-    let hand = Hand::from_ur5_model(&asset_root().join(UR5_MODEL))?;
-    let slowest = arm.joint_speed.iter().copied().filter(|&v| v > 0.0).fold(f64::INFINITY, f64::min);
-    let max_speed = if slowest.is_finite() { slowest * MAX_JOINT_SPEED / UR5_RATED_JOINT_SPEED } else { MAX_JOINT_SPEED };
-    let fail = |m: String| ArmError::Compose(file.clone(), m);
-    // The home pose by inverse kinematics from the middle of the joint ranges, on the composed
-    // model itself (with a placeholder home until it is known).
-    let draft = text(&arm, &hand, &vec![0.0; arm.joint_speed.len()], max_speed);
-    let model = Model::from_xml_str(&wrap(&arm.name, &draft), &file).map_err(|e| fail(e.to_string()))?;
-    let robot = Robot::for_model(&model).map_err(|e| fail(e.to_string()))?;
-    let seed: Vec<f64> = robot.limits.iter().map(|&(lo, hi)| if lo.is_finite() && hi.is_finite() { 0.5 * (lo + hi) } else { 0.0 }).collect();
-    let mut scratch = Data::new(Arc::new(model)).map_err(|e| fail(e.to_string()))?;
-    let target = Point3::from(HOME_TCP);
-    let home = solve_ik(&mut scratch, &robot, robot.tcp_site, &target, &top_down_rotation(0.0), &seed)
-        .map_err(|e| fail(format!("cannot reach the home pose (gripper down, TCP at {HOME_TCP:?}): {e}")))?;
-    Ok(text(&arm, &hand, &home, max_speed))
-}
-
 /// Servo gains of the gantry (N/m for the slides, N m/rad for the yaw hinge): stiff enough that
 /// a held tool and a shake barely deflect it.
 const GANTRY_KP: [f64; 2] = [5000.0, 300.0];
 
 /// The hand's gantry: slides along world x, y and z and a yaw hinge, the flange turned to face
 /// down at the end.
-fn gantry() -> ArmMjcf {
+pub fn gantry() -> ArmMjcf {
     let [kp_slide, kp_yaw] = GANTRY_KP;
     let joint = |name: &str, kind: &str, axis: &str, range: &str, kp: f64, armature: f64| {
         format!(r#"<joint name="{name}" type="{kind}" axis="{axis}" range="{range}" damping="{}" armature="{armature}"/>"#, 0.025 * kp)
@@ -189,7 +130,8 @@ fn gantry() -> ArmMjcf {
     ArmMjcf { name: "hand".into(), root: "hand_x".into(), bodies, actuators, joint_speed: vec![UR5_RATED_JOINT_SPEED; 4] }
 }
 
-fn text(arm: &ArmMjcf, hand: &Hand, home: &[f64], max_speed: f64) -> String {
+/// The sections for `arm` carrying `hand`, with its home pose and joint speed limit stated.
+pub fn text(arm: &ArmMjcf, hand: &Hand, home: &[f64], max_speed: f64) -> String {
     let list = |v: &[f64]| v.iter().map(|x| format!("{x}")).collect::<Vec<_>>().join(" ");
     let bodies = arm.bodies.replacen(HAND_MOUNT, &hand.body, 1);
     format!(
@@ -223,7 +165,7 @@ fn text(arm: &ArmMjcf, hand: &Hand, home: &[f64], max_speed: f64) -> String {
 
 /// The 2F-85's pieces, verbatim from the UR5 model: its default class, its body (camera and
 /// TCP included), the finger coupling and the finger drive.
-struct Hand {
+pub struct Hand {
     defaults: String,
     body: String,
     equality: String,
@@ -231,7 +173,7 @@ struct Hand {
 }
 
 impl Hand {
-    fn from_ur5_model(path: &Path) -> Result<Hand, ArmError> {
+    pub fn from_ur5_model(path: &Path) -> Result<Hand, ArmError> {
         let file = path.display().to_string();
         let text = std::fs::read_to_string(path).map_err(|e| ArmError::Compose(file.clone(), e.to_string()))?;
         let doc = roxmltree::Document::parse(&text).map_err(|e| ArmError::Compose(file.clone(), e.to_string()))?;

@@ -1,7 +1,7 @@
 //! A layout composed into MJCF text with the table, robot, bin and cameras.
 
 use crate::assets::asset_root;
-use crate::robot::arm::{self, Arm, UR5_MODEL};
+use crate::robot::arm::{Arm, UR5_MODEL};
 use crate::tools;
 use std::fmt::Write;
 
@@ -15,7 +15,7 @@ pub fn compose(spec: &SceneSpec) -> Result<String, ScenesError> {
 /// The scene's MJCF text with `arm` in place of the UR5 (the same text for the UR5).
 pub fn compose_with_arm(spec: &SceneSpec, arm: &Arm) -> Result<String, ScenesError> {
     let cfg = config(&spec.scene)?;
-    let arm_sections = arm::sections(arm)?;
+    let arm_sections = super::arm::sections(arm)?;
     let root = asset_root();
     let root = root.canonicalize().unwrap_or(root);
     let mut s = String::new();

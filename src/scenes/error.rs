@@ -33,7 +33,6 @@ impl From<crate::assets::SceneError> for ScenesError {
         match e {
             crate::assets::SceneError::Unknown(n, k) => ScenesError::UnknownScene(n, format!("single, clutter, bin, {k}")),
             crate::assets::SceneError::Mujoco(e) => ScenesError::Mujoco(e),
-            crate::assets::SceneError::Arm(m) => ScenesError::ArmScene(m),
         }
     }
 }

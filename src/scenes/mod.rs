@@ -5,6 +5,7 @@
 //! alone determines which tools, their drop poses and therefore the settled state: the
 //! layout comes from `ChaCha8Rng::seed_from_u64(seed)`, the MJCF text is a pure function of
 //! the layout, and MuJoCo's single-threaded stepping is deterministic.
+pub mod arm;
 pub mod cli;
 mod compose;
 mod config;

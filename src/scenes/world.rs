@@ -155,7 +155,7 @@ impl World {
             world.go_home()?;
             return Ok(world);
         }
-        Ok(World::from_model(crate::assets::load_scene_with_arm(&src.scene, &src.robot)?)?)
+        Ok(World::from_model(super::arm::load_file_scene(&src.scene, &src.robot)?)?)
     }
 
     /// This generated scene with `arm` in place of the UR5: every tool where it is here, to

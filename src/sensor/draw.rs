@@ -70,6 +70,13 @@ impl StreamDraws {
     }
 }
 
+/// A standard normal draw from a seeded generator (Box–Muller).
+pub fn gaussian<R: rand::Rng>(rng: &mut R) -> f32 {
+    let u1: f32 = rng.gen_range(f32::EPSILON..1.0);
+    let u2: f32 = rng.gen();
+    (-2.0 * u1.ln()).sqrt() * (std::f32::consts::TAU * u2).cos()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

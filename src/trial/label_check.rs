@@ -11,7 +11,7 @@ use serde::Serialize;
 use super::judge::held_object;
 use crate::control::kinematics::solve_ik;
 use crate::control::motion::{hold, move_joints};
-use crate::dataset::augment::gaussian;
+use crate::sensor::draw::gaussian;
 use crate::grasp::world_grasp::WorldGrasp;
 use crate::mujoco::MjError;
 use crate::robot::gripper::GRASP_TCP_ABOVE_FLOOR;

@@ -155,8 +155,8 @@ fn the_panda_grasps_in_the_closed_loop() {
 fn a_bad_robot_is_a_one_line_error() {
     let err = "kuka".parse::<graspsim::robot::arm::Arm>().unwrap_err();
     assert!(err.contains("unknown robot 'kuka'") && err.contains("panda"), "{err}");
-    let err = "nowhere/arm.urdf".parse::<graspsim::robot::arm::Arm>().unwrap_err();
-    assert!(err.contains("nowhere/arm.urdf"), "{err}");
+    let err = graspsim::scenes::World::open(&single(0, "nowhere/arm.urdf")).err().unwrap().to_string();
+    assert!(err.contains("nowhere/arm.urdf") && !err.contains('\n'), "{err}");
     // File scenes take other arms too, in place of the UR5 they include.
     let src = graspsim::scenes::cli::SceneSource { scene: "bar".into(), ..single(0, "panda") };
     let world = graspsim::scenes::World::open(&src).unwrap();

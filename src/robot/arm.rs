@@ -53,11 +53,9 @@ impl std::str::FromStr for Arm {
             "ur5" => Ok(Arm::Ur5),
             "hand" => Ok(Arm::Hand),
             "panda" => Ok(Arm::Urdf { name: "panda".into(), path: asset_root().join(PANDA_URDF) }),
+            // Read when a scene is composed, so a missing file is an error naming it then.
             _ if s.ends_with(".urdf") => {
                 let path = PathBuf::from(s);
-                if !path.is_file() {
-                    return Err(format!("robot file '{s}' not found"));
-                }
                 let name = path.file_stem().map_or("urdf".into(), |f| f.to_string_lossy().into_owned());
                 Ok(Arm::Urdf { name, path })
             }

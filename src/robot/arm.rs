@@ -1,6 +1,6 @@
 //! Which arm carries the 2F-85 and its wrist camera. The UR5 is models/ur5_2f85.xml as it
 //! stands. Any other arm is read from URDF (`--robot panda` is models/panda/panda.urdf;
-//! `--robot FILE.urdf` is the user's own) and composed here with the 2F-85 taken out of that
+//! `--robot FILE.urdf` is the user's own) and carries the 2F-85 taken out of that
 //! same file, so every arm carries one and the same gripper, camera and finger drive.
 //! `--robot hand` is the 2F-85 alone on an ideal gantry (x, y, z slides and a yaw hinge): no
 //! arm to reach around, collide or run out of joint range, for checking grasps by physics.

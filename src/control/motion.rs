@@ -17,10 +17,10 @@ pub fn move_joints(data: &mut Data, robot: &Robot, q_goal: &[f64], duration: f64
     let q_start = robot.arm_ctrl(data);
     let dt = data.model().timestep();
     let steps = (duration / dt).ceil().max(1.0) as usize;
+    let mut q = vec![0.0; n];
+    let mut qd = vec![0.0; n];
     for k in 1..=steps {
         let (s, ds) = min_jerk(k as f64 * dt, duration);
-        let mut q = vec![0.0; n];
-        let mut qd = vec![0.0; n];
         for i in 0..n {
             q[i] = q_start[i] + s * (q_goal[i] - q_start[i]);
             qd[i] = ds * (q_goal[i] - q_start[i]);

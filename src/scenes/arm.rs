@@ -38,15 +38,6 @@ pub fn sections(arm: &Arm) -> Result<Option<String>, ArmError> {
     Ok(Some(s))
 }
 
-/// The arm and its 2F-85 as a standalone model (no table, no scene): for tests and for
-/// looking at it in MuJoCo's viewer.
-pub fn standalone_xml(arm: &Arm) -> Result<String, ArmError> {
-    match sections(arm)? {
-        Some(s) => Ok(wrap(arm.name(), &s)),
-        None => std::fs::read_to_string(asset_root().join(UR5_MODEL)).map_err(|e| ArmError::Compose(UR5_MODEL.into(), e.to_string())),
-    }
-}
-
 fn wrap(name: &str, sections: &str) -> String {
     format!("<mujoco model=\"{name}_2f85\">\n  <compiler angle=\"radian\" autolimits=\"true\"/>\n{sections}</mujoco>\n")
 }

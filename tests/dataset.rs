@@ -23,7 +23,7 @@ fn rect(row: f32, col: f32, angle_deg: f32, length: f32, breadth: f32) -> GraspR
 #[test]
 fn generated_dataset_round_trips() {
     let out = tmp("roundtrip");
-    let spec = GenSpec { scene: "single".into(), count: 6, seed: 77, split: Split::Seen, objects: None, rgb: true, views: 3, check_every: 1, sensor: graspsim::sensor::SensorSpec::resolve("d435").unwrap(), randomise: false };
+    let spec = GenSpec { scene: "single".into(), count: 6, seed: 77, split: Split::Seen, objects: None, rgb: true, views: 3, check_every: 1, sensor: graspsim::sensor::SensorSpec::resolve("d435").unwrap(), randomise: false, verify: None, layout: graspsim::dataset::loader::Layout::Cornell };
     let index = generate(&spec, &out, &|_| {}).unwrap();
     assert_eq!(index.images.len(), 6);
     assert_eq!(index.check.checked, 2, "one check per scene");
@@ -66,7 +66,7 @@ fn generated_dataset_round_trips() {
 #[test]
 fn unseen_datasets_cannot_train() {
     let out = tmp("unseen");
-    let spec = GenSpec { scene: "single".into(), count: 2, seed: 5, split: Split::Unseen, objects: None, rgb: false, views: 2, check_every: 0, sensor: graspsim::sensor::SensorSpec::resolve("d435").unwrap(), randomise: false };
+    let spec = GenSpec { scene: "single".into(), count: 2, seed: 5, split: Split::Unseen, objects: None, rgb: false, views: 2, check_every: 0, sensor: graspsim::sensor::SensorSpec::resolve("d435").unwrap(), randomise: false, verify: None, layout: graspsim::dataset::loader::Layout::Cornell };
     generate(&spec, &out, &|_| {}).unwrap();
     let d = Dataset::load(&out).unwrap();
     let all: Vec<usize> = (0..d.len()).collect();

@@ -169,6 +169,8 @@ fn training_killed_while_writing_a_checkpoint_resumes_from_the_previous_one() {
         check_every: 0,
         sensor: graspsim::sensor::SensorSpec::resolve("d435").unwrap(),
         randomise: false,
+        verify: None,
+        layout: graspsim::dataset::loader::Layout::Cornell,
     };
     graspsim::dataset::generate::generate(&g, &dir.join("data"), &|_| {}).unwrap();
     let train = |epochs: &str, crash: Option<&str>| {

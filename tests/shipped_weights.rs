@@ -22,7 +22,7 @@ const SHIPPED: [(&str, f64); 3] = [("hggcnn-s", 0.76), ("ggcnn", 0.65), ("ggcnn2
 fn shipped_weights_reach_their_floor_on_unseen_tools() {
     let dir = std::env::temp_dir().join(format!("graspsim-shipped-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
-    let spec = GenSpec { scene: "single".into(), count: 81, seed: 7_000_000, split: Split::Unseen, objects: None, rgb: false, views: 3, check_every: 0, sensor: graspsim::sensor::SensorSpec::resolve("d435").unwrap(), randomise: false };
+    let spec = GenSpec { scene: "single".into(), count: 81, seed: 7_000_000, split: Split::Unseen, objects: None, rgb: false, views: 3, check_every: 0, sensor: graspsim::sensor::SensorSpec::resolve("d435").unwrap(), randomise: false, verify: None, layout: graspsim::dataset::loader::Layout::Cornell };
     generate(&spec, &dir, &|_| {}).unwrap();
     let data = Dataset::load(&dir).unwrap();
     let test = select(&data, SplitKind::Object, true).unwrap();

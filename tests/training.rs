@@ -51,7 +51,7 @@ fn output(path: &std::path::Path) -> Vec<f32> {
 fn training_lowers_the_loss_and_resumes_exactly() {
     let root = tmp("run");
     let data = root.join("data");
-    let g = GenSpec { scene: "single".into(), count: 10, seed: 900, split: Split::Seen, objects: None, rgb: false, views: 5, check_every: 0, sensor: graspsim::sensor::SensorSpec::resolve("d435").unwrap(), randomise: false };
+    let g = GenSpec { scene: "single".into(), count: 10, seed: 900, split: Split::Seen, objects: None, rgb: false, views: 5, check_every: 0, sensor: graspsim::sensor::SensorSpec::resolve("d435").unwrap(), randomise: false, verify: None, layout: graspsim::dataset::loader::Layout::Cornell };
     generate(&g, &data, &|_| {}).unwrap();
 
     // Uninterrupted: 3 epochs.
@@ -96,7 +96,7 @@ fn training_lowers_the_loss_and_resumes_exactly() {
 fn colour_input_trains_and_runs_and_needs_colour_images() {
     let root = tmp("rgbd");
     let data = root.join("data");
-    let g = GenSpec { scene: "single".into(), count: 10, seed: 900, split: Split::Seen, objects: None, rgb: true, views: 5, check_every: 0, sensor: graspsim::sensor::SensorSpec::resolve("d435").unwrap(), randomise: false };
+    let g = GenSpec { scene: "single".into(), count: 10, seed: 900, split: Split::Seen, objects: None, rgb: true, views: 5, check_every: 0, sensor: graspsim::sensor::SensorSpec::resolve("d435").unwrap(), randomise: false, verify: None, layout: graspsim::dataset::loader::Layout::Cornell };
     generate(&g, &data, &|_| {}).unwrap();
     let out = root.join("rgbd.bpk");
     let mut s = spec(data.clone(), out.clone(), 5);

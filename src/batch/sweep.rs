@@ -183,7 +183,7 @@ impl Weights {
     /// random weights; otherwise net NET needs `DIR/NET.bpk`. `elsewhere` is the flag that
     /// points somewhere else (named in the error).
     pub fn resolve(net: &str, dir: &Path, random: bool, elsewhere: &str) -> Result<Weights, String> {
-        if net == "oracle" {
+        if crate::grasp::source::ORACLES.contains(&net) {
             return Ok(Weights::None);
         }
         // An ONNX net carries its weights: the model file is what the sweep fingerprints.
@@ -195,7 +195,7 @@ impl Weights {
         }
         let known = crate::nets::registry::names();
         if !known.contains(&net) {
-            return Err(format!("unknown net '{net}' in --grasp (known: oracle, {}, or onnx:FILE.onnx)", known.join(", ")));
+            return Err(format!("unknown net '{net}' in --grasp (known: oracle, oracle-verified, {}, or onnx:FILE.onnx)", known.join(", ")));
         }
         if random {
             return Ok(Weights::Random);

@@ -126,7 +126,8 @@ mod examples {
   sim nets --export hggcnn-s --out out/hggcnn-s.onnx";
     pub const DATASET: &str = "Examples:
   sim dataset --scene single --count 500 --seed 1000000 --out data/single-seen
-  sim dataset --scene clutter --split unseen --count 100 --seed 2000000 --rgb --out data/clutter-unseen";
+  sim dataset --scene clutter --split unseen --count 100 --seed 2000000 --rgb --out data/clutter-unseen
+  sim dataset --scene clutter --count 40 --seed 3000000 --verify --format jacquard --out data/clutter-verified";
     pub const TRAIN: &str = "Examples:
   sim train --net hggcnn-s --data data/single-seen --epochs 10 --out weights/hggcnn-s.bpk
   sim train --net ggcnn --input rgb --data data/single-seen --data data/clutter-seen --out out/ggcnn-rgb.bpk";

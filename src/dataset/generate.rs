@@ -4,8 +4,10 @@
 //! `views` arm poses: the home pose the trials start from, and poses the approach passes
 //! through (the camera 0.18–0.46 m above the table, over a tool, at a random yaw), reached by
 //! inverse kinematics on the real arm. Every view's oracle maps are sampled into positive
-//! rectangles. In one scene of every `check_every`, the home view's best rectangle is executed
-//! by the robot (open loop: approach, close, lift, hold); a label that fails is removed.
+//! rectangles. With `verify`, the labels are instead the physics-verified grasps of the scene
+//! (`super::verify`), projected into each view. In one scene of every `check_every`, the home
+//! view's best rectangle is executed by the robot (open loop: approach, close, lift, hold); a
+//! label that fails is removed.
 use std::path::Path;
 
 use nalgebra::Point3;
@@ -13,9 +15,11 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
 
-use super::cornell::{write_sample, Sample};
+use super::cornell::Sample;
 use super::error::{file_err, DataError};
 use super::index::{CheckStats, ImageEntry, Index, ToolEntry, INDEX_FORMAT};
+use super::loader::Layout;
+use super::verify::{project, verify_scene, VerifyConfig, VerifyStats};
 use super::rect::GraspRect;
 use crate::robot::camera::WRIST_CAMERA;
 use crate::grasp::maps::{GraspCandidate, GraspMaps};
@@ -56,6 +60,10 @@ pub struct GenSpec {
     pub sensor: SensorSpec,
     /// Domain randomisation per scene, drawn from the scene's seed.
     pub randomise: bool,
+    /// Label with physics-verified grasps instead of the oracle's maps.
+    pub verify: Option<VerifyConfig>,
+    /// The layout the samples are written in (Cornell's or Jacquard's).
+    pub layout: Layout,
 }
 
 /// One rendered, labelled view.
@@ -76,28 +84,32 @@ pub fn generate(spec: &GenSpec, out: &Path, progress: &(dyn Fn(usize) + Sync)) -
     let done = std::sync::atomic::AtomicUsize::new(0);
     let mut images = Vec::new();
     let mut skipped = Vec::new();
+    let mut verified = spec.verify.map(|_| VerifyStats::default());
     let mut next = 0;
     // Scenes that fail to settle are skipped (and counted); rounds of scenes continue, in seed
     // order, until enough views exist, so the result does not depend on the thread count.
     while images.len() < spec.count {
         let scenes = (spec.count - images.len()).div_ceil(spec.views);
-        let round: Vec<Result<Vec<View>, DataError>> = (next..next + scenes)
+        let round: Vec<Result<(Vec<View>, VerifyStats), DataError>> = (next..next + scenes)
             .into_par_iter()
             .map(|k| {
-                let views = match scene_views(spec, k) {
+                let (views, stats) = match scene_views(spec, k) {
                     Ok(v) => v,
-                    Err(SceneFailure::Unusable) => return Ok(Vec::new()),
+                    Err(SceneFailure::Unusable) => return Ok((Vec::new(), VerifyStats::default())),
                     Err(SceneFailure::Fatal(e)) => return Err(e),
                 };
                 for v in &views {
-                    write_sample(out, &v.sample)?;
+                    write(spec, out, &v.sample)?;
                 }
                 progress(done.fetch_add(views.len(), std::sync::atomic::Ordering::Relaxed) + views.len());
-                Ok(views)
+                Ok((views, stats))
             })
             .collect();
         for (k, r) in (next..next + scenes).zip(round) {
-            let views = r?;
+            let (views, stats) = r?;
+            if let Some(v) = &mut verified {
+                v.add(&stats);
+            }
             if views.is_empty() {
                 skipped.push(scene_seed(spec.seed, k));
             }
@@ -110,7 +122,7 @@ pub fn generate(spec: &GenSpec, out: &Path, progress: &(dyn Fn(usize) + Sync)) -
     }
     // Surplus views of the last scene are dropped so the count is exact.
     for e in images.drain(spec.count.min(images.len())..) {
-        for p in [super::cornell::depth_path(out, &e.id), super::cornell::rgb_path(out, &e.id), super::cornell::cpos_path(out, &e.id)] {
+        for p in spec.layout.paths(out, &e.id) {
             let _ = std::fs::remove_file(p);
         }
     }
@@ -128,10 +140,18 @@ pub fn generate(spec: &GenSpec, out: &Path, progress: &(dyn Fn(usize) + Sync)) -
         skipped_scenes: skipped,
         check,
         sensor: spec.sensor.name.clone(),
+        verify: verified,
         images,
     };
     index.save(out)?;
     Ok(index)
+}
+
+fn write(spec: &GenSpec, out: &Path, s: &Sample) -> Result<(), DataError> {
+    match spec.layout {
+        Layout::Cornell => super::cornell::write_sample(out, s),
+        Layout::Jacquard => super::jacquard::write_sample(out, s, spec.sensor.is_ideal()),
+    }
 }
 
 /// The seed of scene `k` of a dataset.
@@ -152,7 +172,7 @@ impl From<DataError> for SceneFailure {
     }
 }
 
-fn scene_views(spec: &GenSpec, k: usize) -> Result<Vec<View>, SceneFailure> {
+fn scene_views(spec: &GenSpec, k: usize) -> Result<(Vec<View>, VerifyStats), SceneFailure> {
     let seed = scene_seed(spec.seed, k);
     let src = SceneSource { scene: spec.scene.clone(), seed, objects: spec.objects, tool: None, split: Some(spec.split), load: None, randomise: spec.randomise, robot: Default::default() };
     let mut world = World::open(&src).map_err(|e| match e {
@@ -174,7 +194,8 @@ fn scene_views(spec: &GenSpec, k: usize) -> Result<Vec<View>, SceneFailure> {
     let home_v = world.data.qvel().to_vec();
     let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 0x5eed_da7a);
     let mut views = Vec::new();
-    let mut home_best: Option<GraspCandidate> = None;
+    let mut verified = None;
+    let mut stats = VerifyStats::default();
     for v in 0..spec.views {
         if v > 0 && !place_camera(&mut world, &mut rng) {
             continue;
@@ -183,13 +204,24 @@ fn scene_views(spec: &GenSpec, k: usize) -> Result<Vec<View>, SceneFailure> {
         let capture = camera.capture(&mut world, true).map_err(sim_err)?;
         let (frame, exact) = (&capture.frame, &capture.exact);
         let labels = capture.labels.as_deref().expect("labels were asked for");
-        let coms = world.coms();
-        let maps = Oracle.maps(exact, &GroundTruth { exact, labels, com: &coms });
-        let (rects, cands) = sample_rects(&maps);
-        if v == 0 {
-            home_best = cands.first().copied();
+        if let (Some(cfg), 0) = (&spec.verify, v) {
+            let (grasps, s) = verify_scene(&world, exact, labels, cfg, seed).map_err(|e| SceneFailure::Fatal(DataError::Other(format!("scene {} seed {seed}: {e}", spec.scene))))?;
+            verified = Some(grasps);
+            stats = s;
         }
-        let rect_tools = cands.iter().map(|g| labels[g.row * SIDE + g.col].max(0) as usize).collect();
+        let (rects, rect_tools, rect_quality) = match &verified {
+            Some(grasps) => {
+                let seen = project(grasps, exact, labels);
+                (seen.iter().map(|l| l.rect).collect(), seen.iter().map(|l| l.target).collect(), seen.iter().map(|l| l.quality).collect())
+            }
+            None => {
+                let coms = world.coms();
+                let maps = Oracle.maps(exact, &GroundTruth { exact, labels, com: &coms });
+                let (rects, cands) = sample_rects(&maps);
+                let tools = cands.iter().map(|g| labels[g.row * SIDE + g.col].max(0) as usize).collect();
+                (rects, tools, Vec::new())
+            }
+        };
         let id = format!("s{seed:08}v{v}");
         views.push(View {
             sample: Sample { id: id.clone(), depth: frame.depth.clone(), rgb: spec.rgb.then(|| frame.rgb.clone()), rects },
@@ -201,6 +233,7 @@ fn scene_views(spec: &GenSpec, k: usize) -> Result<Vec<View>, SceneFailure> {
                 split: spec.split.to_string(),
                 tools: tools.clone(),
                 rect_tools,
+                rect_quality,
                 checked: false,
                 check: None,
                 rejected: 0,
@@ -212,7 +245,8 @@ fn scene_views(spec: &GenSpec, k: usize) -> Result<Vec<View>, SceneFailure> {
     world.data.qvel_mut().copy_from_slice(&home_v);
     world.data.forward().map_err(sim_err)?;
     if spec.check_every > 0 && k % spec.check_every == 0 {
-        if let (Some(best), Some(home)) = (home_best, views.iter_mut().find(|v| v.entry.view == 0)) {
+        let home = views.iter_mut().find(|v| v.entry.view == 0);
+        if let Some((best, home)) = home.and_then(|h| Some((best_label(&h.sample)?, h))) {
             home.entry.checked = true;
             let outcome = physics_check(&mut world, &mut camera, best, &spec.sensor);
             let failed = outcome.is_some();
@@ -220,11 +254,21 @@ fn scene_views(spec: &GenSpec, k: usize) -> Result<Vec<View>, SceneFailure> {
             if failed {
                 home.sample.rects.remove(0);
                 home.entry.rect_tools.remove(0);
+                if !home.entry.rect_quality.is_empty() {
+                    home.entry.rect_quality.remove(0);
+                }
                 home.entry.rejected = 1;
             }
         }
     }
-    Ok(views)
+    Ok((views, stats))
+}
+
+/// An image's first (best) rectangle as the pixel grasp it came from.
+fn best_label(s: &Sample) -> Option<GraspCandidate> {
+    let r = s.rects.first()?;
+    let (row, col) = (r.row.round().max(0.0) as usize, r.col.round().max(0.0) as usize);
+    Some(GraspCandidate { row: row.min(SIDE - 1), col: col.min(SIDE - 1), angle: r.angle, width_px: r.length, quality: 1.0 })
 }
 
 /// Moves the arm (kinematically) so the wrist camera looks down from a random height over a

@@ -31,6 +31,9 @@ pub struct ImageEntry {
     pub tools: Vec<ToolEntry>,
     /// Per rectangle in `cpos.txt`, the index in `tools` of the tool it grasps.
     pub rect_tools: Vec<usize>,
+    /// Per rectangle, the share of the physics checker's tries that held (verified datasets).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub rect_quality: Vec<f64>,
     /// Whether this image's best label was executed by the simulated robot.
     pub checked: bool,
     /// The check's outcome: `success`, or the failure reason and detail.
@@ -62,6 +65,9 @@ pub struct Index {
     /// The sensor the images come from (datasets made before the sensor model: `ideal`).
     #[serde(default = "exact_depth")]
     pub sensor: String,
+    /// How the labels were verified by the physics checker (`sim dataset --verify`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub verify: Option<super::verify::VerifyStats>,
     pub images: Vec<ImageEntry>,
 }
 

@@ -1,4 +1,4 @@
-//! The Jacquard grasp dataset's layout, read.
+//! The Jacquard grasp dataset's layout, read and written.
 //!
 //! Per image `<prefix>` (e.g. `1a2b3c/0_1a2b3c`): `<prefix>_perfect_depth.tiff` (32-bit float
 //! depth in metres; `<prefix>_stereo_depth.tiff` when the perfect one is absent),
@@ -6,9 +6,12 @@
 //! `x;y;θ;w;h` — centre column and row, angle in degrees (measured the other way round from
 //! the grasp maps', as GG-CNN's loader reads it), opening and jaw size, all in pixels of the
 //! 1024×1024 images. Images are resized to 300×300 (bilinear), rectangles scaled alike.
+//! `sim dataset --format jacquard` writes 300×300 images in this layout: the depth as
+//! `_perfect_depth.tiff` when it is exact (`--sensor ideal`), else as `_stereo_depth.tiff`, as
+//! Jacquard names its images from a simulated stereo sensor.
 use std::path::{Path, PathBuf};
 
-use super::cornell::{prefixes, read_depth_tiff, Sample, SIDE};
+use super::cornell::{prefixes, read_depth_tiff, write_depth_tiff, Sample, SIDE};
 use super::error::{file_err, line_err, DataError};
 use super::rect::{wrap_half_turn, GraspRect};
 
@@ -22,6 +25,33 @@ pub fn rgb_path(root: &Path, id: &str) -> PathBuf {
 }
 fn depth_paths(root: &Path, id: &str) -> [PathBuf; 2] {
     [root.join(format!("{id}_perfect_depth.tiff")), root.join(format!("{id}_stereo_depth.tiff"))]
+}
+
+/// The files `write_sample` makes for image `id` (those that exist).
+pub fn paths(root: &Path, id: &str) -> Vec<PathBuf> {
+    let [perfect, stereo] = depth_paths(root, id);
+    vec![perfect, stereo, rgb_path(root, id), grasps_path(root, id)]
+}
+
+/// Writes one 300×300 sample; `exact` says whether its depth is exact or a sensor's.
+pub fn write_sample(root: &Path, s: &Sample, exact: bool) -> Result<(), DataError> {
+    let [perfect, stereo] = depth_paths(root, &s.id);
+    write_depth_tiff(if exact { &perfect } else { &stereo }, &s.depth, SIDE, SIDE)?;
+    if let Some(rgb) = &s.rgb {
+        let p = rgb_path(root, &s.id);
+        image::save_buffer(&p, rgb, SIDE as u32, SIDE as u32, image::ExtendedColorType::Rgb8).map_err(|e| file_err(&p, e))?;
+    }
+    write_grasps(&grasps_path(root, &s.id), &s.rects)
+}
+
+/// `x;y;θ;w;h` per rectangle: column, row, degrees (the other way round from ours), length,
+/// breadth.
+pub fn write_grasps(path: &Path, rects: &[GraspRect]) -> Result<(), DataError> {
+    let text: String = rects
+        .iter()
+        .map(|r| format!("{:.3};{:.3};{:.3};{:.3};{:.3}\n", r.col, r.row, -r.angle.to_degrees(), r.length, r.breadth))
+        .collect();
+    std::fs::write(path, text).map_err(|e| file_err(path, e))
 }
 
 /// Image prefixes of the Jacquard layout among `files` (relative paths under the root).
@@ -97,6 +127,9 @@ pub fn read_sample(root: &Path, id: &str) -> Result<Sample, DataError> {
 /// Invalid depth (0) would bleed into its neighbours; such pixels stay 0 unless all four
 /// neighbours are valid.
 fn resize(img: &[f32], side: usize, ch: usize) -> Vec<f32> {
+    if side == SIDE {
+        return img.to_vec();
+    }
     let scale = side as f32 / SIDE as f32;
     let max = (side - 1) as f32;
     let mut out = vec![0.0f32; SIDE * SIDE * ch];
@@ -120,4 +153,31 @@ fn resize(img: &[f32], side: usize, ch: usize) -> Vec<f32> {
         }
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn written_grasps_and_depth_read_back() {
+        let dir = std::env::temp_dir().join(format!("graspsim-jacquard-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let mut depth = vec![0.5f32; SIDE * SIDE];
+        depth[SIDE * 10 + 10] = 0.0; // a hole stays a hole, and its neighbours keep their depth
+        let rects = vec![
+            GraspRect { row: 150.25, col: 80.5, angle: 0.7, length: 42.0, breadth: 21.0 },
+            GraspRect { row: 12.0, col: 290.0, angle: -1.2, length: 10.5, breadth: 5.25 },
+        ];
+        let s = Sample { id: "s1v0".into(), depth, rgb: None, rects };
+        write_sample(&dir, &s, false).unwrap();
+        let back = read_sample(&dir, "s1v0").unwrap();
+        assert_eq!(back.depth, s.depth);
+        assert_eq!(back.rects.len(), 2);
+        for (a, b) in back.rects.iter().zip(&s.rects) {
+            assert!((a.row - b.row).abs() < 1e-3 && (a.col - b.col).abs() < 1e-3, "{a:?} vs {b:?}");
+            assert!((a.angle - b.angle).abs() < 1e-4 && (a.length - b.length).abs() < 1e-3 && (a.breadth - b.breadth).abs() < 1e-3);
+        }
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
 }

@@ -9,7 +9,8 @@ use serde::Serialize;
 use super::generate::{sample_rects, scene_seed, SIDE};
 use crate::grasp::maps::GraspCandidate;
 use crate::grasp::oracle::{GroundTruth, Oracle};
-use crate::grasp::placement::{to_world, to_world_relaxed, DepthNoise, DepthView, Placement};
+use super::verify::place;
+use crate::grasp::placement::{DepthNoise, DepthView};
 use crate::grasp::world_grasp::WorldGrasp;
 use crate::robot::arm::Arm;
 use crate::scenes::cli::SceneSource;
@@ -95,10 +96,7 @@ fn check_scene(spec: &PrecisionSpec, seed: u64) -> Result<Vec<CheckedLabel>, Str
     let mut out = Vec::new();
     for (rank, g) in cands.into_iter().take(spec.per_image).enumerate() {
         let target = labels[g.row * SIDE + g.col];
-        // Placed as the trials place grasps: the pad fit, else (in piles, where the pads would
-        // land on a neighbour) the relaxed fit the selector falls back to.
-        let view = DepthView::exact(exact);
-        let grasp = to_world(&view, &g, Placement::PadFit, &noise).or_else(|| to_world_relaxed(&view, &g, &noise));
+        let grasp = place(&DepthView::exact(exact), &g, &noise);
         let (held, outcomes) = match (&grasp, usize::try_from(target)) {
             (Some(wg), Ok(t)) => {
                 let v = check(&hand, wg, t, seed.wrapping_mul(1000).wrapping_add(rank as u64), &spec.check).map_err(|e| e.to_string())?;

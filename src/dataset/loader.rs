@@ -26,6 +26,14 @@ impl Layout {
         }
     }
 
+    /// Every file a written sample may have.
+    pub fn paths(self, root: &Path, id: &str) -> Vec<PathBuf> {
+        match self {
+            Layout::Cornell => vec![cornell::depth_path(root, id), cornell::rgb_path(root, id), cornell::cpos_path(root, id)],
+            Layout::Jacquard => jacquard::paths(root, id),
+        }
+    }
+
     fn rgb_path(self, root: &Path, id: &str) -> PathBuf {
         match self {
             Layout::Cornell => cornell::rgb_path(root, id),

@@ -11,6 +11,7 @@ pub mod loader;
 pub mod rect;
 pub mod split;
 pub mod targets;
+pub mod verify;
 
 pub use cornell::Sample;
 pub use error::DataError;

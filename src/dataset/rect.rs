@@ -25,15 +25,7 @@ pub struct GraspRect {
     pub breadth: f32,
 }
 
-/// Wraps an angle into [-π/2, π/2): grasps are symmetric under a half turn.
-pub fn wrap_half_turn(a: f32) -> f32 {
-    (a + PI / 2.0).rem_euclid(PI) - PI / 2.0
-}
-
-/// Smallest difference of two grasp angles, in [0, π/2].
-pub fn angle_diff(a: f32, b: f32) -> f32 {
-    wrap_half_turn(a - b).abs()
-}
+pub use crate::grasp::maps::{angle_diff, wrap_half_turn};
 
 impl GraspRect {
     /// From four corners `(row, col)`, in Cornell's order.

@@ -17,6 +17,16 @@ pub struct GraspMaps {
     pub width_px: Vec<f32>,
 }
 
+/// Wraps an angle into [-π/2, π/2): grasps are symmetric under a half turn.
+pub fn wrap_half_turn(a: f32) -> f32 {
+    (a + std::f32::consts::PI / 2.0).rem_euclid(std::f32::consts::PI) - std::f32::consts::PI / 2.0
+}
+
+/// Smallest difference of two grasp angles, in [0, π/2].
+pub fn angle_diff(a: f32, b: f32) -> f32 {
+    wrap_half_turn(a - b).abs()
+}
+
 /// One grasp: a peak of the quality map.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
 pub struct GraspCandidate {

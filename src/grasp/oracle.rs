@@ -18,7 +18,7 @@ use std::f32::consts::PI;
 
 use nalgebra::Point3;
 
-use super::maps::GraspMaps;
+use super::maps::{GraspCandidate, GraspMaps};
 use crate::robot::camera::Frame;
 use crate::robot::gripper::{MAX_OPENING, PAD_THICKNESS, PAD_WIDTH};
 
@@ -103,6 +103,65 @@ impl Oracle {
         }
         maps
     }
+}
+
+/// Candidates for the physics label checker (issue 19): on a grid of `stride` pixels over
+/// every tool, the narrowest chord through the pixel within the gripper's stroke, centred on
+/// the chord, opened `OPENING_MARGIN` wider than it. None of the oracle's antipodal and pad
+/// tests are made: the checker decides. Each comes with its object index; quality is the
+/// oracle's centre-of-mass preference (an order, not a verdict). Candidates whose centre lies
+/// within `stride / 2` px of an earlier one at a similar angle (15°) are dropped.
+pub fn chord_candidates(frame: &Frame, truth: &GroundTruth, stride: usize) -> Vec<(GraspCandidate, usize)> {
+    let (w, h) = (frame.width(), frame.height());
+    let ctx = Ctx { frame, labels: truth.labels, w, h };
+    let stride = stride.max(1);
+    let mut out: Vec<(GraspCandidate, usize)> = Vec::new();
+    for row in (stride / 2..h).step_by(stride) {
+        for col in (stride / 2..w).step_by(stride) {
+            let label = truth.labels[row * w + col];
+            let z = frame.depth[row * w + col];
+            if label < 0 || z <= 0.0 {
+                continue;
+            }
+            let px_per_m = frame.intrinsics.fx as f32 / z;
+            let max_px = (MAX_OPENING - OPENING_MARGIN) as f32 * px_per_m;
+            let mut best: Option<(f32, f32, f32)> = None;
+            for k in 0..ANGLES {
+                let a = -PI / 2.0 + PI * k as f32 / ANGLES as f32;
+                let (dx, dy) = (a.cos(), -a.sin());
+                let plus = ctx.run(col, row, dx, dy, label, max_px);
+                let minus = ctx.run(col, row, -dx, -dy, label, max_px);
+                if plus + minus <= max_px && best.map_or(true, |b| plus + minus < b.1 + b.2) {
+                    best = Some((a, plus, minus));
+                }
+            }
+            let Some((a, plus, minus)) = best else { continue };
+            let shift = 0.5 * (plus - minus);
+            let (c, r) = ((col as f32 + a.cos() * shift).round(), (row as f32 - a.sin() * shift).round());
+            if c < 0.0 || r < 0.0 || c >= w as f32 || r >= h as f32 {
+                continue;
+            }
+            let (c, r) = (c as usize, r as usize);
+            let near = out.iter().any(|(g, _)| {
+                let d = ((g.row as f32 - r as f32).powi(2) + (g.col as f32 - c as f32).powi(2)).sqrt();
+                d < 0.5 * stride as f32 && super::maps::angle_diff(g.angle, a) < 15f32.to_radians()
+            });
+            if near {
+                continue;
+            }
+            let opening_m = (((plus + minus) / px_per_m) as f64 + OPENING_MARGIN).min(MAX_OPENING);
+            let quality = match frame.deproject(col, row) {
+                Some(p) => {
+                    let com = truth.com[label as usize];
+                    (1.0 / (1.0 + (((p.x - com.x).powi(2) + (p.y - com.y).powi(2)).sqrt() / COM_SCALE).powi(2))) as f32
+                }
+                None => 0.0,
+            };
+            let g = GraspCandidate { row: r, col: c, angle: a, width_px: opening_m as f32 * px_per_m, quality };
+            out.push((g, label as usize));
+        }
+    }
+    out
 }
 
 struct Ctx<'a> {

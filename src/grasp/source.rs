@@ -18,19 +18,27 @@ pub enum Source {
     Perception(Box<dyn GraspSource>),
     /// Sees the simulator's truth: exact depth, which object each pixel shows, centres of mass.
     Oracle(Oracle),
+    /// The ceiling: sees the truth and tries its candidates with the free gripper in a copy of
+    /// the scene until one holds (`trial::verified_oracle`); it chooses world grasps, not maps.
+    VerifiedOracle,
 }
+
+/// The grasp sources that are not perception: they need no weights.
+pub const ORACLES: [&str; 2] = ["oracle", VERIFIED_ORACLE];
+pub const VERIFIED_ORACLE: &str = "oracle-verified";
 
 impl Source {
     pub fn name(&self) -> &str {
         match self {
             Source::Perception(s) => s.name(),
             Source::Oracle(_) => "oracle",
+            Source::VerifiedOracle => VERIFIED_ORACLE,
         }
     }
 
     /// Does this source need the truth rendered (a segmentation render every step)?
     pub fn needs_truth(&self) -> bool {
-        matches!(self, Source::Oracle(_))
+        matches!(self, Source::Oracle(_) | Source::VerifiedOracle)
     }
 
     /// This step's grasp maps. `truth` goes to the oracle only; a perception source gets the
@@ -42,6 +50,7 @@ impl Source {
                 let t = truth.ok_or("the oracle needs ground truth")?;
                 Ok(o.maps(t.exact, &t))
             }
+            Source::VerifiedOracle => Err("the verified oracle chooses world grasps, not maps".into()),
         }
     }
 }

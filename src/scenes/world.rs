@@ -229,6 +229,15 @@ impl World {
         [x[3 * b], x[3 * b + 1], x[3 * b + 2]]
     }
 
+    /// World pose of an object's body frame.
+    pub fn object_pose(&self, i: usize) -> nalgebra::Isometry3<f64> {
+        let b = self.objects[i].body;
+        let [x, y, z] = self.object_pos(i);
+        let q = &self.data.xquat()[4 * b..4 * b + 4];
+        let rot = nalgebra::UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(q[0], q[1], q[2], q[3]));
+        nalgebra::Isometry3::from_parts(nalgebra::Translation3::new(x, y, z), rot)
+    }
+
     pub fn object_com(&self, i: usize) -> Point3<f64> {
         let b = self.objects[i].body;
         let p = &self.data.xipos()[3 * b..3 * b + 3];

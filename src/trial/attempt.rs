@@ -11,6 +11,7 @@ use super::report::{Attempt, Cause, Reason, StepTimes};
 use super::judge::{held_object, nearest_object, robot_collides, stall_cause};
 use super::hand_eye::{HandEye, TOUCH_BACKOFF, TOUCH_FORCE, TOUCH_OVERTRAVEL};
 use super::sensing::{finger_force, WristSensing};
+use super::verified_oracle::{self, Tracked};
 use crate::scenes::World;
 use crate::robot::camera::Frame;
 use crate::robot::table_calibration;
@@ -53,6 +54,8 @@ pub struct AttemptConfig {
     pub hand_eye: HandEye,
     /// Grasps outside this (world x-y) are dropped (`grasp::workspace`).
     pub workspace: Option<crate::scenes::Region>,
+    /// Seed of the verified oracle's checks in this attempt.
+    pub seed: u64,
 }
 
 /// The default wall-clock guard per attempt, seconds.
@@ -74,6 +77,7 @@ impl Default for AttemptConfig {
             wall_limit_s: DEFAULT_WALL_LIMIT_S,
             hand_eye: HandEye::default(),
             workspace: None,
+            seed: 0,
         }
     }
 }
@@ -195,6 +199,7 @@ fn approach_and_grasp(
     let self_correct = cfg.hand_eye == HandEye::SelfCorrect;
     let overtravel = if self_correct { TOUCH_OVERTRAVEL } else { 0.0 };
     let mut hold_z = None;
+    let mut tracked: Option<Tracked> = None;
 
     loop {
         clock.next_step();
@@ -223,7 +228,22 @@ fn approach_and_grasp(
         let t = Instant::now();
         let update = !frozen && (!cfg.open_loop || target.is_none());
         let mut shown = None;
-        if update {
+        if update && matches!(source, Source::VerifiedOracle) {
+            let t = match tracked {
+                Some(t) => t,
+                None => {
+                    let l = labels.ok_or_else(|| MjError::Invalid("the verified oracle needs ground truth".into()))?;
+                    let (found, search) = verified_oracle::choose(world, &capture.exact, l, cfg.seed).map_err(MjError::Invalid)?;
+                    let Some(t) = found else {
+                        let why = format!("no candidate held: {} sampled over the tools, {} placed, {} checked", search.candidates, search.placed, search.checked);
+                        return fail(Reason::NoGrasp, String::new(), None, why);
+                    };
+                    *tracked.insert(t)
+                }
+            };
+            target = Some(t.in_world(world));
+            target_object = Some(t.object);
+        } else if update {
             let coms = if source.needs_truth() { world.coms() } else { Vec::new() };
             let truth = labels.map(|l| GroundTruth { exact: &capture.exact, labels: l, com: &coms });
             let mask = cfg.workspace.as_ref().map(|ws| workspace::inside(frame, ws.center, ws.size));

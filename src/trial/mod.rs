@@ -11,6 +11,8 @@ pub mod graspable;
 pub mod request;
 pub mod run;
 pub mod sensing;
+pub mod verified_oracle;
+pub mod verify;
 pub mod video;
 
 pub use attempt::{run_attempt, AttemptConfig};

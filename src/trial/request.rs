@@ -38,8 +38,9 @@ pub struct TrialOptions {
 pub struct RunArgs {
     #[command(flatten)]
     pub src: crate::scenes::cli::SceneSource,
-    /// Grasp source: oracle, a network name (see `sim nets`), or onnx:FILE.onnx for any ONNX
-    /// model with GG-CNN's input and four output maps.
+    /// Grasp source: oracle, oracle-verified (the ceiling: candidates tried by the free
+    /// gripper until one holds), a network name (see `sim nets`), or onnx:FILE.onnx for any
+    /// ONNX model with GG-CNN's input and four output maps.
     #[arg(long, default_value = "oracle")]
     pub grasp: String,
     /// Network weights (Burn record written by this project, or imported); default: the shipped
@@ -88,6 +89,9 @@ pub fn make_source(name: &str, weights: Option<&std::path::Path>, backend: &str)
     if name == "oracle" {
         return Ok(Source::Oracle(Oracle));
     }
+    if name == crate::grasp::source::VERIFIED_ORACLE {
+        return Ok(Source::VerifiedOracle);
+    }
     if let Some(file) = crate::nets::onnx::file_of(name) {
         if backend != "cpu" {
             return Err(format!("--grasp {name}: ONNX nets run on the cpu backend (tract), not '{backend}'"));
@@ -96,7 +100,7 @@ pub fn make_source(name: &str, weights: Option<&std::path::Path>, backend: &str)
     }
     let nets = crate::nets::registry::names();
     if !nets.contains(&name) {
-        return Err(format!("unknown --grasp '{name}' (known: oracle, {}, or onnx:FILE.onnx)", nets.join(", ")));
+        return Err(format!("unknown --grasp '{name}' (known: oracle, oracle-verified, {}, or onnx:FILE.onnx)", nets.join(", ")));
     }
     let backend: crate::nets::Backend = backend.parse().map_err(|e: crate::nets::NetError| e.to_string())?;
     let source = crate::nets::NetGraspSource::new(name, weights, backend).map_err(|e| e.to_string())?;

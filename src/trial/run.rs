@@ -65,6 +65,7 @@ fn trial_loop(world: &mut World, source: &mut Source, spec: &TrialSpec, pictures
         }
         let mut cfg = spec.attempt.clone();
         cfg.move_object = spec.attempt.move_object.map(|s| s.wrapping_mul(1000).wrapping_add(attempts.len() as u64));
+        cfg.seed = spec.seed.wrapping_mul(1000).wrapping_add(attempts.len() as u64);
         caption(pictures, world, format!("attempt {}: approaching", attempts.len() + 1));
         let attempt = run_attempt(world, &mut camera, source, &cfg, pictures);
         let outcome = match attempt.reason {

@@ -1,0 +1,83 @@
+//! Physics-verified datasets (issue 19): `sim dataset --verify` keeps only candidates the
+//! 2F-85 held; replayed from the written files (pixel rectangles placed again from the home
+//! view's exact depth, tried once more, unperturbed) they hold; the Jacquard-format files read
+//! back through the Jacquard loader with the grasps that were written.
+use graspsim::dataset::generate::{generate, GenSpec};
+use graspsim::dataset::loader::{Dataset, Layout};
+use graspsim::dataset::verify::{place, VerifyConfig};
+use graspsim::grasp::maps::GraspCandidate;
+use graspsim::grasp::placement::{DepthNoise, DepthView};
+use graspsim::robot::arm::Arm;
+use graspsim::scenes::cli::SceneSource;
+use graspsim::scenes::World;
+use graspsim::sensor::SensorSpec;
+use graspsim::tools::Split;
+use graspsim::trial::label_check::{check, CheckConfig};
+use graspsim::trial::sensing::WristSensing;
+
+fn tmp_dir(name: &str) -> std::path::PathBuf {
+    let d = std::env::temp_dir().join(format!("graspsim-verified-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
+#[test]
+fn verified_labels_hold_when_replayed_and_read_back_in_jacquard_format() {
+    let dir = tmp_dir("single");
+    // Training-range seeds (datasets' own), two scenes, the home view and one more each.
+    let spec = GenSpec {
+        scene: "single".into(),
+        count: 4,
+        seed: 7_100_000,
+        split: Split::Seen,
+        objects: None,
+        rgb: false,
+        views: 2,
+        check_every: 0,
+        sensor: SensorSpec::resolve("d435").unwrap(),
+        randomise: false,
+        verify: Some(VerifyConfig::default()),
+        layout: Layout::Jacquard,
+    };
+    let index = generate(&spec, &dir, &|_| {}).unwrap();
+    let stats = index.verify.expect("verified datasets record their checking");
+    assert!(stats.kept > 0 && stats.kept <= stats.placed && stats.placed <= stats.candidates, "{stats:?}");
+    for e in &index.images {
+        assert_eq!(e.rect_quality.len(), e.rect_tools.len(), "{}", e.id);
+        assert!(e.rect_quality.iter().all(|&q| q >= VerifyConfig::default().min_quality), "{}: {:?}", e.id, e.rect_quality);
+    }
+
+    let data = Dataset::load(&dir).unwrap();
+    assert_eq!(data.layout, Layout::Jacquard);
+    assert_eq!(data.len(), 4);
+    for (i, s) in data.samples.iter().enumerate() {
+        assert_eq!(s.rects.len(), data.entry(i).unwrap().rect_tools.len(), "{}", s.id);
+    }
+    // The d435's depth, with its holes, as written (not the exact depth).
+    assert!(std::fs::read_dir(&dir).unwrap().any(|f| f.unwrap().file_name().to_string_lossy().ends_with("_stereo_depth.tiff")));
+
+    let ideal = SensorSpec::resolve("ideal").unwrap();
+    let noise = DepthNoise::of(&ideal);
+    let once = CheckConfig { tries: 1, ..Default::default() };
+    let mut replayed = 0;
+    for (i, s) in data.samples.iter().enumerate() {
+        let e = data.entry(i).unwrap();
+        if e.view != 0 {
+            continue;
+        }
+        let src = SceneSource { scene: "single".into(), seed: e.scene_seed, split: Some(Split::Seen), ..Default::default() };
+        let mut world = World::open(&src).unwrap();
+        let mut camera = WristSensing::new(&world, &ideal, 300, e.scene_seed).unwrap();
+        let capture = camera.capture(&mut world, false).unwrap();
+        let hand = world.with_arm(&Arm::Hand).unwrap();
+        for (k, r) in s.rects.iter().enumerate() {
+            let g = GraspCandidate { row: r.row.round() as usize, col: r.col.round() as usize, angle: r.angle, width_px: r.length, quality: 1.0 };
+            let wg = place(&DepthView::exact(&capture.exact), &g, &noise).unwrap_or_else(|| panic!("{} label {k}: no placement", s.id));
+            let v = check(&hand, &wg, e.rect_tools[k], 99, &once).unwrap();
+            assert!(v.held[0], "{} label {k} {r:?}: {:?}", s.id, v.outcomes);
+            replayed += 1;
+        }
+    }
+    assert!(replayed >= 2, "{replayed} labels replayed");
+    std::fs::remove_dir_all(&dir).unwrap();
+}

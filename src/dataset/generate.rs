@@ -7,7 +7,9 @@
 //! rectangles. With `verify`, the labels are instead the physics-verified grasps of the scene
 //! (`super::verify`), projected into each view. In one scene of every `check_every`, the home
 //! view's best rectangle is executed by the robot (open loop: approach, close, lift, hold); a
-//! label that fails is removed.
+//! label that fails is removed. A verified label is executed as placed on exact depth (it is
+//! geometry, whatever sensor renders the images); an oracle label as the dataset's sensor sees
+//! it.
 use std::path::Path;
 
 use nalgebra::Point3;
@@ -248,7 +250,16 @@ fn scene_views(spec: &GenSpec, k: usize) -> Result<(Vec<View>, VerifyStats), Sce
         let home = views.iter_mut().find(|v| v.entry.view == 0);
         if let Some((best, home)) = home.and_then(|h| Some((best_label(&h.sample)?, h))) {
             home.entry.checked = true;
-            let outcome = physics_check(&mut world, &mut camera, best, &spec.sensor);
+            let outcome = match spec.verify {
+                // A verified label is exact geometry the free gripper held: the arm executes it
+                // as placed on exact depth, so the check measures the label, not the sensor.
+                Some(_) => {
+                    let ideal = SensorSpec::resolve("ideal").map_err(|e| SceneFailure::Fatal(DataError::Other(e)))?;
+                    let mut exact_camera = WristSensing::new(&world, &ideal, SIDE, seed).map_err(sim_err)?;
+                    physics_check(&mut world, &mut exact_camera, best, &ideal)
+                }
+                None => physics_check(&mut world, &mut camera, best, &spec.sensor),
+            };
             let failed = outcome.is_some();
             home.entry.check = Some(outcome.unwrap_or_else(|| "success".into()));
             if failed {

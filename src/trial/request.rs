@@ -118,6 +118,9 @@ pub fn trial(args: &RunArgs) -> Result<TrialResult, Box<dyn std::error::Error>> 
     }
     let sensor = args.sensing.spec()?;
     let mut world = World::open(&args.src)?;
+    if matches!(source, Source::VerifiedOracle) && world.generated.is_none() {
+        return Err(format!("--grasp {}: scene '{}' is a fixed MJCF scene; the verified oracle rebuilds the scene with the free gripper, which only generated scenes (single, clutter, bin, …) allow", args.grasp, args.src.scene).into());
+    }
     let spec = TrialSpec {
         scene: &args.src.scene,
         seed: args.src.seed,

@@ -7,6 +7,8 @@
 //! development seeds (docs/benchmark.md): tuning may look at them. They were measured on exact
 //! depth, so these trials run with `--sensor ideal` (`run_many_in`) unless a test says otherwise;
 //! the default sensor's own test is `shipped_hggcnn_s_on_the_d435_sensor`.
+mod common;
+
 use graspsim::cli::run::{trial, RunArgs};
 use graspsim::trial::{Reason, TrialResult};
 
@@ -19,29 +21,7 @@ fn run_many(seeds: std::ops::Range<u64>, f: impl Fn(&mut RunArgs) + Sync) -> Vec
 }
 
 fn run_many_in(scene: &str, grasp: &str, seeds: std::ops::Range<u64>, f: impl Fn(&mut RunArgs) + Sync) -> Vec<TrialResult> {
-    // Two worker threads, each with its own renderer: the test machine has two cores.
-    let seeds: Vec<u64> = seeds.collect();
-    let chunks: Vec<Vec<u64>> = seeds.chunks(seeds.len().div_ceil(2)).map(|c| c.to_vec()).collect();
-    std::thread::scope(|s| {
-        let handles: Vec<_> = chunks
-            .iter()
-            .map(|chunk| {
-                let f = &f;
-                s.spawn(move || {
-                    chunk
-                        .iter()
-                        .map(|&seed| {
-                            let mut args = RunArgs::new(scene, seed, grasp);
-                            args.sensing = graspsim::sensor::cli::SensorArgs::ideal();
-                            f(&mut args);
-                            trial(&args).unwrap_or_else(|e| panic!("seed {seed}: {e}"))
-                        })
-                        .collect::<Vec<_>>()
-                })
-            })
-            .collect();
-        handles.into_iter().flat_map(|h| h.join().unwrap()).collect()
-    })
+    common::trials(scene, grasp, seeds, f)
 }
 
 /// Measured 54/60 (seeds 1-60; failures: no_grasp 4, missed 2): p 0.90, σ 2.3 trials, so the

@@ -54,6 +54,7 @@ fn the_oracles_labels_on_single_tools_mostly_hold() {
         per_image: 5,
         check: CheckConfig { tries: 2, ..Default::default() },
         jobs: 2,
+        verified: None,
     };
     let scenes = run(&spec, &|| {}).unwrap();
     let s = summarize(&scenes);
@@ -62,4 +63,28 @@ fn the_oracles_labels_on_single_tools_mostly_hold() {
     // Scene order and verdicts do not depend on the number of jobs.
     let one = run(&PrecisionSpec { jobs: 1, ..spec }, &|| {}).unwrap();
     assert_eq!(serde_json::to_string(&one).unwrap(), serde_json::to_string(&scenes).unwrap());
+}
+
+#[test]
+fn verified_labels_hold_when_checked_again() {
+    use graspsim::dataset::label_precision::{run, summarize, PrecisionSpec};
+    use graspsim::dataset::verify::VerifyConfig;
+    // Each label is re-derived from its rectangle as written, placed again and tried with seeds
+    // other than the ones that verified it. Measured on scenes 1,000,000..1,000,020: see
+    // results/labels/single-seen-verified.jsonl.
+    let spec = PrecisionSpec {
+        scene: "single".into(),
+        split: graspsim::tools::Split::Seen,
+        objects: None,
+        seed: 1_000_001,
+        scenes: 2,
+        per_image: 3,
+        check: CheckConfig { tries: 2, ..Default::default() },
+        jobs: 2,
+        verified: Some(VerifyConfig::default()),
+    };
+    let s = summarize(&run(&spec, &|| {}).unwrap());
+    assert_eq!((s.scenes, s.scenes_failed), (2, 0));
+    assert!(s.labels >= 4, "{s:?}");
+    assert!(s.as_labelled >= 0.75, "{s:?}");
 }

@@ -2,33 +2,13 @@
 //! attempt's scene for a candidate the free gripper holds and servos to it, carrying the grasp
 //! with its tool. Development seeds (docs/benchmark.md), exact depth. Each floor sits more than
 //! its sampling error below what was measured.
+mod common;
+
 use graspsim::cli::run::{trial, RunArgs};
 use graspsim::trial::{Reason, TrialResult};
 
 fn run(scene: &str, seeds: std::ops::Range<u64>, f: impl Fn(&mut RunArgs) + Sync) -> Vec<TrialResult> {
-    // Two worker threads: the test machine has two cores.
-    let seeds: Vec<u64> = seeds.collect();
-    let chunks: Vec<Vec<u64>> = seeds.chunks(seeds.len().div_ceil(2)).map(|c| c.to_vec()).collect();
-    std::thread::scope(|s| {
-        let handles: Vec<_> = chunks
-            .iter()
-            .map(|chunk| {
-                let f = &f;
-                s.spawn(move || {
-                    chunk
-                        .iter()
-                        .map(|&seed| {
-                            let mut args = RunArgs::new(scene, seed, "oracle-verified");
-                            args.sensing = graspsim::sensor::cli::SensorArgs::ideal();
-                            f(&mut args);
-                            trial(&args).unwrap_or_else(|e| panic!("seed {seed}: {e}"))
-                        })
-                        .collect::<Vec<_>>()
-                })
-            })
-            .collect();
-        handles.into_iter().flat_map(|h| h.join().unwrap()).collect()
-    })
+    common::trials(scene, "oracle-verified", seeds, f)
 }
 
 fn successes(results: &[TrialResult]) -> usize {

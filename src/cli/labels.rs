@@ -1,4 +1,5 @@
-//! `sim labels`: the physics label checker on the oracle's dataset labels (issue 19).
+//! `sim labels`: the physics label checker on a dataset's labels, the oracle's or verified ones
+//! (issue 19).
 use std::path::PathBuf;
 
 use clap::Args;
@@ -32,9 +33,19 @@ pub struct LabelsArgs {
     pub tries: usize,
     #[arg(long, default_value_t = 1)]
     pub jobs: usize,
+    /// Whose labels: the oracle's (`sim dataset`), or verified ones (`sim dataset --verify`,
+    /// default settings), each re-checked with seeds of its own.
+    #[arg(long, value_enum, default_value_t = LabelSource::Oracle)]
+    pub labels: LabelSource,
     /// Write every checked label here, one JSON line per scene.
     #[arg(long)]
     pub out: Option<PathBuf>,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum LabelSource {
+    Oracle,
+    Verified,
 }
 
 pub fn run_labels(a: &LabelsArgs) -> CliResult {
@@ -53,6 +64,7 @@ pub fn run_labels(a: &LabelsArgs) -> CliResult {
         per_image: a.per_image,
         check: CheckConfig { tries: a.tries, ..Default::default() },
         jobs: a.jobs,
+        verified: (a.labels == LabelSource::Verified).then(crate::dataset::verify::VerifyConfig::default),
     };
     let bar = super::progress::bar(a.scenes, "scenes");
     let start = std::time::Instant::now();

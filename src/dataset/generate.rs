@@ -7,9 +7,8 @@
 //! rectangles. With `verify`, the labels are instead the physics-verified grasps of the scene
 //! (`super::verify`), projected into each view. In one scene of every `check_every`, the home
 //! view's best rectangle is executed by the robot (open loop: approach, close, lift, hold); a
-//! label that fails is removed. A verified label is executed as placed on exact depth (it is
-//! geometry, whatever sensor renders the images); an oracle label as the dataset's sensor sees
-//! it.
+//! label that fails is removed. A verified label is executed as the world grasp that was
+//! verified; an oracle label from its pixel, as the dataset's sensor sees it.
 use std::path::Path;
 
 use nalgebra::Point3;
@@ -197,6 +196,8 @@ fn scene_views(spec: &GenSpec, k: usize) -> Result<(Vec<View>, VerifyStats), Sce
     let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 0x5eed_da7a);
     let mut views = Vec::new();
     let mut verified = None;
+    // The home view's best verified label as the world grasp it is (for the arm check).
+    let mut home_best: Option<(crate::grasp::world_grasp::WorldGrasp, usize)> = None;
     let mut stats = VerifyStats::default();
     for v in 0..spec.views {
         if v > 0 && !place_camera(&mut world, &mut rng) {
@@ -214,6 +215,9 @@ fn scene_views(spec: &GenSpec, k: usize) -> Result<(Vec<View>, VerifyStats), Sce
         let (rects, rect_tools, rect_quality) = match &verified {
             Some(grasps) => {
                 let seen = project(grasps, exact, labels);
+                if v == 0 {
+                    home_best = seen.first().map(|l| (l.grasp, l.target));
+                }
                 (seen.iter().map(|l| l.rect).collect(), seen.iter().map(|l| l.target).collect(), seen.iter().map(|l| l.quality).collect())
             }
             None => {
@@ -250,15 +254,11 @@ fn scene_views(spec: &GenSpec, k: usize) -> Result<(Vec<View>, VerifyStats), Sce
         let home = views.iter_mut().find(|v| v.entry.view == 0);
         if let Some((best, home)) = home.and_then(|h| Some((best_label(&h.sample)?, h))) {
             home.entry.checked = true;
-            let outcome = match spec.verify {
-                // A verified label is exact geometry the free gripper held: the arm executes it
-                // as placed on exact depth, so the check measures the label, not the sensor.
-                Some(_) => {
-                    let ideal = SensorSpec::resolve("ideal").map_err(|e| SceneFailure::Fatal(DataError::Other(e)))?;
-                    let mut exact_camera = WristSensing::new(&world, &ideal, SIDE, seed).map_err(sim_err)?;
-                    physics_check(&mut world, &mut exact_camera, best, &ideal)
-                }
-                None => physics_check(&mut world, &mut camera, best, &spec.sensor),
+            let outcome = match home_best {
+                // A verified label is a world grasp the free gripper held: the arm executes that
+                // grasp, so the check measures the label, not the sensor or the placement.
+                Some((grasp, object)) => physics_check(&mut world, &mut camera, Source::Fixed { grasp, object }, &spec.sensor),
+                None => physics_check(&mut world, &mut camera, Source::Perception(Box::new(FixedGrasp(best))), &spec.sensor),
             };
             let failed = outcome.is_some();
             home.entry.check = Some(outcome.unwrap_or_else(|| "success".into()));
@@ -277,9 +277,7 @@ fn scene_views(spec: &GenSpec, k: usize) -> Result<(Vec<View>, VerifyStats), Sce
 
 /// An image's first (best) rectangle as the pixel grasp it came from.
 fn best_label(s: &Sample) -> Option<GraspCandidate> {
-    let r = s.rects.first()?;
-    let (row, col) = (r.row.round().max(0.0) as usize, r.col.round().max(0.0) as usize);
-    Some(GraspCandidate { row: row.min(SIDE - 1), col: col.min(SIDE - 1), angle: r.angle, width_px: r.length, quality: 1.0 })
+    Some(s.rects.first()?.pixel_grasp(SIDE))
 }
 
 /// Moves the arm (kinematically) so the wrist camera looks down from a random height over a
@@ -353,11 +351,11 @@ impl GraspSource for FixedGrasp {
 
 /// Executes a label from the home pose with the real robot: None when the tool is lifted and
 /// held, else why not.
-fn physics_check(world: &mut World, camera: &mut WristSensing, g: GraspCandidate, sensor: &SensorSpec) -> Option<String> {
+fn physics_check(world: &mut World, camera: &mut WristSensing, mut source: Source, sensor: &SensorSpec) -> Option<String> {
     // A label's height is exact geometry, so there is no camera error to correct; nominal also
     // keeps datasets made before self-correct became the default reproducible.
     let cfg = AttemptConfig { open_loop: true, sensor: sensor.clone(), hand_eye: HandEye::Nominal, ..Default::default() };
     let mut pictures = crate::trial::frames::Pictures::default();
-    let a = run_attempt(world, camera, &mut Source::Perception(Box::new(FixedGrasp(g))), &cfg, &mut pictures);
+    let a = run_attempt(world, camera, &mut source, &cfg, &mut pictures);
     a.reason.map(|r| format!("{}: {}", r.as_str(), a.detail))
 }

@@ -1,15 +1,16 @@
-//! `sim labels`: how many of the oracle's dataset labels hold when the physics label checker
-//! executes them (issue 19's "label precision"). Each scene is generated and settled as
-//! `sim dataset` makes it; the home view's labels are sampled as the dataset's are, placed in
-//! the world on exact depth, and each of the best few is tried by the 2F-85 alone on its gantry
-//! in that same pile.
+//! `sim labels`: how many of a dataset's labels hold when the physics label checker executes
+//! them (issue 19's "label precision"). Each scene is generated and settled as `sim dataset`
+//! makes it; the home view's labels are made as the dataset's are (the oracle's maps sampled, or
+//! with `verified` the scene's verified grasps projected into the view), placed in the world on
+//! exact depth from the label as written, and each of the best few is tried by the 2F-85 alone
+//! on its gantry in that same pile, with seeds of its own.
 use rayon::prelude::*;
 use serde::Serialize;
 
 use super::generate::{sample_rects, scene_seed, SIDE};
 use crate::grasp::maps::GraspCandidate;
 use crate::grasp::oracle::{GroundTruth, Oracle};
-use super::verify::place;
+use super::verify::{place, project, verify_scene, VerifyConfig};
 use crate::grasp::placement::{DepthNoise, DepthView};
 use crate::grasp::world_grasp::WorldGrasp;
 use crate::robot::arm::Arm;
@@ -32,6 +33,8 @@ pub struct PrecisionSpec {
     pub per_image: usize,
     pub check: CheckConfig,
     pub jobs: usize,
+    /// Check verified labels (`sim dataset --verify`) made with these settings, not the oracle's.
+    pub verified: Option<VerifyConfig>,
 }
 
 /// One checked label.
@@ -88,14 +91,24 @@ fn check_scene(spec: &PrecisionSpec, seed: u64) -> Result<Vec<CheckedLabel>, Str
     let capture = camera.capture(&mut world, true).map_err(|e| e.to_string())?;
     let exact = &capture.exact;
     let labels = capture.labels.as_deref().expect("labels were asked for");
-    let coms = world.coms();
-    let maps = Oracle.maps(exact, &GroundTruth { exact, labels, com: &coms });
-    let (_, cands) = sample_rects(&maps);
+    let cands = match &spec.verified {
+        None => {
+            let coms = world.coms();
+            let maps = Oracle.maps(exact, &GroundTruth { exact, labels, com: &coms });
+            // An oracle label grasps the tool under its centre.
+            sample_rects(&maps).1.into_iter().map(|g| (g, labels[g.row * SIDE + g.col])).collect::<Vec<_>>()
+        }
+        Some(cfg) => {
+            let (grasps, _) = verify_scene(&world, exact, labels, cfg, seed)?;
+            // A verified one, the tool it was verified on (its centre, rounded, may fall a pixel
+            // off a thin shaft).
+            project(&grasps, exact, labels).iter().map(|l| (l.rect.pixel_grasp(SIDE), l.target as i32)).collect()
+        }
+    };
     let hand = world.with_arm(&Arm::Hand).map_err(|e| e.to_string())?;
     let noise = DepthNoise::of(&ideal);
     let mut out = Vec::new();
-    for (rank, g) in cands.into_iter().take(spec.per_image).enumerate() {
-        let target = labels[g.row * SIDE + g.col];
+    for (rank, (g, target)) in cands.into_iter().take(spec.per_image).enumerate() {
         let grasp = place(&DepthView::exact(exact), &g, &noise);
         let (held, outcomes) = match (&grasp, usize::try_from(target)) {
             (Some(wg), Ok(t)) => {

@@ -28,6 +28,13 @@ pub struct GraspRect {
 pub use crate::grasp::maps::{angle_diff, wrap_half_turn};
 
 impl GraspRect {
+    /// The pixel grasp this rectangle labels in a `side`×`side` image: its centre (rounded, in
+    /// the image), its angle, its length as the opening.
+    pub fn pixel_grasp(&self, side: usize) -> crate::grasp::maps::GraspCandidate {
+        let (row, col) = (self.row.round().max(0.0) as usize, self.col.round().max(0.0) as usize);
+        crate::grasp::maps::GraspCandidate { row: row.min(side - 1), col: col.min(side - 1), angle: self.angle, width_px: self.length, quality: 1.0 }
+    }
+
     /// From four corners `(row, col)`, in Cornell's order.
     pub fn from_corners(p: &[(f32, f32); 4]) -> GraspRect {
         let (dy, dx) = (p[1].0 - p[0].0, p[1].1 - p[0].1);

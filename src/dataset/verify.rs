@@ -8,6 +8,8 @@ pub use crate::trial::verify::{place, verify_scene, VerifiedGrasp, VerifyConfig,
 #[derive(Debug, Clone, Copy)]
 pub struct ViewLabel {
     pub rect: GraspRect,
+    /// The verified grasp it shows.
+    pub grasp: crate::grasp::world_grasp::WorldGrasp,
     pub target: usize,
     pub quality: f64,
 }
@@ -38,6 +40,7 @@ pub fn project(verified: &[VerifiedGrasp], frame: &Frame, labels: &[i32]) -> Vec
         let angle = wrap_half_turn((-drow).atan2(dcol) as f32);
         out.push(ViewLabel {
             rect: GraspRect { row: r as f32, col: u as f32, angle, length, breadth: length / 2.0 },
+            grasp: v.grasp,
             target: v.target,
             quality: v.quality,
         });

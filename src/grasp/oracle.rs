@@ -48,13 +48,7 @@ impl Oracle {
         let (w, h) = (frame.width(), frame.height());
         let n = w * h;
         let mut maps = GraspMaps { size: w, quality: vec![0.0; n], angle: vec![0.0; n], width_px: vec![0.0; n] };
-        let dirs: Vec<(f32, f32)> = (0..ANGLES)
-            .map(|k| {
-                let a = -PI / 2.0 + PI * k as f32 / ANGLES as f32;
-                // Grasp axis in (col, row): row grows downwards, angles count counter-clockwise.
-                (a.cos(), -a.sin())
-            })
-            .collect();
+        let dirs = directions();
         let ctx = Ctx { frame, labels: truth.labels, w, h };
         for row in 0..h {
             for col in 0..w {
@@ -64,18 +58,7 @@ impl Oracle {
                     continue;
                 }
                 let px_per_m = frame.intrinsics.fx as f32 / z;
-                let max_px = (MAX_OPENING - OPENING_MARGIN) as f32 * px_per_m;
-                // Narrowest chord through this pixel.
-                let mut best: Option<(usize, f32, f32)> = None;
-                for (k, &(dx, dy)) in dirs.iter().enumerate() {
-                    let plus = ctx.run(col, row, dx, dy, label, max_px);
-                    let minus = ctx.run(col, row, -dx, -dy, label, max_px);
-                    let len = plus + minus;
-                    if len <= max_px && best.map_or(true, |b| len < b.1 + b.2) {
-                        best = Some((k, plus, minus));
-                    }
-                }
-                let Some((k, plus, minus)) = best else { continue };
+                let Some((k, plus, minus)) = ctx.narrowest_chord(&dirs, col, row, label, px_per_m) else { continue };
                 let chord = plus + minus;
                 if (plus - minus).abs() > chord / 3.0 + 1.0 {
                     continue; // outside the chord's central third
@@ -97,7 +80,7 @@ impl Oracle {
                 let d = ((p.x - com.x).powi(2) + (p.y - com.y).powi(2)).sqrt();
                 let i = row * w + col;
                 maps.quality[i] = (1.0 / (1.0 + (d / COM_SCALE).powi(2))) as f32;
-                maps.angle[i] = -PI / 2.0 + PI * k as f32 / ANGLES as f32;
+                maps.angle[i] = angle_of(k);
                 maps.width_px[i] = opening_px;
             }
         }
@@ -114,6 +97,7 @@ impl Oracle {
 pub fn chord_candidates(frame: &Frame, truth: &GroundTruth, stride: usize) -> Vec<(GraspCandidate, usize)> {
     let (w, h) = (frame.width(), frame.height());
     let ctx = Ctx { frame, labels: truth.labels, w, h };
+    let dirs = directions();
     let stride = stride.max(1);
     let mut out: Vec<(GraspCandidate, usize)> = Vec::new();
     for row in (stride / 2..h).step_by(stride) {
@@ -124,18 +108,8 @@ pub fn chord_candidates(frame: &Frame, truth: &GroundTruth, stride: usize) -> Ve
                 continue;
             }
             let px_per_m = frame.intrinsics.fx as f32 / z;
-            let max_px = (MAX_OPENING - OPENING_MARGIN) as f32 * px_per_m;
-            let mut best: Option<(f32, f32, f32)> = None;
-            for k in 0..ANGLES {
-                let a = -PI / 2.0 + PI * k as f32 / ANGLES as f32;
-                let (dx, dy) = (a.cos(), -a.sin());
-                let plus = ctx.run(col, row, dx, dy, label, max_px);
-                let minus = ctx.run(col, row, -dx, -dy, label, max_px);
-                if plus + minus <= max_px && best.map_or(true, |b| plus + minus < b.1 + b.2) {
-                    best = Some((a, plus, minus));
-                }
-            }
-            let Some((a, plus, minus)) = best else { continue };
+            let Some((k, plus, minus)) = ctx.narrowest_chord(&dirs, col, row, label, px_per_m) else { continue };
+            let a = angle_of(k);
             let shift = 0.5 * (plus - minus);
             let (c, r) = ((col as f32 + a.cos() * shift).round(), (row as f32 - a.sin() * shift).round());
             if c < 0.0 || r < 0.0 || c >= w as f32 || r >= h as f32 {
@@ -164,6 +138,16 @@ pub fn chord_candidates(frame: &Frame, truth: &GroundTruth, stride: usize) -> Ve
     out
 }
 
+/// The grasp angle of closing direction `k` of `ANGLES`.
+fn angle_of(k: usize) -> f32 {
+    -PI / 2.0 + PI * k as f32 / ANGLES as f32
+}
+
+/// The closing directions in (col, row): row grows downwards, angles count counter-clockwise.
+fn directions() -> Vec<(f32, f32)> {
+    (0..ANGLES).map(|k| (angle_of(k).cos(), -angle_of(k).sin())).collect()
+}
+
 struct Ctx<'a> {
     frame: &'a Frame,
     labels: &'a [i32],
@@ -172,6 +156,22 @@ struct Ctx<'a> {
 }
 
 impl Ctx<'_> {
+    /// The narrowest chord of the tool through a pixel within the stroke (less the opening
+    /// margin): its direction index and its extents either side of the pixel, in pixels.
+    fn narrowest_chord(&self, dirs: &[(f32, f32)], col: usize, row: usize, label: i32, px_per_m: f32) -> Option<(usize, f32, f32)> {
+        let max_px = (MAX_OPENING - OPENING_MARGIN) as f32 * px_per_m;
+        let mut best: Option<(usize, f32, f32)> = None;
+        for (k, &(dx, dy)) in dirs.iter().enumerate() {
+            let plus = self.run(col, row, dx, dy, label, max_px);
+            let minus = self.run(col, row, -dx, -dy, label, max_px);
+            let len = plus + minus;
+            if len <= max_px && best.map_or(true, |b| len < b.1 + b.2) {
+                best = Some((k, plus, minus));
+            }
+        }
+        best
+    }
+
     fn label_at(&self, x: f32, y: f32) -> i32 {
         let (xi, yi) = (x.round(), y.round());
         if xi < 0.0 || yi < 0.0 || xi >= self.w as f32 || yi >= self.h as f32 {

@@ -4,6 +4,7 @@
 //! and the type of `Source` says which is which.
 use super::maps::GraspMaps;
 use super::oracle::{GroundTruth, Oracle};
+use super::world_grasp::WorldGrasp;
 use crate::robot::camera::Frame;
 
 pub trait GraspSource {
@@ -21,6 +22,9 @@ pub enum Source {
     /// The ceiling: sees the truth and tries its candidates with the free gripper in a copy of
     /// the scene until one holds (`trial::verified_oracle`); it chooses world grasps, not maps.
     VerifiedOracle,
+    /// One world grasp on one object, executed as given and carried with the object if it
+    /// moves (a verified dataset label's arm check).
+    Fixed { grasp: WorldGrasp, object: usize },
 }
 
 /// The grasp sources that are not perception: they need no weights.
@@ -33,6 +37,7 @@ impl Source {
             Source::Perception(s) => s.name(),
             Source::Oracle(_) => "oracle",
             Source::VerifiedOracle => VERIFIED_ORACLE,
+            Source::Fixed { .. } => "label",
         }
     }
 
@@ -50,7 +55,7 @@ impl Source {
                 let t = truth.ok_or("the oracle needs ground truth")?;
                 Ok(o.maps(t.exact, &t))
             }
-            Source::VerifiedOracle => Err("the verified oracle chooses world grasps, not maps".into()),
+            Source::VerifiedOracle | Source::Fixed { .. } => Err(format!("{} gives world grasps, not maps", self.name())),
         }
     }
 }

@@ -228,10 +228,11 @@ fn approach_and_grasp(
         let t = Instant::now();
         let update = !frozen && (!cfg.open_loop || target.is_none());
         let mut shown = None;
-        if update && matches!(source, Source::VerifiedOracle) {
-            let t = match tracked {
-                Some(t) => t,
-                None => {
+        if update && matches!(source, Source::VerifiedOracle | Source::Fixed { .. }) {
+            let t = match (tracked, &*source) {
+                (Some(t), _) => t,
+                (None, Source::Fixed { grasp, object }) => *tracked.insert(Tracked::new(world, *grasp, *object, 1.0)),
+                (None, _) => {
                     let l = labels.ok_or_else(|| MjError::Invalid("the verified oracle needs ground truth".into()))?;
                     let (found, search) = verified_oracle::choose(world, &capture.exact, l, cfg.seed).map_err(MjError::Invalid)?;
                     let Some(t) = found else {

@@ -21,6 +21,11 @@ pub struct Tracked {
 }
 
 impl Tracked {
+    /// `grasp` on `object`, held in the object's frame from where it lies now.
+    pub fn new(world: &World, grasp: WorldGrasp, object: usize, quality: f64) -> Tracked {
+        Tracked { object, quality, grasp, at: world.object_pose(object) }
+    }
+
     /// The grasp where the tool lies now: centre and closing direction carried with the tool,
     /// the pads' landing level raised or lowered as the grasp's top is.
     pub fn in_world(&self, world: &World) -> WorldGrasp {
@@ -42,6 +47,6 @@ pub fn config() -> VerifyConfig {
 /// Search the scene, seen in the home view's `exact` depth and `labels`, for a grasp that holds.
 pub fn choose(world: &World, exact: &Frame, labels: &[i32], seed: u64) -> Result<(Option<Tracked>, Search), String> {
     let (found, search) = first_held(world, exact, labels, &config(), seed)?;
-    let tracked = found.map(|v| Tracked { object: v.target, quality: v.quality, grasp: v.grasp, at: world.object_pose(v.target) });
+    let tracked = found.map(|v| Tracked::new(world, v.grasp, v.target, v.quality));
     Ok((tracked, search))
 }

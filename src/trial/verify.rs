@@ -73,24 +73,8 @@ impl VerifyStats {
 /// depth and per-pixel object `labels`. Candidates are checked in parallel on the current
 /// rayon pool; the result does not depend on its size.
 pub fn verify_scene(world: &World, exact: &Frame, labels: &[i32], cfg: &VerifyConfig, seed: u64) -> Result<(Vec<VerifiedGrasp>, VerifyStats), String> {
-    let coms = world.coms();
-    let mut cands = chord_candidates(exact, &GroundTruth { exact, labels, com: &coms }, cfg.stride_px);
-    // Per tool, those nearest its centre of mass first (stable: ties keep grid order).
-    cands.sort_by(|a, b| a.1.cmp(&b.1).then(b.0.quality.total_cmp(&a.0.quality)));
-    let mut per_tool = vec![0usize; world.objects.len()];
-    cands.retain(|(_, t)| {
-        let n = &mut per_tool[*t];
-        *n += 1;
-        *n <= cfg.per_tool
-    });
-    let ideal = SensorSpec::resolve("ideal")?;
-    let noise = DepthNoise::of(&ideal);
-    let view = DepthView::exact(exact);
-    let placed: Vec<(usize, WorldGrasp, usize)> = cands
-        .iter()
-        .enumerate()
-        .filter_map(|(i, (g, t))| place(&view, g, &noise).map(|wg| (i, wg, *t)))
-        .collect();
+    let cands = candidates(world, exact, labels, cfg, Order::ByTool);
+    let placed = place_all(exact, &cands)?;
     let hand = Mutex::new(world.with_arm(&Arm::Hand).map_err(|e| e.to_string())?);
     // A try the simulator reports unstable counts as not holding (and is counted).
     let verdicts: Vec<Option<f64>> = placed
@@ -123,6 +107,39 @@ pub fn verify_scene(world: &World, exact: &Frame, labels: &[i32], cfg: &VerifyCo
     Ok((out, stats))
 }
 
+/// How candidates are listed (and so which seed each gets).
+enum Order {
+    /// Tool by tool, each tool's nearest its centre of mass first.
+    ByTool,
+    /// Nearest their tool's centre of mass first, across tools.
+    Best,
+}
+
+/// The chord candidates over every tool, at most `per_tool` of each (those nearest the tool's
+/// centre of mass; stable sorts, so ties keep grid order), with their object indices.
+fn candidates(world: &World, exact: &Frame, labels: &[i32], cfg: &VerifyConfig, order: Order) -> Vec<(GraspCandidate, usize)> {
+    let coms = world.coms();
+    let mut cands = chord_candidates(exact, &GroundTruth { exact, labels, com: &coms }, cfg.stride_px);
+    match order {
+        Order::ByTool => cands.sort_by(|a, b| a.1.cmp(&b.1).then(b.0.quality.total_cmp(&a.0.quality))),
+        Order::Best => cands.sort_by(|a, b| b.0.quality.total_cmp(&a.0.quality)),
+    }
+    let mut per_tool = vec![0usize; world.objects.len()];
+    cands.retain(|(_, t)| {
+        let n = &mut per_tool[*t];
+        *n += 1;
+        *n <= cfg.per_tool
+    });
+    cands
+}
+
+/// The candidates that can be placed from `exact` depth: (index in `cands`, world grasp, object).
+fn place_all(exact: &Frame, cands: &[(GraspCandidate, usize)]) -> Result<Vec<(usize, WorldGrasp, usize)>, String> {
+    let noise = DepthNoise::of(&SensorSpec::resolve("ideal")?);
+    let view = DepthView::exact(exact);
+    Ok(cands.iter().enumerate().filter_map(|(i, (g, t))| place(&view, g, &noise).map(|wg| (i, wg, *t))).collect())
+}
+
 /// The pad fit, else (in piles, where the pads would land on a neighbour) the relaxed fit the
 /// selector falls back to: as the trials place grasps.
 pub fn place(view: &DepthView, g: &GraspCandidate, noise: &DepthNoise) -> Option<WorldGrasp> {
@@ -151,23 +168,8 @@ pub struct Search {
 /// tool's centre of mass first, placed from `exact` and checked in order (in rounds of
 /// `ROUND`) until one holds at least `min_quality` of its tries. None when none does.
 pub fn first_held(world: &World, exact: &Frame, labels: &[i32], cfg: &VerifyConfig, seed: u64) -> Result<(Option<VerifiedGrasp>, Search), String> {
-    let coms = world.coms();
-    let mut cands = chord_candidates(exact, &GroundTruth { exact, labels, com: &coms }, cfg.stride_px);
-    cands.sort_by(|a, b| b.0.quality.total_cmp(&a.0.quality));
-    let mut per_tool = vec![0usize; world.objects.len()];
-    cands.retain(|(_, t)| {
-        let n = &mut per_tool[*t];
-        *n += 1;
-        *n <= cfg.per_tool
-    });
-    let ideal = SensorSpec::resolve("ideal")?;
-    let noise = DepthNoise::of(&ideal);
-    let view = DepthView::exact(exact);
-    let placed: Vec<(usize, WorldGrasp, usize)> = cands
-        .iter()
-        .enumerate()
-        .filter_map(|(i, (g, t))| place(&view, g, &noise).map(|wg| (i, wg, *t)))
-        .collect();
+    let cands = candidates(world, exact, labels, cfg, Order::Best);
+    let placed = place_all(exact, &cands)?;
     let mut search = Search { candidates: cands.len(), placed: placed.len(), checked: 0 };
     if placed.is_empty() {
         return Ok((None, search));

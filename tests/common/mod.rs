@@ -57,3 +57,32 @@ pub fn results(path: &std::path::Path) -> Vec<serde_json::Value> {
     v.sort_by_key(|v| v["trial"].as_u64().unwrap());
     v
 }
+
+/// Closed-loop trials of `grasp` on `scene` for each seed, on exact depth unless `f` says
+/// otherwise, split over two worker threads (each with its own renderer: the test machine has
+/// two cores); results in seed order.
+pub fn trials(scene: &str, grasp: &str, seeds: std::ops::Range<u64>, f: impl Fn(&mut graspsim::cli::run::RunArgs) + Sync) -> Vec<graspsim::trial::TrialResult> {
+    use graspsim::cli::run::{trial, RunArgs};
+    let seeds: Vec<u64> = seeds.collect();
+    let chunks: Vec<Vec<u64>> = seeds.chunks(seeds.len().div_ceil(2)).map(|c| c.to_vec()).collect();
+    std::thread::scope(|s| {
+        let handles: Vec<_> = chunks
+            .iter()
+            .map(|chunk| {
+                let f = &f;
+                s.spawn(move || {
+                    chunk
+                        .iter()
+                        .map(|&seed| {
+                            let mut args = RunArgs::new(scene, seed, grasp);
+                            args.sensing = graspsim::sensor::cli::SensorArgs::ideal();
+                            f(&mut args);
+                            trial(&args).unwrap_or_else(|e| panic!("seed {seed}: {e}"))
+                        })
+                        .collect::<Vec<_>>()
+                })
+            })
+            .collect();
+        handles.into_iter().flat_map(|h| h.join().unwrap()).collect()
+    })
+}

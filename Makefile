@@ -46,7 +46,7 @@ clean:
 # The benchmark (benchmarks/standard.json, docs/benchmark.md) on its test seeds for the
 # shipped nets and the oracle, resumable, into results/standard/; then the tables.
 JOBS ?= 2
-BENCH_NETS ?= oracle,hggcnn-s,ggcnn,ggcnn2
+BENCH_NETS ?= oracle,oracle-verified,hggcnn-s,ggcnn,ggcnn2
 
 .PHONY: benchmark tables
 benchmark: build

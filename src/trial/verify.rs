@@ -150,7 +150,6 @@ fn candidate_seed(scene_seed: u64, i: usize) -> u64 {
     scene_seed.wrapping_mul(0x9e37_79b9_7f4a_7c15) ^ (i as u64).wrapping_mul(0xbf58_476d_1ce4_e5b9)
 }
 
-
 /// Candidates are checked in rounds of this many (in parallel), so the first to hold is the
 /// same whatever the pool's size.
 const ROUND: usize = 4;

@@ -65,6 +65,10 @@ pub struct DatasetArgs {
     /// (`<id>_perfect_depth.tiff` or `_stereo_depth.tiff`, `<id>_grasps.txt`).
     #[arg(long, value_enum, default_value_t = Format::Cornell)]
     pub format: Format,
+    /// Scenes (and, with --verify, checks) run on this many threads (default: one per core);
+    /// the files are the same for any number.
+    #[arg(long)]
+    pub jobs: Option<usize>,
     #[arg(long)]
     pub out: PathBuf,
 }
@@ -105,7 +109,15 @@ pub fn run(a: &DatasetArgs) -> CliResult {
     };
     let pb = super::progress::bar(a.count, "dataset");
     let t = std::time::Instant::now();
-    let index = generate(&spec, &a.out, &|n| pb.set_position(n as u64))?;
+    let mut pool = rayon::ThreadPoolBuilder::new();
+    if let Some(j) = a.jobs {
+        if j == 0 {
+            return Err("--jobs must be at least 1".into());
+        }
+        pool = pool.num_threads(j);
+    }
+    let pool = pool.build().map_err(|e| format!("thread pool: {e}"))?;
+    let index = pool.install(|| generate(&spec, &a.out, &|n| pb.set_position(n as u64)))?;
     let secs = t.elapsed().as_secs_f64();
     pb.finish_and_clear();
     let rects: usize = index.images.iter().map(|e| e.rect_tools.len()).sum();

@@ -215,7 +215,8 @@ fn approach_and_grasp(
         clock.steps += 1;
         // Sense.
         let t = Instant::now();
-        let mut capture = camera.capture(world, source.needs_truth() && !frozen)?;
+        // The verified oracle reads the truth once, when it searches.
+        let mut capture = camera.capture(world, source.needs_truth() && !frozen && tracked.is_none())?;
         if self_correct {
             if let Some((pose, _)) = table_calibration::levelled_pose(&capture.frame) {
                 capture.frame.pose = pose;

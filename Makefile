@@ -44,13 +44,15 @@ clean:
 	rm -rf $(OUT)
 
 # The benchmark (benchmarks/standard.json, docs/benchmark.md) on its test seeds for the
-# shipped nets and the oracle, resumable, into results/standard/; then the tables.
+# shipped nets and the oracle, resumable, into results/standard/; the verified oracle (its own
+# sweep: a results file holds one sweep) into results/standard-verified/; then the tables.
 JOBS ?= 2
-BENCH_NETS ?= oracle,oracle-verified,hggcnn-s,ggcnn,ggcnn2
+BENCH_NETS ?= oracle,hggcnn-s,ggcnn,ggcnn2
 
 .PHONY: benchmark tables
 benchmark: build
 	$(SIM) benchmark --suite standard --grasp $(BENCH_NETS) --jobs $(JOBS) --out results/standard
+	$(SIM) benchmark --suite standard --grasp oracle-verified --jobs $(JOBS) --out results/standard-verified
 	$(SIM) tables
 
 # Rewrite the README's and docs' `<!-- table: … -->` blocks from the committed results.

@@ -58,8 +58,9 @@ pub struct DatasetArgs {
     /// With --verify: share of tries that must hold.
     #[arg(long, default_value_t = 0.6, requires = "verify")]
     pub verify_min: f64,
-    /// With --verify: at most this many candidates per tool.
-    #[arg(long, default_value_t = 16, requires = "verify")]
+    /// With --verify: at most this many candidates per tool, those nearest its centre of mass
+    /// (48 covers whole tools; 16 leaves their ends unlabelled).
+    #[arg(long, default_value_t = 48, requires = "verify")]
     pub verify_per_tool: usize,
     /// Layout of the written samples: cornell (`<id>d.tiff`, `<id>cpos.txt`) or jacquard
     /// (`<id>_perfect_depth.tiff` or `_stereo_depth.tiff`, `<id>_grasps.txt`).

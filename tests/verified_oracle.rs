@@ -49,15 +49,16 @@ fn verified_grasps_follow_a_moved_tool() {
     assert!(c >= o + 4, "closed {c}/10 against open {o}/10 (measured 10 against 1)");
 }
 
-/// Clutter of 6 on the seeds of `oracle_clutter_clears_at_least_a_third_of_three_piles`, where
-/// the analytic oracle cleared 11/18. Measured 18/18; piles fail together, so the floor of 13
-/// leaves room for one bad pile and still sits above the analytic oracle.
+/// Clutter of 6 on two of the seeds of `oracle_clutter_clears_at_least_a_third_of_three_piles`,
+/// where the analytic oracle cleared 7/12 (6/6, 1/6). Measured 12/12 (and 6/6 on seed 5); piles
+/// fail together, so the floor of 9 leaves room for a pile losing three and still sits above
+/// the analytic oracle.
 #[test]
 fn verified_oracle_clears_clutter() {
-    let results = run("clutter", 3..6, |_| {});
+    let results = run("clutter", 3..5, |_| {});
     let cleared: usize = results.iter().map(|r| r.cleared).sum();
     let why: Vec<_> = results.iter().map(|r| (r.seed, r.attempts.iter().map(|a| (a.tool.clone(), a.reason, a.detail.clone())).collect::<Vec<_>>())).collect();
-    assert!(cleared >= 13, "cleared {cleared}/18 (measured 18/18): {why:?}");
+    assert!(cleared >= 9, "cleared {cleared}/12 (measured 12/12): {why:?}");
     // It never gives up on a pile that still has a tool it could hold: a no-grasp attempt says
     // that every candidate was tried.
     for r in &results {

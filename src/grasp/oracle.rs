@@ -52,13 +52,7 @@ impl Oracle {
         let ctx = Ctx { frame, labels: truth.labels, w, h };
         for row in 0..h {
             for col in 0..w {
-                let label = truth.labels[row * w + col];
-                let z = frame.depth[row * w + col];
-                if label < 0 || z <= 0.0 {
-                    continue;
-                }
-                let px_per_m = frame.intrinsics.fx as f32 / z;
-                let Some((k, plus, minus)) = ctx.narrowest_chord(&dirs, col, row, label, px_per_m) else { continue };
+                let Some(Chord { label, z, px_per_m, k, plus, minus }) = ctx.chord_at(&dirs, col, row) else { continue };
                 let chord = plus + minus;
                 if (plus - minus).abs() > chord / 3.0 + 1.0 {
                     continue; // outside the chord's central third
@@ -76,10 +70,8 @@ impl Oracle {
                     continue;
                 }
                 let Some(p) = frame.deproject(col, row) else { continue };
-                let com = truth.com[label as usize];
-                let d = ((p.x - com.x).powi(2) + (p.y - com.y).powi(2)).sqrt();
                 let i = row * w + col;
-                maps.quality[i] = (1.0 / (1.0 + (d / COM_SCALE).powi(2))) as f32;
+                maps.quality[i] = com_preference(&p, &truth.com[label as usize]);
                 maps.angle[i] = angle_of(k);
                 maps.width_px[i] = opening_px;
             }
@@ -102,13 +94,7 @@ pub fn chord_candidates(frame: &Frame, truth: &GroundTruth, stride: usize) -> Ve
     let mut out: Vec<(GraspCandidate, usize)> = Vec::new();
     for row in (stride / 2..h).step_by(stride) {
         for col in (stride / 2..w).step_by(stride) {
-            let label = truth.labels[row * w + col];
-            let z = frame.depth[row * w + col];
-            if label < 0 || z <= 0.0 {
-                continue;
-            }
-            let px_per_m = frame.intrinsics.fx as f32 / z;
-            let Some((k, plus, minus)) = ctx.narrowest_chord(&dirs, col, row, label, px_per_m) else { continue };
+            let Some(Chord { label, px_per_m, k, plus, minus, .. }) = ctx.chord_at(&dirs, col, row) else { continue };
             let a = angle_of(k);
             let shift = 0.5 * (plus - minus);
             let (c, r) = ((col as f32 + a.cos() * shift).round(), (row as f32 - a.sin() * shift).round());
@@ -124,18 +110,30 @@ pub fn chord_candidates(frame: &Frame, truth: &GroundTruth, stride: usize) -> Ve
                 continue;
             }
             let opening_m = (((plus + minus) / px_per_m) as f64 + OPENING_MARGIN).min(MAX_OPENING);
-            let quality = match frame.deproject(col, row) {
-                Some(p) => {
-                    let com = truth.com[label as usize];
-                    (1.0 / (1.0 + (((p.x - com.x).powi(2) + (p.y - com.y).powi(2)).sqrt() / COM_SCALE).powi(2))) as f32
-                }
-                None => 0.0,
-            };
+            let quality = frame.deproject(col, row).map_or(0.0, |p| com_preference(&p, &truth.com[label as usize]));
             let g = GraspCandidate { row: r, col: c, angle: a, width_px: opening_m as f32 * px_per_m, quality };
             out.push((g, label as usize));
         }
     }
     out
+}
+
+/// The oracle's quality: falls off with horizontal distance from the tool's centre of mass.
+fn com_preference(p: &Point3<f64>, com: &Point3<f64>) -> f32 {
+    let d = ((p.x - com.x).powi(2) + (p.y - com.y).powi(2)).sqrt();
+    (1.0 / (1.0 + (d / COM_SCALE).powi(2))) as f32
+}
+
+/// The narrowest chord through a pixel of a tool.
+struct Chord {
+    label: i32,
+    /// Exact depth at the pixel, m.
+    z: f32,
+    px_per_m: f32,
+    /// Closing direction index (`angle_of`) and the chord's extents either side, pixels.
+    k: usize,
+    plus: f32,
+    minus: f32,
 }
 
 /// The grasp angle of closing direction `k` of `ANGLES`.
@@ -156,6 +154,18 @@ struct Ctx<'a> {
 }
 
 impl Ctx<'_> {
+    /// The narrowest chord through the pixel, if it shows a tool with depth.
+    fn chord_at(&self, dirs: &[(f32, f32)], col: usize, row: usize) -> Option<Chord> {
+        let label = self.labels[row * self.w + col];
+        let z = self.frame.depth[row * self.w + col];
+        if label < 0 || z <= 0.0 {
+            return None;
+        }
+        let px_per_m = self.frame.intrinsics.fx as f32 / z;
+        let (k, plus, minus) = self.narrowest_chord(dirs, col, row, label, px_per_m)?;
+        Some(Chord { label, z, px_per_m, k, plus, minus })
+    }
+
     /// The narrowest chord of the tool through a pixel within the stroke (less the opening
     /// margin): its direction index and its extents either side of the pixel, in pixels.
     fn narrowest_chord(&self, dirs: &[(f32, f32)], col: usize, row: usize, label: i32, px_per_m: f32) -> Option<(usize, f32, f32)> {

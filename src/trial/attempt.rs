@@ -232,7 +232,7 @@ fn approach_and_grasp(
         if update && matches!(source, Source::VerifiedOracle | Source::Fixed { .. }) {
             let t = match (tracked, &*source) {
                 (Some(t), _) => t,
-                (None, Source::Fixed { grasp, object }) => *tracked.insert(Tracked::new(world, *grasp, *object, 1.0)),
+                (None, Source::Fixed { grasp, object }) => *tracked.insert(Tracked::new(world, *grasp, *object)),
                 (None, _) => {
                     let l = labels.ok_or_else(|| MjError::Invalid("the verified oracle needs ground truth".into()))?;
                     let (found, search) = verified_oracle::choose(world, &capture.exact, l, cfg.seed).map_err(MjError::Invalid)?;

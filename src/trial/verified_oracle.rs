@@ -14,7 +14,6 @@ use crate::scenes::World;
 #[derive(Debug, Clone, Copy)]
 pub struct Tracked {
     pub object: usize,
-    pub quality: f64,
     grasp: WorldGrasp,
     /// The tool's pose when the grasp was verified.
     at: Isometry3<f64>,
@@ -22,8 +21,8 @@ pub struct Tracked {
 
 impl Tracked {
     /// `grasp` on `object`, held in the object's frame from where it lies now.
-    pub fn new(world: &World, grasp: WorldGrasp, object: usize, quality: f64) -> Tracked {
-        Tracked { object, quality, grasp, at: world.object_pose(object) }
+    pub fn new(world: &World, grasp: WorldGrasp, object: usize) -> Tracked {
+        Tracked { object, grasp, at: world.object_pose(object) }
     }
 
     /// The grasp where the tool lies now: centre and closing direction carried with the tool,
@@ -47,6 +46,6 @@ pub fn config() -> VerifyConfig {
 /// Search the scene, seen in the home view's `exact` depth and `labels`, for a grasp that holds.
 pub fn choose(world: &World, exact: &Frame, labels: &[i32], seed: u64) -> Result<(Option<Tracked>, Search), String> {
     let (found, search) = first_held(world, exact, labels, &config(), seed)?;
-    let tracked = found.map(|v| Tracked::new(world, v.grasp, v.target, v.quality));
+    let tracked = found.map(|v| Tracked::new(world, v.grasp, v.target));
     Ok((tracked, search))
 }

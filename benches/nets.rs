@@ -45,6 +45,7 @@ fn time_forward(model: &AnyNet, d: &Device, runs: usize) -> (f64, f64) {
 }
 
 fn time_train(name: &str, d: &Device, runs: usize) -> f64 {
+    graspsim::os::allocator::keep_freed_memory(); // as `sim train` does
     let d = d.clone().autodiff();
     let mut model = registry::build(name, &d, 0).unwrap().model;
     let x = input(8, &d);
@@ -116,13 +117,19 @@ fn main() {
         let train_nets: Vec<String> = arg(&args, "--train-nets")
             .map(|s| s.split(',').map(String::from).collect())
             .unwrap_or_else(|| vec!["ggcnn".into(), "ggcnn2".into(), registry::SHIPPED_HGGCNN.into()]);
+        // With --stock also the Burn-op formulations under Burn's autodiff (training before the
+        // custom autodiff ops of nets/trainable.rs).
+        let train_kernels: Vec<(Kernels, &str)> = if modes.len() > 1 {
+            vec![(Kernels::Fast, "fast"), (Kernels::FastBurnOps, "burn-ops"), (Kernels::Stock, "stock")]
+        } else {
+            vec![(Kernels::Fast, "fast")]
+        };
         for name in &train_nets {
-            for &fast in &modes {
-                let kernels = if fast { Kernels::Fast } else { Kernels::Stock };
+            for &(kernels, label) in &train_kernels {
                 for &th in &threads {
                     let pool = rayon::ThreadPoolBuilder::new().num_threads(th).build().unwrap();
                     let ms = pool.install(|| kernels.run(|| time_train(name, &d, 3)));
-                    println!("| {name} | {} | {th} | {ms:.0} |", if fast { "fast" } else { "stock" });
+                    println!("| {name} | {label} | {th} | {ms:.0} |");
                 }
             }
         }

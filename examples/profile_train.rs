@@ -1,5 +1,6 @@
 //! Splits one training step (batch 8, 300×300) into forward, backward and Adam, in process CPU ms.
-//! `cargo run --release --example profile_train -- ggcnn [stock]`
+//! `cargo run --release --example profile_train -- ggcnn [stock|burn-ops]` (default: the custom
+//! autodiff ops of `nets/trainable.rs`)
 use burn::optim::{AdamConfig, GradientsParams};
 use burn::tensor::{Device, Distribution, Tensor};
 use graspsim::nets::{registry, train, Kernels};
@@ -12,7 +13,12 @@ fn cpu_ms() -> f64 {
 
 fn main() {
     let name = std::env::args().nth(1).unwrap_or("ggcnn".into());
-    let kernels = if std::env::args().nth(2).as_deref() == Some("stock") { Kernels::Stock } else { Kernels::Fast };
+    let kernels = match std::env::args().nth(2).as_deref() {
+        Some("stock") => Kernels::Stock,
+        Some("burn-ops") => Kernels::FastBurnOps,
+        _ => Kernels::Fast,
+    };
+    graspsim::os::allocator::keep_freed_memory(); // as `sim train` does
     let d = Device::flex().autodiff();
     let pool = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap();
     pool.install(|| kernels.run(|| {
@@ -28,7 +34,7 @@ fn main() {
             let grads = GradientsParams::from_grads(l.backward(), &model);
             let c2 = cpu_ms();
             model = opt.step(1e-3, model, grads);
-            let _ = model.forward(x.clone().slice([0..1, 0..1, 0..8, 0..8])).into_data();
+            let _ = model.forward(x.clone().slice([0..1, 0..1, 0..64, 0..64])).into_data();
             let c3 = cpu_ms();
             println!("{name} step {it}: forward+loss {:.0} backward {:.0} adam {:.0} ms CPU (loss {v:.4})", c1 - c0, c2 - c1, c3 - c2);
         }

@@ -1,5 +1,6 @@
 //! Whole nets: the fast paths give the same outputs as Burn's stock ops, both as Burn-op
-//! compositions (what training and wgpu run) and with the CPU's host kernels (CPU inference).
+//! compositions (wgpu) and with the CPU's host kernels (CPU inference), and the same parameter
+//! gradients, both from the custom autodiff ops (CPU training) and from Burn's autodiff.
 //! Each forward pass names its kernels (`Kernels::run`), so nothing here is process-wide.
 
 use std::path::Path;
@@ -40,5 +41,59 @@ fn every_net_matches_its_stock_path() {
         let tol = 5e-6 * scale;
         assert!(a < tol, "{name}: fast (Burn ops) vs stock max abs diff {a} (tolerance {tol})");
         assert!(b < tol, "{name}: fast (host kernels) vs stock max abs diff {b} (tolerance {tol})");
+    }
+}
+
+/// Every parameter's gradient, by parameter id.
+fn gradients(model: &AnyNet, loss: Tensor<1>) -> Vec<(String, Vec<f32>)> {
+    struct Collect<'a> {
+        grads: &'a burn::tensor::Gradients,
+        out: Vec<(String, Vec<f32>)>,
+    }
+    impl burn::module::ModuleVisitor for Collect<'_> {
+        fn visit_float<const D: usize>(&mut self, p: &burn::module::Param<Tensor<D>>) {
+            if let Some(g) = p.val().grad(self.grads) {
+                self.out.push((p.id.to_string(), g.into_data().try_into_vec::<f32>().unwrap()));
+            }
+        }
+    }
+    let grads = loss.backward();
+    let mut c = Collect { grads: &grads, out: Vec::new() };
+    burn::module::Module::visit(model, &mut c);
+    c.out
+}
+
+#[test]
+fn every_net_trains_on_its_stock_gradients() {
+    use graspsim::nets::{train, Input, NetConfig};
+    let d = Device::flex().autodiff();
+    let side = 96;
+    let v: Vec<f32> = (0..2 * side * side).map(|i| ((i % 211) as f32 * 0.037).sin() * 0.4).collect();
+    let x = Tensor::<4>::from_data(TensorData::new(v, [2, 1, side, side]), &d);
+    let t: Vec<f32> = (0..2 * 4 * side * side).map(|i| ((i % 97) as f32 * 0.05).cos() * 0.5).collect();
+    let t = Tensor::<4>::from_data(TensorData::new(t, [2, 4, side, side]), &d);
+    for name in registry::names() {
+        let mut cfg = registry::config(name).unwrap();
+        if let NetConfig::Hggcnn(c) = &mut cfg {
+            c.dropout = 0.0; // each path would draw its own dropout masks
+        }
+        // f32 summed in a different order by each path. Measured worst, custom ops and Burn ops
+        // alike: ≤ 1e-5 of a parameter's largest gradient for GG-CNN, GG-CNN2 and the two
+        // single-block ablations; 1.5e-4 to 4.1e-3 through HGG-CNN's SE layer and 16 batch norms on
+        // a batch of two (hggcnn-nose the worst). A wrong gradient is off by its own size.
+        let tol = if name.starts_with("hggcnn") { 2e-2 } else { 1e-4 };
+        let model = AnyNet::from_config(&cfg, Input::Depth, &d, 3);
+        let grads = |k: Kernels| gradients(&model, k.run(|| train::loss(model.forward(x.clone()), t.clone())));
+        let (custom, burn_ops, stock) = (grads(Kernels::Fast), grads(Kernels::FastBurnOps), grads(Kernels::Stock));
+        assert_eq!(custom.len(), stock.len(), "{name}: parameters with gradients");
+        assert!(!stock.is_empty());
+        for (path, got) in [("custom autodiff ops", &custom), ("Burn ops", &burn_ops)] {
+            for ((id, a), (sid, b)) in got.iter().zip(&stock) {
+                assert_eq!(id, sid);
+                let scale = b.iter().fold(1e-3f32, |m, v| m.max(v.abs()));
+                let diff = max_abs_diff(a, b) / scale;
+                assert!(diff < tol, "{name}, {path}: parameter {id} gradient differs by {diff} of its largest (tolerance {tol})");
+            }
+        }
     }
 }

@@ -1,7 +1,8 @@
 //! The fast convolution paths agree with Burn's stock ops (values and gradients).
 
 use burn::tensor::{Device, Tensor, TensorData};
-use graspsim::nets::ops::{conv_transpose2d_fast, conv_transpose2d_stock, ConvTSpec};
+use graspsim::nets::ops::{conv_transpose2d, conv_transpose2d_fast, conv_transpose2d_stock, ConvTSpec};
+use graspsim::nets::Kernels;
 use rand::{Rng, SeedableRng};
 
 fn rand_t<const D: usize>(shape: [usize; D], seed: u64, d: &Device) -> Tensor<D> {
@@ -43,32 +44,47 @@ fn subpixel_transposed_conv_matches_stock() {
     }
 }
 
+/// Every training path: the custom autodiff ops on the host (`Fast`) and Burn's autodiff of the
+/// Burn-op formulations (`FastBurnOps`).
+const TRAINING: [Kernels; 2] = [Kernels::Fast, Kernels::FastBurnOps];
+
 #[test]
 fn subpixel_transposed_conv_gradients_match_stock() {
     let d = Device::flex().autodiff();
-    for (i, &(cin, cout, k, s, p, op, n)) in CASES.iter().enumerate() {
-        let spec = ConvTSpec { stride: s, padding: p, output_padding: op, relu: false };
-        let mk = || {
-            (
-                rand_t([1, cin, n, n], 40 + i as u64, &d).require_grad(),
-                rand_t([cin, cout, k, k], 50 + i as u64, &d).require_grad(),
-                rand_t([cout], 60 + i as u64, &d).require_grad(),
-            )
-        };
-        let (x1, w1, b1) = mk();
-        let (x2, w2, b2) = mk();
-        let y1 = conv_transpose2d_fast(x1.clone(), w1.clone(), b1.clone(), spec);
-        let y2 = conv_transpose2d_stock(x2.clone(), w2.clone(), b2.clone(), spec);
-        let g1 = (y1.clone() * y1).sum().backward();
-        let g2 = (y2.clone() * y2).sum().backward();
-        let gx = max_abs_diff(x1.grad(&g1).unwrap(), x2.grad(&g2).unwrap());
-        let gw = max_abs_diff(w1.grad(&g1).unwrap(), w2.grad(&g2).unwrap());
-        let scale = 1.0 + x1.grad(&g1).unwrap().abs().max().into_scalar::<f32>();
-        assert!(gx / scale < 1e-4 && gw / scale < 1e-4, "case {i}: grad diffs x {gx} w {gw}");
+    for kernels in TRAINING {
+        for (i, &(cin, cout, k, s, p, op, n)) in CASES.iter().enumerate() {
+            // ReLU on every other case: the custom op's mask.
+            let spec = ConvTSpec { stride: s, padding: p, output_padding: op, relu: i % 2 == 1 };
+            let mk = || {
+                (
+                    rand_t([2, cin, n, n + 1], 40 + i as u64, &d).require_grad(),
+                    rand_t([cin, cout, k, k], 50 + i as u64, &d).require_grad(),
+                    rand_t([cout], 60 + i as u64, &d).require_grad(),
+                )
+            };
+            let (x1, w1, b1) = mk();
+            let (x2, w2, b2) = mk();
+            let y1 = kernels.run(|| conv_transpose2d(x1.clone(), w1.clone(), b1.clone(), spec));
+            let y2 = Kernels::Stock.run(|| conv_transpose2d(x2.clone(), w2.clone(), b2.clone(), spec));
+            assert!(max_abs_diff(y1.clone(), y2.clone()) < 1e-4, "{kernels:?} case {i}: outputs differ");
+            let g1 = (y1.clone() * y1).sum().backward();
+            let g2 = (y2.clone() * y2).sum().backward();
+            let gx = max_abs_diff(x1.grad(&g1).unwrap(), x2.grad(&g2).unwrap());
+            let gw = max_abs_diff(w1.grad(&g1).unwrap(), w2.grad(&g2).unwrap());
+            let gb = max_abs_diff(
+                b1.grad(&g1).unwrap().reshape([1, 1, 1, cout]),
+                b2.grad(&g2).unwrap().reshape([1, 1, 1, cout]),
+            );
+            let scale = 1.0 + w2.grad(&g2).unwrap().abs().max().into_scalar::<f32>();
+            assert!(
+                gx / scale < 1e-4 && gw / scale < 1e-4 && gb / scale < 1e-4,
+                "{kernels:?} case {i}: grad diffs x {gx} w {gw} b {gb}"
+            );
+        }
     }
 }
 
-use graspsim::nets::ops::{choose_path, conv2d_fast, conv2d_stock, ConvPath, ConvSpec};
+use graspsim::nets::ops::{choose_path, conv2d, conv2d_fast, conv2d_stock, ConvPath, ConvSpec};
 
 // (cin, cout, k, stride, padding, dilation, side): one per path and GG-CNN/GG-CNN2 layer kind.
 const CONV_CASES: &[(usize, usize, usize, usize, usize, usize, usize)] = &[
@@ -105,28 +121,43 @@ fn fast_convolutions_match_stock() {
 #[test]
 fn fast_convolution_gradients_match_stock() {
     let d = Device::flex().autodiff();
-    for (i, &(cin, cout, k, s, p, dil, n)) in CONV_CASES.iter().enumerate() {
-        let spec = ConvSpec { stride: s, padding: p, dilation: dil, relu: false };
-        let mk = || {
-            (
-                rand_t([1, cin, n, n], 100 + i as u64, &d).require_grad(),
-                rand_t([cout, cin, k, k], 110 + i as u64, &d).require_grad(),
-                rand_t([cout], 120 + i as u64, &d).require_grad(),
-            )
-        };
-        let (x1, w1, b1) = mk();
-        let (x2, w2, b2) = mk();
-        let y1 = conv2d_fast(x1.clone(), w1.clone(), b1.clone(), spec);
-        let y2 = conv2d_stock(x2.clone(), w2.clone(), b2.clone(), spec);
-        let g1 = (y1.clone() * y1).sum().backward();
-        let g2 = (y2.clone() * y2).sum().backward();
-        let scale = 1.0 + w2.grad(&g2).unwrap().abs().max().into_scalar::<f32>();
-        let gx = max_abs_diff(x1.grad(&g1).unwrap(), x2.grad(&g2).unwrap()) / scale;
-        let gw = max_abs_diff(w1.grad(&g1).unwrap(), w2.grad(&g2).unwrap()) / scale;
-        let gb = max_abs_diff(
-            b1.grad(&g1).unwrap().reshape([1, 1, 1, cout]),
-            b2.grad(&g2).unwrap().reshape([1, 1, 1, cout]),
-        ) / scale;
-        assert!(gx < 1e-4 && gw < 1e-4 && gb < 1e-4, "conv case {i}: grad diffs x {gx} w {gw} b {gb}");
+    for kernels in TRAINING {
+        for (i, &(cin, cout, k, s, p, dil, n)) in CONV_CASES.iter().enumerate() {
+            let spec = ConvSpec { stride: s, padding: p, dilation: dil, relu: i % 2 == 0 };
+            // The first case's input needs no gradient, as a net's input image does.
+            let x_grad = i != 0;
+            let mk = || {
+                let x = rand_t([2, cin, n, n + 1], 100 + i as u64, &d);
+                (
+                    if x_grad { x.require_grad() } else { x },
+                    rand_t([cout, cin, k, k], 110 + i as u64, &d).require_grad(),
+                    rand_t([cout], 120 + i as u64, &d).require_grad(),
+                )
+            };
+            let (x1, w1, b1) = mk();
+            let (x2, w2, b2) = mk();
+            let y1 = kernels.run(|| conv2d(x1.clone(), w1.clone(), b1.clone(), spec));
+            let y2 = Kernels::Stock.run(|| conv2d(x2.clone(), w2.clone(), b2.clone(), spec));
+            assert!(max_abs_diff(y1.clone(), y2.clone()) < 1e-4, "{kernels:?} conv case {i}: outputs differ");
+            let g1 = (y1.clone() * y1).sum().backward();
+            let g2 = (y2.clone() * y2).sum().backward();
+            let scale = 1.0 + w2.grad(&g2).unwrap().abs().max().into_scalar::<f32>();
+            let gx = match x_grad {
+                true => max_abs_diff(x1.grad(&g1).unwrap(), x2.grad(&g2).unwrap()) / scale,
+                false => {
+                    assert!(x1.grad(&g1).is_none(), "{kernels:?}: a gradient for an input that needs none");
+                    0.0
+                }
+            };
+            let gw = max_abs_diff(w1.grad(&g1).unwrap(), w2.grad(&g2).unwrap()) / scale;
+            let gb = max_abs_diff(
+                b1.grad(&g1).unwrap().reshape([1, 1, 1, cout]),
+                b2.grad(&g2).unwrap().reshape([1, 1, 1, cout]),
+            ) / scale;
+            assert!(
+                gx < 1e-4 && gw < 1e-4 && gb < 1e-4,
+                "{kernels:?} conv case {i}: grad diffs x {gx} w {gw} b {gb}"
+            );
+        }
     }
 }

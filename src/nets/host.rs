@@ -18,34 +18,34 @@ pub fn enabled(device: &Device) -> bool {
 }
 
 /// The tensor's values, row-major (no copy when the tensor is contiguous and unshared).
-fn values<const D: usize>(t: Tensor<D>) -> TensorData {
+pub(super) fn values<const D: usize>(t: Tensor<D>) -> TensorData {
     t.into_data()
 }
 
-fn slice(d: &TensorData) -> &[f32] {
+pub(super) fn slice(d: &TensorData) -> &[f32] {
     d.as_slice::<f32>().expect("the nets compute in f32")
 }
 
-fn tensor<const D: usize>(v: Vec<f32>, shape: [usize; D], device: &Device) -> Tensor<D> {
+pub(super) fn tensor<const D: usize>(v: Vec<f32>, shape: [usize; D], device: &Device) -> Tensor<D> {
     Tensor::from_data(TensorData::new(v, shape), device)
 }
 
 /// The geometry of one convolution: input `c`×`h`×`w`, kernel, stride, padding, dilation.
 #[derive(Clone, Copy, Debug)]
-struct Geom {
-    c: usize,
-    h: usize,
-    w: usize,
-    k: [usize; 2],
-    stride: usize,
-    pad: [(usize, usize); 2],
-    dil: usize,
-    oh: usize,
-    ow: usize,
+pub(super) struct Geom {
+    pub c: usize,
+    pub h: usize,
+    pub w: usize,
+    pub k: [usize; 2],
+    pub stride: usize,
+    pub pad: [(usize, usize); 2],
+    pub dil: usize,
+    pub oh: usize,
+    pub ow: usize,
 }
 
 impl Geom {
-    fn new(dims: [usize; 4], k: [usize; 2], stride: usize, pad: [(usize, usize); 2], dil: usize) -> Self {
+    pub fn new(dims: [usize; 4], k: [usize; 2], stride: usize, pad: [(usize, usize); 2], dil: usize) -> Self {
         let [_, c, h, w] = dims;
         let oh = (h + pad[0].0 + pad[0].1 - dil * (k[0] - 1) - 1) / stride + 1;
         let ow = (w + pad[1].0 + pad[1].1 - dil * (k[1] - 1) - 1) / stride + 1;
@@ -53,13 +53,13 @@ impl Geom {
     }
 
     /// Column-matrix rows: one per (tap, channel), plus the row of ones.
-    fn rows(&self) -> usize {
+    pub fn rows(&self) -> usize {
         self.k[0] * self.k[1] * self.c + 1
     }
 
     /// Fills `cols` (`[rows, (r1 − r0)·ow]`, zeroed) with the columns of output rows `r0..r1`
     /// of one image `x [c, h, w]`.
-    fn fill_cols(&self, x: &[f32], r0: usize, r1: usize, cols: &mut [f32]) {
+    pub fn fill_cols(&self, x: &[f32], r0: usize, r1: usize, cols: &mut [f32]) {
         let Geom { c, h, w, k: [kh, kw], stride, pad, dil, ow, .. } = *self;
         let len = (r1 - r0) * ow;
         for i in 0..kh {
@@ -125,6 +125,9 @@ pub fn conv2d_columns(
     let g = Geom::new(x.dims(), k, stride, pad, dil);
     let n = x.dims()[0];
     let co = wm.dims()[0];
+    if g.oh == 0 || g.ow == 0 {
+        return Tensor::zeros([n, co, g.oh, g.ow], &device);
+    }
     let rows = g.rows();
     let band = match bands {
         Bands::Whole => g.oh,

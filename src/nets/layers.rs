@@ -171,7 +171,8 @@ pub fn fused_heads_valid(heads: &[&Conv], x: Tensor<4>, valid: [usize; 2]) -> Te
     let h0 = heads[0];
     let [co, ci, k, _] = w.dims();
     let unpadded = h0.stride == 1 && h0.padding == 0 && h0.dilation == 1;
-    if ops::fast() && unpadded && ops::choose_path(ci, co, k, 1, 1, 0) == ops::ConvPath::Shift {
+    let custom_grad = super::trainable::enabled(&x.device());
+    if ops::fast() && unpadded && !custom_grad && ops::choose_path(ci, co, k, 1, 1, 0) == ops::ConvPath::Shift {
         return ops::conv2d_shift_valid(x, w, b, [(0, 0), (0, 0)], valid);
     }
     let [n, c, h, wd] = x.dims();

@@ -15,6 +15,7 @@
 //! path (equivalence tests, benchmarks).
 
 use super::host;
+use super::trainable;
 use super::kernels::Kernels;
 
 use burn::tensor::activation::relu;
@@ -45,6 +46,9 @@ pub struct ConvTSpec {
 }
 
 pub fn conv2d(x: Tensor<4>, w: Tensor<4>, b: Tensor<1>, s: ConvSpec) -> Tensor<4> {
+    if trainable::enabled(&x.device()) {
+        return trainable::conv2d(x, w, b, s.stride, [(s.padding, s.padding); 2], s.dilation, s.relu);
+    }
     let y = if fast() { conv2d_fast(x, w, b, s) } else { conv2d_stock(x, w, b, s) };
     activate(y, s.relu)
 }
@@ -59,6 +63,9 @@ fn activate<const D: usize>(y: Tensor<D>, on: bool) -> Tensor<D> {
 }
 
 pub fn conv_transpose2d(x: Tensor<4>, w: Tensor<4>, b: Tensor<1>, s: ConvTSpec) -> Tensor<4> {
+    if trainable::enabled(&x.device()) {
+        return trainable::conv_transpose2d(x, w, b, s);
+    }
     if s.stride > 1 && host::enabled(&x.device()) {
         return conv_transpose2d_subpixel_host(x, w, b, s);
     }
@@ -130,6 +137,9 @@ pub fn conv2d_padded(
     pad: [(usize, usize); 2],
     dil: usize,
 ) -> Tensor<4> {
+    if trainable::enabled(&x.device()) {
+        return trainable::conv2d(x, w, b, stride, pad, dil, false);
+    }
     let [co, ci, k, _] = w.dims();
     let [_, _, h, wd] = x.dims();
     let oh = (h + pad[0].0 + pad[0].1 - dil * (k - 1) - 1) / stride + 1;
@@ -423,7 +433,7 @@ pub fn subpixel_index(cin: usize, cout: usize, k: usize, s: usize, t: usize) -> 
 /// of the stride this skips the crop copy after the pixel shuffle (the next layer reads only the
 /// valid part, see [`conv2d_shift_valid`]). Activation included.
 pub fn conv_transpose2d_loose(x: Tensor<4>, w: Tensor<4>, b: Tensor<1>, s: ConvTSpec) -> (Tensor<4>, [usize; 2]) {
-    if !(fast() && s.stride > 1 && s.padding % s.stride == 0) {
+    if !(fast() && s.stride > 1 && s.padding % s.stride == 0) || trainable::enabled(&x.device()) {
         let y = conv_transpose2d(x, w, b, s);
         let [_, _, h, wd] = y.dims();
         return (y, [h, wd]);

@@ -94,6 +94,7 @@ pub fn train(spec: &TrainSpec, progress: &mut dyn Progress) -> Result<Outcome, T
         return Err(TrainError::Invalid(format!("--batch must be ≥ 1 and --crop in 32..=300 (got {} and {})", spec.batch, spec.crop)));
     }
     registry::config(&spec.net)?;
+    crate::os::allocator::keep_freed_memory();
     let sets: Vec<Dataset> = spec.data.iter().map(|d| Dataset::load(d)).collect::<Result<_, _>>()?;
     for d in &sets {
         d.check_colour(spec.input)?;

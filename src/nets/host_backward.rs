@@ -1,0 +1,395 @@
+//! Host-memory kernels for the backward pass of the convolutions (training on the CPU): the same
+//! column matrices as the forward (`host::Geom`), read back into gradients by the backend's GEMM.
+//!
+//! For `y = conv(x, w) + b` with columns `C` of `x` (one row per (tap, channel), then a row of
+//! ones) and `wm [co, rows]` the weight in that order with the bias last:
+//! `∂wm = Σ_images ∂y · Cᵀ` (its last column is `∂b`) and `∂x = col2im(wmᵀ · ∂y)`.
+//! A transposed conv is the adjoint of a conv, so its input gradient is a plain conv of `∂y`
+//! (the forward's host path) and its weight gradient `x · C(∂y)ᵀ`.
+//!
+//! Images run in parallel on the thread pool; within an image, bands of output rows bound the
+//! column matrix (`BAND_FLOATS`) so the GEMMs' inner dimension stays long.
+
+use burn::tensor::{Device, Tensor};
+use rayon::prelude::*;
+
+use super::host::{tensor, values, Geom};
+
+/// Columns per band, at most: 32 MiB, so a band of the densest layer (HGG-CNN's last dense layer,
+/// 10,873 rows at 25×25) is one image.
+const BAND_FLOATS: usize = 1 << 23;
+
+fn device() -> Device {
+    Device::flex()
+}
+
+/// `a [m, k] · b [n, k]ᵀ` as a row-major `[m, n]`.
+fn matmul_nt(a: Vec<f32>, m: usize, b: Vec<f32>, n: usize, k: usize) -> Vec<f32> {
+    let d = device();
+    let a: Tensor<2> = tensor(a, [m, k], &d);
+    let b: Tensor<2> = tensor(b, [n, k], &d);
+    values(a.matmul(b.transpose())).try_into_vec::<f32>().expect("f32")
+}
+
+/// `a [m, k] · b [k, n]` as a row-major `[m, n]`.
+fn matmul_nn(a: &Tensor<2>, b: Vec<f32>, k: usize, n: usize) -> Vec<f32> {
+    let b: Tensor<2> = tensor(b, [k, n], &device());
+    values(a.clone().matmul(b)).try_into_vec::<f32>().expect("f32")
+}
+
+/// `a [k, m]ᵀ · b [k, n]` as a row-major `[m, n]`.
+fn matmul_tn(a: &Tensor<2>, b: Vec<f32>, k: usize, n: usize) -> Vec<f32> {
+    let b: Tensor<2> = tensor(b, [k, n], &device());
+    values(a.clone().transpose().matmul(b)).try_into_vec::<f32>().expect("f32")
+}
+
+impl Geom {
+    /// The adjoint of [`Geom::fill_cols`] without its row of ones: adds the columns `cols`
+    /// (`[rows − 1, (r1 − r0)·ow]`) of output rows `r0..r1` back onto the image `x [c, h, w]`.
+    pub fn scatter_cols(&self, cols: &[f32], r0: usize, r1: usize, x: &mut [f32]) {
+        let Geom { c, h, w, k: [kh, kw], stride, pad, dil, ow, .. } = *self;
+        let len = (r1 - r0) * ow;
+        for i in 0..kh {
+            for j in 0..kw {
+                let off = (j * dil) as isize - pad[1].0 as isize;
+                let c_lo = if off >= 0 { 0 } else { ((-off) as usize).div_ceil(stride) };
+                let c_hi = if w as isize > off { ((w as isize - off) as usize).div_ceil(stride).min(ow) } else { 0 };
+                if c_lo >= c_hi {
+                    continue;
+                }
+                let s0 = ((c_lo * stride) as isize + off) as usize;
+                for ch in 0..c {
+                    let row = &cols[((i * kw + j) * c + ch) * len..][..len];
+                    let plane = &mut x[ch * h * w..(ch + 1) * h * w];
+                    for r in r0..r1 {
+                        let sr = (r * stride + i * dil) as isize - pad[0].0 as isize;
+                        if sr < 0 || sr >= h as isize {
+                            continue;
+                        }
+                        let dst = &mut plane[sr as usize * w..(sr as usize + 1) * w];
+                        let src = &row[(r - r0) * ow + c_lo..(r - r0) * ow + c_hi];
+                        if stride == 1 {
+                            for (d, v) in dst[s0..s0 + src.len()].iter_mut().zip(src) {
+                                *d += *v;
+                            }
+                        } else {
+                            for (d, v) in dst[s0..].iter_mut().step_by(stride).zip(src) {
+                                *d += *v;
+                            }
+                        }
+                    }
+                }
+            }
+        }
+    }
+
+    fn band(&self) -> usize {
+        (BAND_FLOATS / (self.rows() * self.ow.max(1))).clamp(1, self.oh.max(1))
+    }
+}
+
+/// Rows `r0..r1` of every channel of one image's `g [co, oh, ow]`, as `[co, (r1 − r0)·ow]`.
+fn rows_of(g: &[f32], co: usize, oh: usize, ow: usize, r0: usize, r1: usize) -> Vec<f32> {
+    let len = (r1 - r0) * ow;
+    let mut out = Vec::with_capacity(co * len);
+    for o in 0..co {
+        out.extend_from_slice(&g[(o * oh + r0) * ow..][..len]);
+    }
+    out
+}
+
+/// Gradients of one convolution.
+pub struct ConvGrads {
+    /// `∂x` in `x`'s layout, when asked for.
+    pub x: Option<Vec<f32>>,
+    /// `∂w [co, ci, kh, kw]`.
+    pub w: Vec<f32>,
+    /// `∂b [co]`.
+    pub b: Vec<f32>,
+}
+
+/// Backward of `y = conv(x, w) + b` (`x [n, ci, h, w]`, `w [co, ci, kh, kw]`, any stride,
+/// padding and dilation) given `gy = ∂y [n, co, oh, ow]`.
+#[allow(clippy::too_many_arguments)]
+pub fn conv2d_backward(
+    x: &[f32],
+    dims: [usize; 4],
+    w: &[f32],
+    k: [usize; 2],
+    stride: usize,
+    pad: [(usize, usize); 2],
+    dil: usize,
+    gy: &[f32],
+    co: usize,
+    need_x: bool,
+) -> ConvGrads {
+    let g = Geom::new(dims, k, stride, pad, dil);
+    let reach = [dil * (k[0] - 1), dil * (k[1] - 1)];
+    let adjoint_pad = [(reach[0].checked_sub(pad[0].0), reach[0].checked_sub(pad[0].1)), (reach[1].checked_sub(pad[1].0), reach[1].checked_sub(pad[1].1))];
+    let db = bias_grad(gy, co, g.oh * g.ow);
+    match adjoint_pad {
+        [(Some(t), Some(b)), (Some(l), Some(r))] if stride == 1 && co <= dims[1] => {
+            let (dw, dx) = conv2d_backward_adjoint(x, dims, w, k, [(t, b), (l, r)], dil, gy, co, need_x);
+            ConvGrads { x: dx, w: dw, b: db }
+        }
+        _ => {
+            let (dw, dx) = conv2d_backward_columns(x, dims, w, g, gy, co, need_x);
+            ConvGrads { x: dx, w: dw, b: db }
+        }
+    }
+}
+
+/// `∂b[o] = Σ gy[·, o, ·, ·]`.
+fn bias_grad(gy: &[f32], co: usize, plane: usize) -> Vec<f32> {
+    let mut db = vec![0.0f32; co];
+    for (bo, p) in gy.chunks_exact(plane).enumerate() {
+        db[bo % co] += p.iter().sum::<f32>();
+    }
+    db
+}
+
+/// Stride 1 with no more output than input channels: the columns `G` of `∂y` for the adjoint
+/// conv (kernel flipped, padding `dil·(k−1) − p`, one row per (flipped tap, output channel))
+/// give both gradients, `∂x = W̃ · G` and `∂W̃ = G · xᵀ`, and are `co/ci` the size of `x`'s columns.
+#[allow(clippy::too_many_arguments)]
+fn conv2d_backward_adjoint(
+    x: &[f32],
+    dims: [usize; 4],
+    w: &[f32],
+    k: [usize; 2],
+    adjoint_pad: [(usize, usize); 2],
+    dil: usize,
+    gy: &[f32],
+    co: usize,
+    need_x: bool,
+) -> (Vec<f32>, Option<Vec<f32>>) {
+    let [n, ci, h, wd] = dims;
+    let reach = [dil * (k[0] - 1), dil * (k[1] - 1)];
+    let (oh, ow) = (h + reach[0] - adjoint_pad[0].0 - adjoint_pad[0].1, wd + reach[1] - adjoint_pad[1].0 - adjoint_pad[1].1);
+    let ga = Geom::new([n, co, oh, ow], k, 1, adjoint_pad, dil);
+    debug_assert_eq!([ga.oh, ga.ow], [h, wd]);
+    let taps = k[0] * k[1];
+    let kr = taps * co;
+    // Row (flipped tap t', o) of G meets w[o, ·, tap taps−1−t'].
+    let flipped = |t: usize| taps - 1 - t;
+    let wa: Option<Tensor<2>> = need_x.then(|| {
+        let mut v = vec![0.0f32; ci * kr];
+        for c in 0..ci {
+            for t in 0..taps {
+                for o in 0..co {
+                    v[c * kr + t * co + o] = w[(o * ci + c) * taps + flipped(t)];
+                }
+            }
+        }
+        tensor(v, [ci, kr], &device())
+    });
+    let (img, out) = (ci * h * wd, co * oh * ow);
+    let band = ga.band();
+    let per_image: Vec<(Vec<f32>, Option<Vec<f32>>)> = (0..n)
+        .into_par_iter()
+        .map(|b| {
+            let xb = &x[b * img..][..img];
+            let gb = &gy[b * out..][..out];
+            let mut dwa = vec![0.0f32; kr * ci];
+            let mut dx = need_x.then(|| vec![0.0f32; img]);
+            for r0 in (0..h).step_by(band) {
+                let r1 = (r0 + band).min(h);
+                let len = (r1 - r0) * wd;
+                let mut cols = vec![0.0f32; ga.rows() * len];
+                ga.fill_cols(gb, r0, r1, &mut cols);
+                cols.truncate(kr * len);
+                if let (Some(dx), Some(wa)) = (dx.as_mut(), wa.as_ref()) {
+                    let part = matmul_nn(wa, cols.clone(), kr, len);
+                    for (c, src) in part.chunks_exact(len).enumerate() {
+                        dx[c * h * wd + r0 * wd..][..len].copy_from_slice(src);
+                    }
+                }
+                let xband = rows_of(xb, ci, h, wd, r0, r1);
+                for (a, v) in dwa.iter_mut().zip(matmul_nt(cols, kr, xband, ci, len)) {
+                    *a += v;
+                }
+            }
+            (dwa, dx)
+        })
+        .collect();
+    let (dwa, dx) = gather(per_image, kr * ci, n, img, need_x);
+    let mut dw = vec![0.0f32; co * ci * taps];
+    for o in 0..co {
+        for c in 0..ci {
+            for t in 0..taps {
+                dw[(o * ci + c) * taps + flipped(t)] = dwa[(t * co + o) * ci + c];
+            }
+        }
+    }
+    (dw, dx)
+}
+
+/// Any stride: the columns `C` of `x` (as the forward packs them), `∂wm = ∂y · Cᵀ` and
+/// `∂x = col2im(wmᵀ · ∂y)`.
+fn conv2d_backward_columns(
+    x: &[f32],
+    dims: [usize; 4],
+    w: &[f32],
+    g: Geom,
+    gy: &[f32],
+    co: usize,
+    need_x: bool,
+) -> (Vec<f32>, Option<Vec<f32>>) {
+    let [n, ci, h, wd] = dims;
+    let (rows, taps) = (g.rows(), g.k[0] * g.k[1]);
+    let (img, out) = (ci * h * wd, co * g.oh * g.ow);
+    // wm without its bias column, [co, taps·ci] in (tap, channel) order.
+    let wm: Option<Tensor<2>> = need_x.then(|| {
+        let mut v = vec![0.0f32; co * taps * ci];
+        for o in 0..co {
+            for c in 0..ci {
+                for t in 0..taps {
+                    v[o * taps * ci + t * ci + c] = w[(o * ci + c) * taps + t];
+                }
+            }
+        }
+        tensor(v, [co, taps * ci], &device())
+    });
+    let band = g.band();
+    let per_image: Vec<(Vec<f32>, Option<Vec<f32>>)> = (0..n)
+        .into_par_iter()
+        .map(|b| {
+            let xb = &x[b * img..][..img];
+            let gb = &gy[b * out..][..out];
+            let mut dwm = vec![0.0f32; co * (rows - 1)];
+            let mut dx = need_x.then(|| vec![0.0f32; img]);
+            for r0 in (0..g.oh).step_by(band) {
+                let r1 = (r0 + band).min(g.oh);
+                let len = (r1 - r0) * g.ow;
+                let mut cols = vec![0.0f32; rows * len];
+                g.fill_cols(xb, r0, r1, &mut cols);
+                cols.truncate((rows - 1) * len);
+                let gband = rows_of(gb, co, g.oh, g.ow, r0, r1);
+                if let (Some(dx), Some(wm)) = (dx.as_mut(), wm.as_ref()) {
+                    let dcols = matmul_tn(wm, gband.clone(), co, len);
+                    g.scatter_cols(&dcols, r0, r1, dx);
+                }
+                for (a, v) in dwm.iter_mut().zip(matmul_nt(gband, co, cols, rows - 1, len)) {
+                    *a += v;
+                }
+            }
+            (dwm, dx)
+        })
+        .collect();
+    let (dwm, dx) = gather(per_image, co * (rows - 1), n, img, need_x);
+    let mut dw = vec![0.0f32; co * ci * taps];
+    for o in 0..co {
+        for c in 0..ci {
+            for t in 0..taps {
+                dw[(o * ci + c) * taps + t] = dwm[o * (rows - 1) + t * ci + c];
+            }
+        }
+    }
+    (dw, dx)
+}
+
+/// Sums the images' weight-gradient parts and places their input gradients.
+fn gather(
+    parts: Vec<(Vec<f32>, Option<Vec<f32>>)>,
+    wlen: usize,
+    n: usize,
+    img: usize,
+    need_x: bool,
+) -> (Vec<f32>, Option<Vec<f32>>) {
+    let mut dw = vec![0.0f32; wlen];
+    let mut dx = need_x.then(|| vec![0.0f32; n * img]);
+    for (b, (part, pdx)) in parts.into_iter().enumerate() {
+        dw.iter_mut().zip(part).for_each(|(a, v)| *a += v);
+        if let (Some(dx), Some(p)) = (dx.as_mut(), pdx) {
+            dx[b * img..][..img].copy_from_slice(&p);
+        }
+    }
+    (dw, dx)
+}
+
+/// Gradients of `y = conv_transpose(x, w) + b` (`x [n, ci, h, w]`, `w [ci, co, k, k]`, stride
+/// `s`, padding `p`, output padding `op`) given `gy = ∂y [n, co, oh, ow]`: the backward of the
+/// conv the forward runs — for `s > 1` the sub-pixel conv (`ops::subpixel_index`) on the
+/// un-shuffled `∂y`, for `s = 1` the conv with the kernel flipped — with the weight gradient
+/// mapped back onto `w`'s entries.
+#[allow(clippy::too_many_arguments)]
+pub fn conv_transpose2d_backward(
+    x: &[f32],
+    dims: [usize; 4],
+    w: &[f32],
+    co: usize,
+    k: usize,
+    [s, p, op]: [usize; 3],
+    gy: &[f32],
+    [oh, ow]: [usize; 2],
+    need_x: bool,
+) -> ConvGrads {
+    let [n, ci, h, wd] = dims;
+    if s == 1 {
+        let flip = |i: usize, o: usize, a: usize, b: usize| ((i * co + o) * k + k - 1 - a) * k + k - 1 - b;
+        let mut wc = vec![0.0f32; co * ci * k * k];
+        for (j, v) in wc.iter_mut().enumerate() {
+            let (o, i, a, b) = (j / (ci * k * k), j / (k * k) % ci, j / k % k, j % k);
+            *v = w[flip(i, o, a, b)];
+        }
+        let pads = [(k - 1 - p, k - 1 - p + op); 2];
+        let g = conv2d_backward(x, dims, &wc, [k, k], 1, pads, 1, gy, co, need_x);
+        let mut dw = vec![0.0f32; ci * co * k * k];
+        for (j, v) in g.w.iter().enumerate() {
+            let (o, i, a, b) = (j / (ci * k * k), j / (k * k) % ci, j / k % k, j % k);
+            dw[flip(i, o, a, b)] = *v;
+        }
+        return ConvGrads { x: g.x, w: dw, b: g.b };
+    }
+    let t = k.div_ceil(s);
+    let (qh, qw) = ((oh + p).div_ceil(s), (ow + p).div_ceil(s));
+    let (zh, zw) = (qh.max(h), qw.max(wd));
+    let pads = [(t - 1, qh.saturating_sub(h)), (t - 1, qw.saturating_sub(wd))];
+    let cz = co * s * s;
+    // ∂z: the adjoint of the pixel shuffle and its crop.
+    let mut gz = vec![0.0f32; n * cz * zh * zw];
+    for (bz, plane) in gz.chunks_exact_mut(zh * zw).enumerate() {
+        let (b, c) = (bz / cz, bz % cz);
+        let (o, rh, rw) = (c / (s * s), c / s % s, c % s);
+        let src = &gy[(b * co + o) * oh * ow..][..oh * ow];
+        for q in 0..zh {
+            let r = (q * s + rh) as isize - p as isize;
+            if r < 0 || r >= oh as isize {
+                continue;
+            }
+            for qc in 0..zw {
+                let cc = (qc * s + rw) as isize - p as isize;
+                if cc >= 0 && cc < ow as isize {
+                    plane[q * zw + qc] = src[r as usize * ow + cc as usize];
+                }
+            }
+        }
+    }
+    let idx = super::ops::subpixel_index(ci, co, k, s, t);
+    let zero = ci * co * k * k;
+    let wk: Vec<f32> = idx.iter().map(|&i| if (i as usize) < zero { w[i as usize] } else { 0.0 }).collect();
+    let g = conv2d_backward(x, dims, &wk, [t, t], 1, pads, 1, &gz, cz, need_x);
+    let mut dw = vec![0.0f32; zero];
+    for (&i, v) in idx.iter().zip(&g.w) {
+        if (i as usize) < zero {
+            dw[i as usize] += *v;
+        }
+    }
+    let db = g.b.chunks_exact(s * s).map(|c| c.iter().sum()).collect();
+    ConvGrads { x: g.x, w: dw, b: db }
+}
+
+/// `gy · [y > 0]`: the gradient through a ReLU whose output was `y`.
+pub fn relu_mask(mut gy: Vec<f32>, y: &[f32]) -> Vec<f32> {
+    gy.iter_mut().zip(y).for_each(|(g, v)| {
+        if *v <= 0.0 {
+            *g = 0.0
+        }
+    });
+    gy
+}
+
+/// The values of a tensor as a `Vec` (no copy when contiguous and unshared).
+pub fn to_vec<const D: usize>(t: Tensor<D>) -> Vec<f32> {
+    values(t).try_into_vec::<f32>().unwrap_or_else(|_| panic!("the nets compute in f32"))
+}

@@ -1,0 +1,182 @@
+//! Training on the CPU: the convolutions as custom autodiff operations on `Autodiff<Flex>`,
+//! whose forward is the inference host path (`ops.rs` under `Kernels::Fast`) and whose backward
+//! is `host_backward.rs`. Without them autodiff differentiates the Burn-op formulations op by op
+//! (slices, concatenations, shuffles), which cost several times the GEMMs they feed.
+//!
+//! Runs where [`enabled`] says so: `Kernels::Fast` on the autodiff Flex device. `FastBurnOps`
+//! and `Stock` keep Burn's own autodiff, which the gradient tests compare these with.
+
+use burn::backend::autodiff::checkpoint::base::Checkpointer;
+use burn::backend::autodiff::checkpoint::strategy::NoCheckpointing;
+use burn::backend::autodiff::grads::Gradients;
+use burn::backend::autodiff::ops::{Backward, Ops, OpsKind};
+use burn::backend::flex::FlexTensor;
+use burn::backend::{Autodiff, Flex};
+use burn::tensor::{Device, Tensor, TensorData};
+
+use super::host_backward::{self as hb, to_vec};
+use super::kernels::Kernels;
+use super::ops::{self, ConvTSpec};
+
+type Ad = Autodiff<Flex, NoCheckpointing>;
+
+/// Whether convolutions on `device` run as the custom operations of this module.
+pub fn enabled(device: &Device) -> bool {
+    Kernels::active() == Kernels::Fast && device.is_autodiff() && device.clone().inner() == Device::flex()
+}
+
+fn unwrap<const D: usize>(t: Tensor<D>) -> burn::backend::tensor::FloatTensor<Ad> {
+    t.try_into_primitive::<Ad>()
+        .unwrap_or_else(|e| panic!("an autodiff Flex tensor is Autodiff<Flex, NoCheckpointing>: {e:?}"))
+}
+
+fn plain<const D: usize>(p: &FlexTensor) -> Tensor<D> {
+    Tensor::from_primitive::<Flex>(p.clone())
+}
+
+fn flex<const D: usize>(t: Tensor<D>) -> FlexTensor {
+    t.try_into_primitive::<Flex>().expect("the host path returns Flex tensors")
+}
+
+fn flex_from(v: Vec<f32>, shape: Vec<usize>) -> FlexTensor {
+    FlexTensor::from_data(TensorData::new(v, shape))
+}
+
+fn dims4(p: &FlexTensor) -> [usize; 4] {
+    let s = p.layout().shape();
+    [s[0], s[1], s[2], s[3]]
+}
+
+/// The inference host path on plain Flex tensors.
+fn host<R>(f: impl FnOnce() -> R) -> R {
+    Kernels::Fast.run(f)
+}
+
+#[derive(Clone, Debug)]
+struct ConvState {
+    x: FlexTensor,
+    w: FlexTensor,
+    /// The output, kept when a ReLU follows (its mask).
+    y: Option<FlexTensor>,
+    stride: usize,
+    pad: [(usize, usize); 2],
+    dil: usize,
+}
+
+#[derive(Debug)]
+struct ConvOp;
+
+impl Backward<Flex, 3> for ConvOp {
+    type State = ConvState;
+
+    fn backward(self, ops: Ops<ConvState, 3>, grads: &mut Gradients, _: &mut Checkpointer) {
+        let [node_x, node_w, node_b] = ops.parents;
+        let s = ops.state;
+        let gy = to_vec(plain::<4>(&grads.consume::<Flex>(&ops.node)));
+        let gy = match &s.y {
+            Some(y) => hb::relu_mask(gy, &to_vec(plain::<4>(y))),
+            None => gy,
+        };
+        let dims = dims4(&s.x);
+        let wd = dims4(&s.w);
+        let x = to_vec(plain::<4>(&s.x));
+        let w = to_vec(plain::<4>(&s.w));
+        let g = hb::conv2d_backward(&x, dims, &w, [wd[2], wd[3]], s.stride, s.pad, s.dil, &gy, wd[0], node_x.is_some());
+        if let (Some(node), Some(dx)) = (node_x, g.x) {
+            grads.register::<Flex>(node.id, flex_from(dx, dims.to_vec()));
+        }
+        if let Some(node) = node_w {
+            grads.register::<Flex>(node.id, flex_from(g.w, wd.to_vec()));
+        }
+        if let Some(node) = node_b {
+            grads.register::<Flex>(node.id, flex_from(g.b, vec![wd[0]]));
+        }
+    }
+}
+
+/// `conv(x, w) + b`, then ReLU on request, differentiable in all three.
+pub fn conv2d(
+    x: Tensor<4>,
+    w: Tensor<4>,
+    b: Tensor<1>,
+    stride: usize,
+    pad: [(usize, usize); 2],
+    dil: usize,
+    relu: bool,
+) -> Tensor<4> {
+    let (x, w, b) = (unwrap(x), unwrap(w), unwrap(b));
+    let (xp, wp, bp) = (x.primitive().clone(), w.primitive().clone(), b.primitive().clone());
+    let y = flex(host(|| {
+        let y = ops::conv2d_padded(plain(&xp), plain(&wp), plain(&bp), stride, pad, dil);
+        if relu {
+            super::host::relu(y)
+        } else {
+            y
+        }
+    }));
+    let out = match ConvOp.prepare::<NoCheckpointing>([x.node(), w.node(), b.node()]).compute_bound().stateful() {
+        OpsKind::Tracked(prep) => {
+            let state = ConvState { x: xp, w: wp, y: relu.then(|| y.clone()), stride, pad, dil };
+            prep.finish(state, y)
+        }
+        OpsKind::UnTracked(prep) => prep.finish(y),
+    };
+    Tensor::from_primitive::<Ad>(out)
+}
+
+#[derive(Clone, Debug)]
+struct ConvTState {
+    x: FlexTensor,
+    w: FlexTensor,
+    y: Option<FlexTensor>,
+    spec: ConvTSpec,
+}
+
+#[derive(Debug)]
+struct ConvTOp;
+
+impl Backward<Flex, 3> for ConvTOp {
+    type State = ConvTState;
+
+    fn backward(self, ops: Ops<ConvTState, 3>, grads: &mut Gradients, _: &mut Checkpointer) {
+        let [node_x, node_w, node_b] = ops.parents;
+        let s = ops.state;
+        let gy_t = plain::<4>(&grads.consume::<Flex>(&ops.node));
+        let gdims = gy_t.dims();
+        let gy = to_vec(gy_t);
+        let gy = match &s.y {
+            Some(y) => hb::relu_mask(gy, &to_vec(plain::<4>(y))),
+            None => gy,
+        };
+        let dims = dims4(&s.x);
+        let wd = dims4(&s.w);
+        let x = to_vec(plain::<4>(&s.x));
+        let w = to_vec(plain::<4>(&s.w));
+        let spec = [s.spec.stride, s.spec.padding, s.spec.output_padding];
+        let g = hb::conv_transpose2d_backward(&x, dims, &w, wd[1], wd[2], spec, &gy, [gdims[2], gdims[3]], node_x.is_some());
+        if let (Some(node), Some(dx)) = (node_x, g.x) {
+            grads.register::<Flex>(node.id, flex_from(dx, dims.to_vec()));
+        }
+        if let Some(node) = node_w {
+            grads.register::<Flex>(node.id, flex_from(g.w, wd.to_vec()));
+        }
+        if let Some(node) = node_b {
+            grads.register::<Flex>(node.id, flex_from(g.b, vec![wd[1]]));
+        }
+    }
+}
+
+/// `conv_transpose(x, w) + b` (ReLU per `spec`), differentiable in all three.
+pub fn conv_transpose2d(x: Tensor<4>, w: Tensor<4>, b: Tensor<1>, spec: ConvTSpec) -> Tensor<4> {
+    let (x, w, b) = (unwrap(x), unwrap(w), unwrap(b));
+    let (xp, wp, bp) = (x.primitive().clone(), w.primitive().clone(), b.primitive().clone());
+    let y = flex(host(|| ops::conv_transpose2d(plain(&xp), plain(&wp), plain(&bp), spec)));
+    let out = match ConvTOp.prepare::<NoCheckpointing>([x.node(), w.node(), b.node()]).compute_bound().stateful() {
+        OpsKind::Tracked(prep) => {
+            let state = ConvTState { x: xp, w: wp, y: spec.relu.then(|| y.clone()), spec };
+            prep.finish(state, y)
+        }
+        OpsKind::UnTracked(prep) => prep.finish(y),
+    };
+    Tensor::from_primitive::<Ad>(out)
+}

@@ -82,14 +82,24 @@ fn every_net_trains_on_its_stock_gradients() {
         // single-block ablations; 1.5e-4 to 4.1e-3 through HGG-CNN's SE layer and 16 batch norms on
         // a batch of two (hggcnn-nose the worst). A wrong gradient is off by its own size.
         let tol = if name.starts_with("hggcnn") { 2e-2 } else { 1e-4 };
-        let model = AnyNet::from_config(&cfg, Input::Depth, &d, 3);
-        let grads = |k: Kernels| gradients(&model, k.run(|| train::loss(model.forward(x.clone()), t.clone())));
-        let (custom, burn_ops, stock) = (grads(Kernels::Fast), grads(Kernels::FastBurnOps), grads(Kernels::Stock));
+        // A fresh model per path (the same seed), so each path's running statistics can be
+        // compared afterwards through an inference pass that reads them.
+        let step = |k: Kernels| {
+            let model = AnyNet::from_config(&cfg, Input::Depth, &d, 3);
+            let grads = gradients(&model, k.run(|| train::loss(model.forward(x.clone()), t.clone())));
+            let after = Kernels::Stock.run(|| burn::module::Module::valid(&model).forward(x.clone().inner())).into_data();
+            (grads, after.try_into_vec::<f32>().unwrap())
+        };
+        let ((custom, run_c), (burn_ops, _), (stock, run_s)) = (step(Kernels::Fast), step(Kernels::FastBurnOps), step(Kernels::Stock));
+        let scale = run_s.iter().fold(1e-3f32, |m, v| m.max(v.abs()));
+        let diff = max_abs_diff(&run_c, &run_s) / scale;
+        assert!(diff < tol, "{name}: after a training step with the custom ops, inference (running statistics) differs by {diff}");
         assert_eq!(custom.len(), stock.len(), "{name}: parameters with gradients");
         assert!(!stock.is_empty());
         for (path, got) in [("custom autodiff ops", &custom), ("Burn ops", &burn_ops)] {
-            for ((id, a), (sid, b)) in got.iter().zip(&stock) {
-                assert_eq!(id, sid);
+            // Fresh models have fresh parameter ids: parameters pair up in visiting order.
+            for ((id, a), (_, b)) in got.iter().zip(&stock) {
+                assert_eq!(a.len(), b.len(), "{name}: parameter {id}");
                 let scale = b.iter().fold(1e-3f32, |m, v| m.max(v.abs()));
                 let diff = max_abs_diff(a, b) / scale;
                 assert!(diff < tol, "{name}, {path}: parameter {id} gradient differs by {diff} of its largest (tolerance {tol})");

@@ -8,7 +8,7 @@ pub mod ggcnn;
 pub mod ggcnn2;
 pub mod hggcnn;
 pub mod host;
-mod host_backward;
+mod host_train;
 pub mod init;
 pub mod input;
 pub mod kernels;

@@ -588,6 +588,9 @@ pub fn max_pool2d(x: Tensor<4>, k: usize, stride: usize, pad: usize) -> Tensor<4
 
 /// A batch norm layer, then ReLU on request; one host pass where the host kernels run.
 pub fn batch_norm(norm: &burn::nn::BatchNorm, x: Tensor<4>, relu_after: bool) -> Tensor<4> {
+    if trainable::enabled(&x.device()) && norm.training.is_enabled() {
+        return trainable::batch_norm(norm, x, relu_after);
+    }
     if host::enabled(&x.device()) {
         return host::batch_norm(x, norm, relu_after);
     }

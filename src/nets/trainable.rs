@@ -1,10 +1,13 @@
-//! Training on the CPU: the convolutions as custom autodiff operations on `Autodiff<Flex>`,
-//! whose forward is the inference host path (`ops.rs` under `Kernels::Fast`) and whose backward
-//! is `host_backward.rs`. Without them autodiff differentiates the Burn-op formulations op by op
-//! (slices, concatenations, shuffles), which cost several times the GEMMs they feed.
+//! Training on the CPU: the convolutions and batch norms as custom autodiff operations on
+//! `Autodiff<Flex>`. A convolution's forward is the inference host path (`ops.rs` under
+//! `Kernels::Fast`); its backward, and batch norm both ways, are `host_train.rs`. Without them
+//! autodiff differentiates the Burn-op formulations op by op (slices, concatenations, shuffles,
+//! strided statistics), which cost several times the GEMMs they feed.
 //!
 //! Runs where [`enabled`] says so: `Kernels::Fast` on the autodiff Flex device. `FastBurnOps`
 //! and `Stock` keep Burn's own autodiff, which the gradient tests compare these with.
+
+use std::borrow::Cow;
 
 use burn::backend::autodiff::checkpoint::base::Checkpointer;
 use burn::backend::autodiff::checkpoint::strategy::NoCheckpointing;
@@ -12,15 +15,16 @@ use burn::backend::autodiff::grads::Gradients;
 use burn::backend::autodiff::ops::{Backward, Ops, OpsKind};
 use burn::backend::flex::FlexTensor;
 use burn::backend::{Autodiff, Flex};
+use burn::nn::BatchNorm;
 use burn::tensor::{Device, Tensor, TensorData};
 
-use super::host_backward::{self as hb, to_vec};
+use super::host_train::{self as hb, to_vec};
 use super::kernels::Kernels;
 use super::ops::{self, ConvTSpec};
 
 type Ad = Autodiff<Flex, NoCheckpointing>;
 
-/// Whether convolutions on `device` run as the custom operations of this module.
+/// Whether convolutions and batch norms on `device` run as the custom operations of this module.
 pub fn enabled(device: &Device) -> bool {
     Kernels::active() == Kernels::Fast && device.is_autodiff() && device.clone().inner() == Device::flex()
 }
@@ -40,6 +44,14 @@ fn flex<const D: usize>(t: Tensor<D>) -> FlexTensor {
 
 fn flex_from(v: Vec<f32>, shape: Vec<usize>) -> FlexTensor {
     FlexTensor::from_data(TensorData::new(v, shape))
+}
+
+/// A tensor's values, in place when it is contiguous.
+fn view(p: &FlexTensor) -> Cow<'_, [f32]> {
+    match p.as_slice::<f32>() {
+        Some(v) => Cow::Borrowed(v),
+        None => Cow::Owned(p.clone().into_data().try_into_vec::<f32>().expect("the nets compute in f32")),
+    }
 }
 
 fn dims4(p: &FlexTensor) -> [usize; 4] {
@@ -74,13 +86,12 @@ impl Backward<Flex, 3> for ConvOp {
         let s = ops.state;
         let gy = to_vec(plain::<4>(&grads.consume::<Flex>(&ops.node)));
         let gy = match &s.y {
-            Some(y) => hb::relu_mask(gy, &to_vec(plain::<4>(y))),
+            Some(y) => hb::relu_mask(gy, &view(y)),
             None => gy,
         };
         let dims = dims4(&s.x);
         let wd = dims4(&s.w);
-        let x = to_vec(plain::<4>(&s.x));
-        let w = to_vec(plain::<4>(&s.w));
+        let (x, w) = (view(&s.x), view(&s.w));
         let g = hb::conv2d_backward(&x, dims, &w, [wd[2], wd[3]], s.stride, s.pad, s.dil, &gy, wd[0], node_x.is_some());
         if let (Some(node), Some(dx)) = (node_x, g.x) {
             grads.register::<Flex>(node.id, flex_from(dx, dims.to_vec()));
@@ -145,13 +156,12 @@ impl Backward<Flex, 3> for ConvTOp {
         let gdims = gy_t.dims();
         let gy = to_vec(gy_t);
         let gy = match &s.y {
-            Some(y) => hb::relu_mask(gy, &to_vec(plain::<4>(y))),
+            Some(y) => hb::relu_mask(gy, &view(y)),
             None => gy,
         };
         let dims = dims4(&s.x);
         let wd = dims4(&s.w);
-        let x = to_vec(plain::<4>(&s.x));
-        let w = to_vec(plain::<4>(&s.w));
+        let (x, w) = (view(&s.x), view(&s.w));
         let spec = [s.spec.stride, s.spec.padding, s.spec.output_padding];
         let g = hb::conv_transpose2d_backward(&x, dims, &w, wd[1], wd[2], spec, &gy, [gdims[2], gdims[3]], node_x.is_some());
         if let (Some(node), Some(dx)) = (node_x, g.x) {
@@ -174,6 +184,71 @@ pub fn conv_transpose2d(x: Tensor<4>, w: Tensor<4>, b: Tensor<1>, spec: ConvTSpe
     let out = match ConvTOp.prepare::<NoCheckpointing>([x.node(), w.node(), b.node()]).compute_bound().stateful() {
         OpsKind::Tracked(prep) => {
             let state = ConvTState { x: xp, w: wp, y: spec.relu.then(|| y.clone()), spec };
+            prep.finish(state, y)
+        }
+        OpsKind::UnTracked(prep) => prep.finish(y),
+    };
+    Tensor::from_primitive::<Ad>(out)
+}
+
+#[derive(Clone, Debug)]
+struct BatchNormState {
+    x: FlexTensor,
+    gamma: FlexTensor,
+    stats: hb::BatchStats,
+    y: Option<FlexTensor>,
+}
+
+#[derive(Debug)]
+struct BatchNormOp;
+
+impl Backward<Flex, 3> for BatchNormOp {
+    type State = BatchNormState;
+
+    fn backward(self, ops: Ops<BatchNormState, 3>, grads: &mut Gradients, _: &mut Checkpointer) {
+        let [node_x, node_g, node_b] = ops.parents;
+        let s = ops.state;
+        let gy = to_vec(plain::<4>(&grads.consume::<Flex>(&ops.node)));
+        let gy = match &s.y {
+            Some(y) => hb::relu_mask(gy, &view(y)),
+            None => gy,
+        };
+        let dims = dims4(&s.x);
+        let (dx, dgamma, dbeta) = hb::batch_norm_train_backward(&view(&s.x), dims, &view(&s.gamma), &s.stats, &gy);
+        let c = dims[1];
+        if let Some(node) = node_x {
+            grads.register::<Flex>(node.id, flex_from(dx, dims.to_vec()));
+        }
+        if let Some(node) = node_g {
+            grads.register::<Flex>(node.id, flex_from(dgamma, vec![c]));
+        }
+        if let Some(node) = node_b {
+            grads.register::<Flex>(node.id, flex_from(dbeta, vec![c]));
+        }
+    }
+}
+
+/// A batch norm layer in training (batch statistics, running statistics updated as Burn's
+/// `BatchNorm` updates them), then ReLU on request; differentiable in `x`, `γ` and `β`.
+pub fn batch_norm(norm: &BatchNorm, x: Tensor<4>, relu: bool) -> Tensor<4> {
+    let device = x.device();
+    let dims = x.dims();
+    let (x, gamma, beta) = (unwrap(x), unwrap(norm.gamma.val()), unwrap(norm.beta.val()));
+    let (xp, gp) = (x.primitive().clone(), gamma.primitive().clone());
+    let (y, stats) = hb::batch_norm_train(&view(&xp), dims, &view(&gp), &view(beta.primitive()), norm.epsilon, relu);
+    let y = flex_from(y, dims.to_vec());
+
+    let m = norm.momentum;
+    let blend = |running: Tensor<1>, batch: &[f32]| {
+        let batch = Tensor::<1>::from_data(TensorData::new(batch.to_vec(), [dims[1]]), &device);
+        running.to_device(&device).mul_scalar(1.0 - m).add(batch.mul_scalar(m)).detach()
+    };
+    norm.running_mean.update(blend(norm.running_mean.value_sync(), &stats.mean));
+    norm.running_var.update(blend(norm.running_var.value_sync(), &stats.var));
+
+    let out = match BatchNormOp.prepare::<NoCheckpointing>([x.node(), gamma.node(), beta.node()]).compute_bound().stateful() {
+        OpsKind::Tracked(prep) => {
+            let state = BatchNormState { x: xp, gamma: gp, stats, y: relu.then(|| y.clone()) };
             prep.finish(state, y)
         }
         OpsKind::UnTracked(prep) => prep.finish(y),

@@ -1,19 +1,18 @@
-//! Host-memory kernels for the backward pass of the convolutions (training on the CPU): the same
-//! column matrices as the forward (`host::Geom`), read back into gradients by the backend's GEMM.
+//! Host-memory kernels for training on the CPU: the backward of the convolutions, and batch
+//! normalisation with batch statistics, forward and backward.
 //!
-//! For `y = conv(x, w) + b` with columns `C` of `x` (one row per (tap, channel), then a row of
-//! ones) and `wm [co, rows]` the weight in that order with the bias last:
-//! `∂wm = Σ_images ∂y · Cᵀ` (its last column is `∂b`) and `∂x = col2im(wmᵀ · ∂y)`.
-//! A transposed conv is the adjoint of a conv, so its input gradient is a plain conv of `∂y`
-//! (the forward's host path) and its weight gradient `x · C(∂y)ᵀ`.
-//!
-//! Images run in parallel on the thread pool; within an image, bands of output rows bound the
-//! column matrix (`BAND_FLOATS`) so the GEMMs' inner dimension stays long.
+//! The convolutions' gradients come from column matrices (`host::Geom`) and the backend's GEMM.
+//! For `y = conv(x, w) + b`, stride 1 with no more output than input channels (most layers),
+//! the columns `G` of `∂y` for the adjoint conv give both `∂x = W̃ · G` and `∂W̃ = G · xᵀ`;
+//! otherwise the columns `C` of `x` give `∂w = ∂y · Cᵀ` and `∂x = col2im(wᵀ · ∂y)`. A transposed
+//! conv is differentiated through the conv its forward runs (sub-pixel, or flipped at stride 1).
+//! Images run in parallel on the thread pool; within an image, bands of rows bound the column
+//! matrix (`BAND_FLOATS`) while keeping the GEMMs' inner dimension long.
 
-use burn::tensor::{Device, Tensor};
+use burn::tensor::{Device, Tensor, TensorData};
 use rayon::prelude::*;
 
-use super::host::{tensor, values, Geom};
+use super::host::{slice, tensor, values, Geom};
 
 /// Columns per band, at most: 32 MiB, so a band of the densest layer (HGG-CNN's last dense layer,
 /// 10,873 rows at 25×25) is one image.
@@ -23,24 +22,20 @@ fn device() -> Device {
     Device::flex()
 }
 
-/// `a [m, k] · b [n, k]ᵀ` as a row-major `[m, n]`.
-fn matmul_nt(a: Vec<f32>, m: usize, b: Vec<f32>, n: usize, k: usize) -> Vec<f32> {
-    let d = device();
-    let a: Tensor<2> = tensor(a, [m, k], &d);
-    let b: Tensor<2> = tensor(b, [n, k], &d);
-    values(a.matmul(b.transpose())).try_into_vec::<f32>().expect("f32")
+/// A row-major `[rows, cols]` matrix on the CPU backend (no copy).
+fn mat(v: Vec<f32>, rows: usize, cols: usize) -> Tensor<2> {
+    tensor(v, [rows, cols], &device())
 }
 
-/// `a [m, k] · b [k, n]` as a row-major `[m, n]`.
-fn matmul_nn(a: &Tensor<2>, b: Vec<f32>, k: usize, n: usize) -> Vec<f32> {
-    let b: Tensor<2> = tensor(b, [k, n], &device());
-    values(a.clone().matmul(b)).try_into_vec::<f32>().expect("f32")
+/// `a · b`, row-major (the GEMM reads transposed views in place).
+fn mul(a: &Tensor<2>, b: &Tensor<2>) -> TensorData {
+    values(a.clone().matmul(b.clone()))
 }
 
-/// `a [k, m]ᵀ · b [k, n]` as a row-major `[m, n]`.
-fn matmul_tn(a: &Tensor<2>, b: Vec<f32>, k: usize, n: usize) -> Vec<f32> {
-    let b: Tensor<2> = tensor(b, [k, n], &device());
-    values(a.clone().transpose().matmul(b)).try_into_vec::<f32>().expect("f32")
+/// `acc += a · b`.
+fn add_mul(acc: &mut [f32], a: &Tensor<2>, b: &Tensor<2>) {
+    let p = mul(a, b);
+    acc.iter_mut().zip(slice(&p)).for_each(|(s, v)| *s += *v);
 }
 
 impl Geom {
@@ -198,16 +193,15 @@ fn conv2d_backward_adjoint(
                 let mut cols = vec![0.0f32; ga.rows() * len];
                 ga.fill_cols(gb, r0, r1, &mut cols);
                 cols.truncate(kr * len);
+                let cols = mat(cols, kr, len);
                 if let (Some(dx), Some(wa)) = (dx.as_mut(), wa.as_ref()) {
-                    let part = matmul_nn(wa, cols.clone(), kr, len);
-                    for (c, src) in part.chunks_exact(len).enumerate() {
+                    let part = mul(wa, &cols);
+                    for (c, src) in slice(&part).chunks_exact(len).enumerate() {
                         dx[c * h * wd + r0 * wd..][..len].copy_from_slice(src);
                     }
                 }
-                let xband = rows_of(xb, ci, h, wd, r0, r1);
-                for (a, v) in dwa.iter_mut().zip(matmul_nt(cols, kr, xband, ci, len)) {
-                    *a += v;
-                }
+                let xband = mat(rows_of(xb, ci, h, wd, r0, r1), ci, len);
+                add_mul(&mut dwa, &cols, &xband.transpose());
             }
             (dwa, dx)
         })
@@ -264,14 +258,12 @@ fn conv2d_backward_columns(
                 let mut cols = vec![0.0f32; rows * len];
                 g.fill_cols(xb, r0, r1, &mut cols);
                 cols.truncate((rows - 1) * len);
-                let gband = rows_of(gb, co, g.oh, g.ow, r0, r1);
+                let gband = mat(rows_of(gb, co, g.oh, g.ow, r0, r1), co, len);
                 if let (Some(dx), Some(wm)) = (dx.as_mut(), wm.as_ref()) {
-                    let dcols = matmul_tn(wm, gband.clone(), co, len);
-                    g.scatter_cols(&dcols, r0, r1, dx);
+                    let dcols = mul(&wm.clone().transpose(), &gband);
+                    g.scatter_cols(slice(&dcols), r0, r1, dx);
                 }
-                for (a, v) in dwm.iter_mut().zip(matmul_nt(gband, co, cols, rows - 1, len)) {
-                    *a += v;
-                }
+                add_mul(&mut dwm, &gband, &mat(cols, rows - 1, len).transpose());
             }
             (dwm, dx)
         })
@@ -392,4 +384,80 @@ pub fn relu_mask(mut gy: Vec<f32>, y: &[f32]) -> Vec<f32> {
 /// The values of a tensor as a `Vec` (no copy when contiguous and unshared).
 pub fn to_vec<const D: usize>(t: Tensor<D>) -> Vec<f32> {
     values(t).try_into_vec::<f32>().unwrap_or_else(|_| panic!("the nets compute in f32"))
+}
+
+/// Batch statistics of `x [n, c, h, w]` per channel, as `BatchNorm` in training computes them.
+#[derive(Clone, Debug)]
+pub struct BatchStats {
+    pub mean: Vec<f32>,
+    /// Biased (divided by the sample count), the variance Burn's running statistics take.
+    pub var: Vec<f32>,
+    pub inv_std: Vec<f32>,
+}
+
+/// `y = (x − mean)·inv_std·γ + β` with the batch's statistics, then ReLU on request.
+pub fn batch_norm_train(x: &[f32], dims: [usize; 4], gamma: &[f32], beta: &[f32], eps: f64, relu: bool) -> (Vec<f32>, BatchStats) {
+    let [n, c, h, w] = dims;
+    let plane = h * w;
+    let count = (n * plane) as f64;
+    let stats: Vec<(f32, f32)> = (0..c)
+        .into_par_iter()
+        .map(|ch| {
+            let planes = || (0..n).map(|b| &x[(b * c + ch) * plane..][..plane]);
+            let mean = planes().map(|p| p.iter().map(|&v| v as f64).sum::<f64>()).sum::<f64>() / count;
+            let var = planes().map(|p| p.iter().map(|&v| (v as f64 - mean).powi(2)).sum::<f64>()).sum::<f64>() / count;
+            (mean as f32, var as f32)
+        })
+        .collect();
+    let mean: Vec<f32> = stats.iter().map(|s| s.0).collect();
+    let var: Vec<f32> = stats.iter().map(|s| s.1).collect();
+    let inv_std: Vec<f32> = var.iter().map(|&v| (1.0 / (v as f64 + eps).sqrt()) as f32).collect();
+    let mut y = vec![0.0f32; x.len()];
+    y.par_chunks_mut(plane).zip(x.par_chunks(plane)).enumerate().for_each(|(bc, (yp, xp))| {
+        let ch = bc % c;
+        let (scale, shift) = (inv_std[ch] * gamma[ch], beta[ch] - mean[ch] * inv_std[ch] * gamma[ch]);
+        for (o, &v) in yp.iter_mut().zip(xp) {
+            let t = v * scale + shift;
+            *o = if relu { t.max(0.0) } else { t };
+        }
+    });
+    (y, BatchStats { mean, var, inv_std })
+}
+
+/// Gradients of [`batch_norm_train`] (before its ReLU: mask `gy` first) with respect to `x`,
+/// `γ` and `β`.
+pub fn batch_norm_train_backward(
+    x: &[f32],
+    dims: [usize; 4],
+    gamma: &[f32],
+    stats: &BatchStats,
+    gy: &[f32],
+) -> (Vec<f32>, Vec<f32>, Vec<f32>) {
+    let [n, c, h, w] = dims;
+    let plane = h * w;
+    let count = (n * plane) as f64;
+    let sums: Vec<(f64, f64)> = (0..c)
+        .into_par_iter()
+        .map(|ch| {
+            let (m, s) = (stats.mean[ch], stats.inv_std[ch]);
+            (0..n).fold((0.0, 0.0), |(sg, sgx), b| {
+                let (xp, gp) = (&x[(b * c + ch) * plane..][..plane], &gy[(b * c + ch) * plane..][..plane]);
+                let (a, bx) = xp.iter().zip(gp).fold((0.0f64, 0.0f64), |(a, bx), (&v, &g)| (a + g as f64, bx + (g * (v - m) * s) as f64));
+                (sg + a, sgx + bx)
+            })
+        })
+        .collect();
+    let dbeta: Vec<f32> = sums.iter().map(|s| s.0 as f32).collect();
+    let dgamma: Vec<f32> = sums.iter().map(|s| s.1 as f32).collect();
+    let mut dx = vec![0.0f32; x.len()];
+    dx.par_chunks_mut(plane).enumerate().for_each(|(bc, dp)| {
+        let ch = bc % c;
+        let (m, s, gm) = (stats.mean[ch], stats.inv_std[ch], gamma[ch]);
+        let (mg, mgx) = ((sums[ch].0 / count) as f32, (sums[ch].1 / count) as f32);
+        let (xp, gp) = (&x[bc * plane..][..plane], &gy[bc * plane..][..plane]);
+        for ((d, &v), &g) in dp.iter_mut().zip(xp).zip(gp) {
+            *d = gm * s * (g - mg - (v - m) * s * mgx);
+        }
+    });
+    (dx, dgamma, dbeta)
 }

@@ -1,6 +1,6 @@
 //! Splits one training step (batch 8, 300×300) into forward, backward and Adam, in process CPU ms.
-//! `cargo run --release --example profile_train -- ggcnn [stock|burn-ops]` (default: the custom
-//! autodiff ops of `nets/trainable.rs`)
+//! `cargo run --release --example profile_train -- ggcnn [stock|burn-ops|fast] [THREADS]` (default:
+//! `fast`, the custom autodiff ops of `nets/trainable.rs`, on one thread)
 use burn::optim::{AdamConfig, GradientsParams};
 use burn::tensor::{Device, Distribution, Tensor};
 use graspsim::nets::{registry, train, Kernels};
@@ -20,7 +20,8 @@ fn main() {
     };
     graspsim::os::allocator::keep_freed_memory(); // as `sim train` does
     let d = Device::flex().autodiff();
-    let pool = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap();
+    let threads = std::env::args().nth(3).and_then(|t| t.parse().ok()).unwrap_or(1);
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
     pool.install(|| kernels.run(|| {
         let mut model = registry::build(&name, &d, 0).unwrap().model;
         let x = Tensor::<4>::random([8, 1, 300, 300], Distribution::Default, &d);

@@ -180,33 +180,28 @@ fn conv2d_backward_adjoint(
     });
     let (img, out) = (ci * h * wd, co * oh * ow);
     let band = ga.band();
-    let per_image: Vec<(Vec<f32>, Option<Vec<f32>>)> = (0..n)
-        .into_par_iter()
-        .map(|b| {
-            let xb = &x[b * img..][..img];
-            let gb = &gy[b * out..][..out];
-            let mut dwa = vec![0.0f32; kr * ci];
-            let mut dx = need_x.then(|| vec![0.0f32; img]);
-            for r0 in (0..h).step_by(band) {
-                let r1 = (r0 + band).min(h);
-                let len = (r1 - r0) * wd;
-                let mut cols = vec![0.0f32; ga.rows() * len];
-                ga.fill_cols(gb, r0, r1, &mut cols);
-                cols.truncate(kr * len);
-                let cols = mat(cols, kr, len);
-                if let (Some(dx), Some(wa)) = (dx.as_mut(), wa.as_ref()) {
-                    let part = mul(wa, &cols);
-                    for (c, src) in slice(&part).chunks_exact(len).enumerate() {
-                        dx[c * h * wd + r0 * wd..][..len].copy_from_slice(src);
-                    }
+    let (dwa, dx) = per_image(n, img, kr * ci, need_x, |b, mut dx| {
+        let xb = &x[b * img..][..img];
+        let gb = &gy[b * out..][..out];
+        let mut dwa = vec![0.0f32; kr * ci];
+        for r0 in (0..h).step_by(band) {
+            let r1 = (r0 + band).min(h);
+            let len = (r1 - r0) * wd;
+            let mut cols = vec![0.0f32; ga.rows() * len];
+            ga.fill_cols(gb, r0, r1, &mut cols);
+            cols.truncate(kr * len);
+            let cols = mat(cols, kr, len);
+            if let (Some(dx), Some(wa)) = (dx.as_deref_mut(), wa.as_ref()) {
+                let part = mul(wa, &cols);
+                for (c, src) in slice(&part).chunks_exact(len).enumerate() {
+                    dx[c * h * wd + r0 * wd..][..len].copy_from_slice(src);
                 }
-                let xband = mat(rows_of(xb, ci, h, wd, r0, r1), ci, len);
-                add_mul(&mut dwa, &cols, &xband.transpose());
             }
-            (dwa, dx)
-        })
-        .collect();
-    let (dwa, dx) = gather(per_image, kr * ci, n, img, need_x);
+            let xband = mat(rows_of(xb, ci, h, wd, r0, r1), ci, len);
+            add_mul(&mut dwa, &cols, &xband.transpose());
+        }
+        dwa
+    });
     let mut dw = vec![0.0f32; co * ci * taps];
     for o in 0..co {
         for c in 0..ci {
@@ -245,30 +240,25 @@ fn conv2d_backward_columns(
         tensor(v, [co, taps * ci], &device())
     });
     let band = g.band();
-    let per_image: Vec<(Vec<f32>, Option<Vec<f32>>)> = (0..n)
-        .into_par_iter()
-        .map(|b| {
-            let xb = &x[b * img..][..img];
-            let gb = &gy[b * out..][..out];
-            let mut dwm = vec![0.0f32; co * (rows - 1)];
-            let mut dx = need_x.then(|| vec![0.0f32; img]);
-            for r0 in (0..g.oh).step_by(band) {
-                let r1 = (r0 + band).min(g.oh);
-                let len = (r1 - r0) * g.ow;
-                let mut cols = vec![0.0f32; rows * len];
-                g.fill_cols(xb, r0, r1, &mut cols);
-                cols.truncate((rows - 1) * len);
-                let gband = mat(rows_of(gb, co, g.oh, g.ow, r0, r1), co, len);
-                if let (Some(dx), Some(wm)) = (dx.as_mut(), wm.as_ref()) {
-                    let dcols = mul(&wm.clone().transpose(), &gband);
-                    g.scatter_cols(slice(&dcols), r0, r1, dx);
-                }
-                add_mul(&mut dwm, &gband, &mat(cols, rows - 1, len).transpose());
+    let (dwm, dx) = per_image(n, img, co * (rows - 1), need_x, |b, mut dx| {
+        let xb = &x[b * img..][..img];
+        let gb = &gy[b * out..][..out];
+        let mut dwm = vec![0.0f32; co * (rows - 1)];
+        for r0 in (0..g.oh).step_by(band) {
+            let r1 = (r0 + band).min(g.oh);
+            let len = (r1 - r0) * g.ow;
+            let mut cols = vec![0.0f32; rows * len];
+            g.fill_cols(xb, r0, r1, &mut cols);
+            cols.truncate((rows - 1) * len);
+            let gband = mat(rows_of(gb, co, g.oh, g.ow, r0, r1), co, len);
+            if let (Some(dx), Some(wm)) = (dx.as_deref_mut(), wm.as_ref()) {
+                let dcols = mul(&wm.clone().transpose(), &gband);
+                g.scatter_cols(slice(&dcols), r0, r1, dx);
             }
-            (dwm, dx)
-        })
-        .collect();
-    let (dwm, dx) = gather(per_image, co * (rows - 1), n, img, need_x);
+            add_mul(&mut dwm, &gband, &mat(cols, rows - 1, len).transpose());
+        }
+        dwm
+    });
     let mut dw = vec![0.0f32; co * ci * taps];
     for o in 0..co {
         for c in 0..ci {
@@ -280,21 +270,25 @@ fn conv2d_backward_columns(
     (dw, dx)
 }
 
-/// Sums the images' weight-gradient parts and places their input gradients.
-fn gather(
-    parts: Vec<(Vec<f32>, Option<Vec<f32>>)>,
-    wlen: usize,
+/// Runs `job(image, ∂x of that image)` for every image on the thread pool, each writing its input
+/// gradient (when asked for, zeroed) in place and returning its part of the weight gradient
+/// (`wlen` long); the parts are summed in image order, so the result does not depend on the
+/// number of threads.
+fn per_image(
     n: usize,
     img: usize,
+    wlen: usize,
     need_x: bool,
+    job: impl Fn(usize, Option<&mut [f32]>) -> Vec<f32> + Sync,
 ) -> (Vec<f32>, Option<Vec<f32>>) {
-    let mut dw = vec![0.0f32; wlen];
     let mut dx = need_x.then(|| vec![0.0f32; n * img]);
-    for (b, (part, pdx)) in parts.into_iter().enumerate() {
+    let parts: Vec<Vec<f32>> = match dx.as_mut() {
+        Some(dx) => dx.par_chunks_mut(img).enumerate().map(|(b, d)| job(b, Some(d))).collect(),
+        None => (0..n).into_par_iter().map(|b| job(b, None)).collect(),
+    };
+    let mut dw = vec![0.0f32; wlen];
+    for part in parts {
         dw.iter_mut().zip(part).for_each(|(a, v)| *a += v);
-        if let (Some(dx), Some(p)) = (dx.as_mut(), pdx) {
-            dx[b * img..][..img].copy_from_slice(&p);
-        }
     }
     (dw, dx)
 }
@@ -404,9 +398,10 @@ pub fn batch_norm_train(x: &[f32], dims: [usize; 4], gamma: &[f32], beta: &[f32]
         .into_par_iter()
         .map(|ch| {
             let planes = || (0..n).map(|b| &x[(b * c + ch) * plane..][..plane]);
-            let mean = planes().map(|p| p.iter().map(|&v| v as f64).sum::<f64>()).sum::<f64>() / count;
-            let var = planes().map(|p| p.iter().map(|&v| (v as f64 - mean).powi(2)).sum::<f64>()).sum::<f64>() / count;
-            (mean as f32, var as f32)
+            let mean = planes().map(|p| lane_sum(p, |v| v)).sum::<f64>() / count;
+            let m = mean as f32;
+            let var = planes().map(|p| lane_sum(p, |v| (v - m) * (v - m))).sum::<f64>() / count;
+            (m, var as f32)
         })
         .collect();
     let mean: Vec<f32> = stats.iter().map(|s| s.0).collect();
@@ -422,6 +417,33 @@ pub fn batch_norm_train(x: &[f32], dims: [usize; 4], gamma: &[f32], beta: &[f32]
         }
     });
     (y, BatchStats { mean, var, inv_std })
+}
+
+/// `Σ f(v)` in f64, in eight independent lanes, which the compiler vectorises (a single running
+/// sum it may not reorder).
+fn lane_sum(v: &[f32], f: impl Fn(f32) -> f32) -> f64 {
+    let mut acc = [0.0f64; 8];
+    let chunks = v.chunks_exact(8);
+    let tail: f64 = chunks.remainder().iter().map(|&x| f(x) as f64).sum();
+    for c in chunks {
+        for (a, &x) in acc.iter_mut().zip(c) {
+            *a += f(x) as f64;
+        }
+    }
+    acc.iter().sum::<f64>() + tail
+}
+
+/// `Σ f(a, b)` over two slices, as [`lane_sum`].
+fn lane_dot(a: &[f32], b: &[f32], f: impl Fn(f32, f32) -> f32) -> f64 {
+    let mut acc = [0.0f64; 8];
+    let (ca, cb) = (a.chunks_exact(8), b.chunks_exact(8));
+    let tail: f64 = ca.remainder().iter().zip(cb.remainder()).map(|(&x, &y)| f(x, y) as f64).sum();
+    for (x, y) in ca.zip(cb) {
+        for i in 0..8 {
+            acc[i] += f(x[i], y[i]) as f64;
+        }
+    }
+    acc.iter().sum::<f64>() + tail
 }
 
 /// Gradients of [`batch_norm_train`] (before its ReLU: mask `gy` first) with respect to `x`,
@@ -442,8 +464,7 @@ pub fn batch_norm_train_backward(
             let (m, s) = (stats.mean[ch], stats.inv_std[ch]);
             (0..n).fold((0.0, 0.0), |(sg, sgx), b| {
                 let (xp, gp) = (&x[(b * c + ch) * plane..][..plane], &gy[(b * c + ch) * plane..][..plane]);
-                let (a, bx) = xp.iter().zip(gp).fold((0.0f64, 0.0f64), |(a, bx), (&v, &g)| (a + g as f64, bx + (g * (v - m) * s) as f64));
-                (sg + a, sgx + bx)
+                (sg + lane_sum(gp, |g| g), sgx + lane_dot(xp, gp, |v, g| g * (v - m)) * s as f64)
             })
         })
         .collect();

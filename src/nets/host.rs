@@ -57,9 +57,10 @@ impl Geom {
         self.k[0] * self.k[1] * self.c + 1
     }
 
-    /// Fills `cols` (`[rows, (r1 − r0)·ow]`, zeroed) with the columns of output rows `r0..r1`
-    /// of one image `x [c, h, w]`.
-    pub fn fill_cols(&self, x: &[f32], r0: usize, r1: usize, cols: &mut [f32]) {
+    /// Every run of the columns of output rows `r0..r1` (`[rows, (r1 − r0)·ow]`) that reads inside
+    /// one image `x [c, h, w]`: `f(col, src, n)` says that columns `col..col + n` (flat) read
+    /// `x[src + t·stride]` for `t < n`. Everything else reads padding.
+    pub fn for_each_run(&self, r0: usize, r1: usize, mut f: impl FnMut(usize, usize, usize)) {
         let Geom { c, h, w, k: [kh, kw], stride, pad, dil, ow, .. } = *self;
         let len = (r1 - r0) * ow;
         for i in 0..kh {
@@ -71,28 +72,35 @@ impl Geom {
                 if c_lo >= c_hi {
                     continue;
                 }
-                let s0 = (c_lo * stride) as isize + off;
+                let s0 = ((c_lo * stride) as isize + off) as usize;
                 for ch in 0..c {
-                    let row = &mut cols[((i * kw + j) * c + ch) * len..][..len];
-                    let plane = &x[ch * h * w..(ch + 1) * h * w];
+                    let row = ((i * kw + j) * c + ch) * len;
                     for r in r0..r1 {
                         let sr = (r * stride + i * dil) as isize - pad[0].0 as isize;
-                        if sr < 0 || sr >= h as isize {
-                            continue;
-                        }
-                        let src = &plane[sr as usize * w..(sr as usize + 1) * w];
-                        let dst = &mut row[(r - r0) * ow + c_lo..(r - r0) * ow + c_hi];
-                        if stride == 1 {
-                            dst.copy_from_slice(&src[s0 as usize..s0 as usize + dst.len()]);
-                        } else {
-                            for (d, s) in dst.iter_mut().zip(src[s0 as usize..].iter().step_by(stride)) {
-                                *d = *s;
-                            }
+                        if sr >= 0 && sr < h as isize {
+                            f(row + (r - r0) * ow + c_lo, ch * h * w + sr as usize * w + s0, c_hi - c_lo);
                         }
                     }
                 }
             }
         }
+    }
+
+    /// Fills `cols` (`[rows, (r1 − r0)·ow]`, zeroed) with the columns of output rows `r0..r1`
+    /// of one image `x [c, h, w]`.
+    pub fn fill_cols(&self, x: &[f32], r0: usize, r1: usize, cols: &mut [f32]) {
+        let stride = self.stride;
+        self.for_each_run(r0, r1, |col, src, n| {
+            let dst = &mut cols[col..col + n];
+            if stride == 1 {
+                dst.copy_from_slice(&x[src..src + n]);
+            } else {
+                for (d, s) in dst.iter_mut().zip(x[src..].iter().step_by(stride)) {
+                    *d = *s;
+                }
+            }
+        });
+        let len = (r1 - r0) * self.ow;
         cols[(self.rows() - 1) * len..][..len].fill(1.0);
     }
 }

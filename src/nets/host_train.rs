@@ -42,40 +42,15 @@ impl Geom {
     /// The adjoint of [`Geom::fill_cols`] without its row of ones: adds the columns `cols`
     /// (`[rows − 1, (r1 − r0)·ow]`) of output rows `r0..r1` back onto the image `x [c, h, w]`.
     pub fn scatter_cols(&self, cols: &[f32], r0: usize, r1: usize, x: &mut [f32]) {
-        let Geom { c, h, w, k: [kh, kw], stride, pad, dil, ow, .. } = *self;
-        let len = (r1 - r0) * ow;
-        for i in 0..kh {
-            for j in 0..kw {
-                let off = (j * dil) as isize - pad[1].0 as isize;
-                let c_lo = if off >= 0 { 0 } else { ((-off) as usize).div_ceil(stride) };
-                let c_hi = if w as isize > off { ((w as isize - off) as usize).div_ceil(stride).min(ow) } else { 0 };
-                if c_lo >= c_hi {
-                    continue;
-                }
-                let s0 = ((c_lo * stride) as isize + off) as usize;
-                for ch in 0..c {
-                    let row = &cols[((i * kw + j) * c + ch) * len..][..len];
-                    let plane = &mut x[ch * h * w..(ch + 1) * h * w];
-                    for r in r0..r1 {
-                        let sr = (r * stride + i * dil) as isize - pad[0].0 as isize;
-                        if sr < 0 || sr >= h as isize {
-                            continue;
-                        }
-                        let dst = &mut plane[sr as usize * w..(sr as usize + 1) * w];
-                        let src = &row[(r - r0) * ow + c_lo..(r - r0) * ow + c_hi];
-                        if stride == 1 {
-                            for (d, v) in dst[s0..s0 + src.len()].iter_mut().zip(src) {
-                                *d += *v;
-                            }
-                        } else {
-                            for (d, v) in dst[s0..].iter_mut().step_by(stride).zip(src) {
-                                *d += *v;
-                            }
-                        }
-                    }
-                }
+        let stride = self.stride;
+        self.for_each_run(r0, r1, |col, dst, n| {
+            let src = &cols[col..col + n];
+            if stride == 1 {
+                x[dst..dst + n].iter_mut().zip(src).for_each(|(d, v)| *d += *v);
+            } else {
+                x[dst..].iter_mut().step_by(stride).zip(src).for_each(|(d, v)| *d += *v);
             }
-        }
+        });
     }
 
     fn band(&self) -> usize {

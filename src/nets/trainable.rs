@@ -13,6 +13,7 @@ use burn::backend::autodiff::checkpoint::base::Checkpointer;
 use burn::backend::autodiff::checkpoint::strategy::NoCheckpointing;
 use burn::backend::autodiff::grads::Gradients;
 use burn::backend::autodiff::ops::{Backward, Ops, OpsKind};
+use burn::backend::autodiff::NodeId;
 use burn::backend::flex::FlexTensor;
 use burn::backend::{Autodiff, Flex};
 use burn::nn::BatchNorm;
@@ -59,6 +60,25 @@ fn dims4(p: &FlexTensor) -> [usize; 4] {
     [s[0], s[1], s[2], s[3]]
 }
 
+/// `∂y` of an op's output, through the ReLU that ended the op when it kept that output.
+fn output_grad<S>(ops: &Ops<S, 3>, grads: &mut Gradients, relu_output: Option<&FlexTensor>) -> Vec<f32> {
+    let gy = to_vec(plain::<4>(&grads.consume::<Flex>(&ops.node)));
+    match relu_output {
+        Some(y) => hb::relu_mask(gy, &view(y)),
+        None => gy,
+    }
+}
+
+/// Registers the gradients `(values, shape)` of an op's three inputs, for those that need one
+/// (`id` reads a parent's node id).
+fn register<P>(grads: &mut Gradients, parents: [Option<P>; 3], id: impl Fn(&P) -> NodeId, values: [Option<(Vec<f32>, Vec<usize>)>; 3]) {
+    for (parent, value) in parents.into_iter().zip(values) {
+        if let (Some(p), Some((v, shape))) = (parent, value) {
+            grads.register::<Flex>(id(&p), flex_from(v, shape));
+        }
+    }
+}
+
 /// The inference host path on plain Flex tensors.
 fn host<R>(f: impl FnOnce() -> R) -> R {
     Kernels::Fast.run(f)
@@ -82,26 +102,12 @@ impl Backward<Flex, 3> for ConvOp {
     type State = ConvState;
 
     fn backward(self, ops: Ops<ConvState, 3>, grads: &mut Gradients, _: &mut Checkpointer) {
-        let [node_x, node_w, node_b] = ops.parents;
-        let s = ops.state;
-        let gy = to_vec(plain::<4>(&grads.consume::<Flex>(&ops.node)));
-        let gy = match &s.y {
-            Some(y) => hb::relu_mask(gy, &view(y)),
-            None => gy,
-        };
-        let dims = dims4(&s.x);
-        let wd = dims4(&s.w);
-        let (x, w) = (view(&s.x), view(&s.w));
-        let g = hb::conv2d_backward(&x, dims, &w, [wd[2], wd[3]], s.stride, s.pad, s.dil, &gy, wd[0], node_x.is_some());
-        if let (Some(node), Some(dx)) = (node_x, g.x) {
-            grads.register::<Flex>(node.id, flex_from(dx, dims.to_vec()));
-        }
-        if let Some(node) = node_w {
-            grads.register::<Flex>(node.id, flex_from(g.w, wd.to_vec()));
-        }
-        if let Some(node) = node_b {
-            grads.register::<Flex>(node.id, flex_from(g.b, vec![wd[0]]));
-        }
+        let gy = output_grad(&ops, grads, ops.state.y.as_ref());
+        let s = &ops.state;
+        let (dims, wd) = (dims4(&s.x), dims4(&s.w));
+        let g = hb::conv2d_backward(&view(&s.x), dims, &view(&s.w), [wd[2], wd[3]], s.stride, s.pad, s.dil, &gy, wd[0], ops.parents[0].is_some());
+        let values = [g.x.map(|v| (v, dims.to_vec())), Some((g.w, wd.to_vec())), Some((g.b, vec![wd[0]]))];
+        register(grads, ops.parents, |p| p.id, values);
     }
 }
 
@@ -141,6 +147,8 @@ struct ConvTState {
     w: FlexTensor,
     y: Option<FlexTensor>,
     spec: ConvTSpec,
+    /// The output's size.
+    out: [usize; 2],
 }
 
 #[derive(Debug)]
@@ -150,29 +158,13 @@ impl Backward<Flex, 3> for ConvTOp {
     type State = ConvTState;
 
     fn backward(self, ops: Ops<ConvTState, 3>, grads: &mut Gradients, _: &mut Checkpointer) {
-        let [node_x, node_w, node_b] = ops.parents;
-        let s = ops.state;
-        let gy_t = plain::<4>(&grads.consume::<Flex>(&ops.node));
-        let gdims = gy_t.dims();
-        let gy = to_vec(gy_t);
-        let gy = match &s.y {
-            Some(y) => hb::relu_mask(gy, &view(y)),
-            None => gy,
-        };
-        let dims = dims4(&s.x);
-        let wd = dims4(&s.w);
-        let (x, w) = (view(&s.x), view(&s.w));
+        let gy = output_grad(&ops, grads, ops.state.y.as_ref());
+        let s = &ops.state;
+        let (dims, wd) = (dims4(&s.x), dims4(&s.w));
         let spec = [s.spec.stride, s.spec.padding, s.spec.output_padding];
-        let g = hb::conv_transpose2d_backward(&x, dims, &w, wd[1], wd[2], spec, &gy, [gdims[2], gdims[3]], node_x.is_some());
-        if let (Some(node), Some(dx)) = (node_x, g.x) {
-            grads.register::<Flex>(node.id, flex_from(dx, dims.to_vec()));
-        }
-        if let Some(node) = node_w {
-            grads.register::<Flex>(node.id, flex_from(g.w, wd.to_vec()));
-        }
-        if let Some(node) = node_b {
-            grads.register::<Flex>(node.id, flex_from(g.b, vec![wd[1]]));
-        }
+        let g = hb::conv_transpose2d_backward(&view(&s.x), dims, &view(&s.w), wd[1], wd[2], spec, &gy, s.out, ops.parents[0].is_some());
+        let values = [g.x.map(|v| (v, dims.to_vec())), Some((g.w, wd.to_vec())), Some((g.b, vec![wd[1]]))];
+        register(grads, ops.parents, |p| p.id, values);
     }
 }
 
@@ -183,7 +175,8 @@ pub fn conv_transpose2d(x: Tensor<4>, w: Tensor<4>, b: Tensor<1>, spec: ConvTSpe
     let y = flex(host(|| ops::conv_transpose2d(plain(&xp), plain(&wp), plain(&bp), spec)));
     let out = match ConvTOp.prepare::<NoCheckpointing>([x.node(), w.node(), b.node()]).compute_bound().stateful() {
         OpsKind::Tracked(prep) => {
-            let state = ConvTState { x: xp, w: wp, y: spec.relu.then(|| y.clone()), spec };
+            let d = dims4(&y);
+            let state = ConvTState { x: xp, w: wp, y: spec.relu.then(|| y.clone()), spec, out: [d[2], d[3]] };
             prep.finish(state, y)
         }
         OpsKind::UnTracked(prep) => prep.finish(y),
@@ -206,25 +199,12 @@ impl Backward<Flex, 3> for BatchNormOp {
     type State = BatchNormState;
 
     fn backward(self, ops: Ops<BatchNormState, 3>, grads: &mut Gradients, _: &mut Checkpointer) {
-        let [node_x, node_g, node_b] = ops.parents;
-        let s = ops.state;
-        let gy = to_vec(plain::<4>(&grads.consume::<Flex>(&ops.node)));
-        let gy = match &s.y {
-            Some(y) => hb::relu_mask(gy, &view(y)),
-            None => gy,
-        };
+        let gy = output_grad(&ops, grads, ops.state.y.as_ref());
+        let s = &ops.state;
         let dims = dims4(&s.x);
         let (dx, dgamma, dbeta) = hb::batch_norm_train_backward(&view(&s.x), dims, &view(&s.gamma), &s.stats, &gy);
-        let c = dims[1];
-        if let Some(node) = node_x {
-            grads.register::<Flex>(node.id, flex_from(dx, dims.to_vec()));
-        }
-        if let Some(node) = node_g {
-            grads.register::<Flex>(node.id, flex_from(dgamma, vec![c]));
-        }
-        if let Some(node) = node_b {
-            grads.register::<Flex>(node.id, flex_from(dbeta, vec![c]));
-        }
+        let c = vec![dims[1]];
+        register(grads, ops.parents, |p| p.id, [Some((dx, dims.to_vec())), Some((dgamma, c.clone())), Some((dbeta, c))]);
     }
 }
 

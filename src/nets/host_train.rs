@@ -14,8 +14,8 @@ use rayon::prelude::*;
 
 use super::host::{slice, tensor, values, Geom};
 
-/// Columns per band, at most: 32 MiB, so a band of the densest layer (HGG-CNN's last dense layer,
-/// 10,873 rows at 25×25) is one image.
+/// Columns per band, at most (32 MiB): HGG-CNN's 25×25 layers take one band per image, GG-CNN2's
+/// 300×300 ones two or three, and every band's GEMM still runs over thousands of pixels.
 const BAND_FLOATS: usize = 1 << 23;
 
 fn device() -> Device {

@@ -433,7 +433,7 @@ pub fn subpixel_index(cin: usize, cout: usize, k: usize, s: usize, t: usize) -> 
 /// of the stride this skips the crop copy after the pixel shuffle (the next layer reads only the
 /// valid part, see [`conv2d_shift_valid`]). Activation included.
 pub fn conv_transpose2d_loose(x: Tensor<4>, w: Tensor<4>, b: Tensor<1>, s: ConvTSpec) -> (Tensor<4>, [usize; 2]) {
-    if !(fast() && s.stride > 1 && s.padding % s.stride == 0) || trainable::enabled(&x.device()) {
+    if !(fast() && s.stride > 1 && s.padding.is_multiple_of(s.stride)) || trainable::enabled(&x.device()) {
         let y = conv_transpose2d(x, w, b, s);
         let [_, _, h, wd] = y.dims();
         return (y, [h, wd]);
@@ -474,7 +474,7 @@ pub fn conv_transpose2d_then_shift(
     let s = st.stride;
     // Inference only: in training, the backward of its s²·k² slices of one tensor would write
     // that many tensor-sized gradients.
-    if !(fast() && s > 1 && st.padding % s == 0) || x.device().is_autodiff() {
+    if !(fast() && s > 1 && st.padding.is_multiple_of(s)) || x.device().is_autodiff() {
         return None;
     }
     let [co, ct, kh, kw] = wh.dims();

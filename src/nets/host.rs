@@ -5,9 +5,9 @@
 //!
 //! Flex tensors move to and from host memory without a copy when they are contiguous and not
 //! shared (`into_data` / `from_data` hand the buffer over). These kernels run only where
-//! [`enabled`] says so: `Kernels::Fast`, on the non-autodiff Flex device. Training (autodiff) and
-//! wgpu keep the Burn-op formulations in `ops.rs`, and the tests compare the two
-//! (`tests/nets_ops.rs`, `tests/nets_fastpath.rs`).
+//! [`enabled`] says so: `Kernels::Fast`, on the non-autodiff Flex device; CPU training runs them
+//! as the forward of its custom autodiff ops (`trainable.rs`). wgpu keeps the Burn-op formulations
+//! in `ops.rs`, and the tests compare them all (`tests/nets_ops.rs`, `tests/nets_fastpath.rs`).
 
 use burn::tensor::{Device, Tensor, TensorData};
 use rayon::prelude::*;

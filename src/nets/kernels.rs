@@ -7,11 +7,13 @@ use std::cell::Cell;
 
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum Kernels {
-    /// Per layer the cheapest formulation (`ops::choose_path`), and on the CPU's Flex device
-    /// without autodiff the host-memory kernels of `host.rs` (CPU inference).
+    /// Per layer the cheapest formulation (`ops::choose_path`); on the CPU's Flex device the
+    /// host-memory kernels of `host.rs` (inference) and, with autodiff, the custom autodiff ops
+    /// of `trainable.rs` (training).
     #[default]
     Fast,
-    /// The same formulations as Burn ops on every device: what training and wgpu run.
+    /// The same formulations as Burn ops on every device, differentiated by Burn's autodiff:
+    /// what wgpu runs (and CPU training ran before `trainable.rs`).
     FastBurnOps,
     /// Burn's own `conv2d` / `conv_transpose2d`: the reference the others are tested against.
     Stock,

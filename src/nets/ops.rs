@@ -10,9 +10,11 @@
 //!   - shift GEMM (output-light layers, e.g. the heads): one GEMM for all taps, shifted sums;
 //!   - the backend's conv2d.
 //!
-//! Everything is Burn tensor ops, so autodiff (training) and every backend get the same paths;
-//! [`choose_path`] holds the measured rules. A net built with `Kernels::Stock` runs the stock
-//! path (equivalence tests, benchmarks).
+//! These are Burn tensor ops, so every backend and Burn's autodiff get the same paths;
+//! [`choose_path`] holds the measured rules. On the CPU, inference swaps the data movement for the
+//! host kernels of `host.rs`, and training (`Kernels::Fast` on the autodiff Flex device) runs each
+//! convolution and batch norm as one custom autodiff op (`trainable.rs`). A net built with
+//! `Kernels::Stock` runs the stock path (equivalence tests, benchmarks).
 
 use super::host;
 use super::trainable;

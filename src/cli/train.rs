@@ -95,12 +95,13 @@ impl Progress for Bars {
         }
         self.last_val = log.val_accuracy;
         eprintln!(
-            "epoch {}/{}: loss {:.4}, val IoU accuracy {}, {:.0} s, {:.1} samples/s",
+            "epoch {}/{}: loss {:.4}, val IoU accuracy {}, {:.0} s ({:.1} s making batches), {:.1} samples/s",
             log.epoch,
             self.epochs,
             log.loss,
             log.val_accuracy.map_or("-".into(), |v| format!("{:.1}%", 100.0 * v)),
             log.seconds,
+            log.data_seconds,
             log.samples_per_s
         );
     }

@@ -2,6 +2,7 @@
 use burn::tensor::{Device, Tensor, TensorData};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
+use rayon::prelude::*;
 
 use crate::dataset::augment::{augment, AugmentConfig};
 use crate::dataset::cornell::{Sample, SIDE};
@@ -19,14 +20,22 @@ pub fn sample_seed(seed: u64, epoch: usize, position: usize) -> u64 {
 pub fn make_batch(samples: &[&Sample], seeds: &[u64], input: Input, cfg: &AugmentConfig, device: &Device) -> (Tensor<4>, Tensor<4>) {
     let c = cfg.crop;
     let ch = input.channels();
+    // Samples in parallel (each seeded on its own), concatenated in order.
+    let parts: Vec<(Vec<f32>, Vec<f32>)> = samples
+        .par_iter()
+        .zip(seeds)
+        .map(|(s, &seed)| {
+            let mut rng = ChaCha8Rng::seed_from_u64(seed);
+            let colour = input.uses_rgb().then(|| rgb_planes(s.rgb.as_deref().expect("colour checked at load"), SIDE));
+            let a = augment(&s.depth, colour.as_deref(), SIDE, &s.rects, cfg, &mut rng);
+            (assemble(input, &a.depth, a.rgb.as_deref().unwrap_or(&[]), c), targets(&a.rects, c, c))
+        })
+        .collect();
     let mut x = Vec::with_capacity(samples.len() * ch * c * c);
     let mut t = Vec::with_capacity(samples.len() * 4 * c * c);
-    for (s, &seed) in samples.iter().zip(seeds) {
-        let mut rng = ChaCha8Rng::seed_from_u64(seed);
-        let colour = input.uses_rgb().then(|| rgb_planes(s.rgb.as_deref().expect("colour checked at load"), SIDE));
-        let a = augment(&s.depth, colour.as_deref(), SIDE, &s.rects, cfg, &mut rng);
-        x.extend(assemble(input, &a.depth, a.rgb.as_deref().unwrap_or(&[]), c));
-        t.extend(targets(&a.rects, c, c));
+    for (xs, ts) in parts {
+        x.extend(xs);
+        t.extend(ts);
     }
     let n = samples.len();
     (

@@ -17,6 +17,9 @@ pub struct EpochLog {
     pub val_accuracy: Option<f64>,
     pub seconds: f64,
     pub samples_per_s: f64,
+    /// Of `seconds`, the time spent making batches (loading, augmenting, pre-processing).
+    #[serde(default)]
+    pub data_seconds: f64,
 }
 
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]

@@ -159,11 +159,14 @@ pub fn train(spec: &TrainSpec, progress: &mut dyn Progress) -> Result<Outcome, T
         }
         progress.epoch_start(epoch, spec.epochs, steps);
         let mut sum = 0.0;
+        let mut data_s = 0.0;
         for step in 0..steps {
             let part = &order[step * spec.batch..(step + 1) * spec.batch];
             let samples: Vec<_> = part.iter().map(|&(k, i)| &sets[k].samples[i]).collect();
             let seeds: Vec<u64> = (0..part.len()).map(|j| sample_seed(spec.seed, epoch, step * spec.batch + j)).collect();
+            let t_data = Instant::now();
             let (x, t) = make_batch(&samples, &seeds, spec.input, &aug, &ad);
+            data_s += t_data.elapsed().as_secs_f64();
             let (model, value) = trainer.step_on(net.model, |m| objective(m, x, t, &spec.penalties));
             net.model = model;
             let value = value as f64;
@@ -183,6 +186,7 @@ pub fn train(spec: &TrainSpec, progress: &mut dyn Progress) -> Result<Outcome, T
             val_accuracy,
             seconds: t0.elapsed().as_secs_f64(),
             samples_per_s: (steps * spec.batch) as f64 / train_s.max(1e-9),
+            data_seconds: data_s,
         };
         progress.epoch_end(&log);
         state.history.push(log);

@@ -1,7 +1,9 @@
 //! Forward and training-step timings of every grasp net at 300×300 (median of N runs).
 //!
-//! `cargo bench --bench nets [-- [--backend cpu|wgpu] [--nets a,b] [--threads 1,2] [--stock] [--train] [--train-nets a,b] [--runs N]]`
-//! Plain std::time; no assertions. Thread counts run inside a dedicated rayon pool.
+//! `cargo bench --bench nets [-- [--backend cpu|wgpu] [--nets a,b] [--threads 1,2] [--stock] [--train] [--train-nets a,b] [--runs N] [--peer PEER.json]]`
+//! Plain std::time; no assertions. Thread counts run inside a dedicated rayon pool. `--peer`
+//! takes the medians `benches/peer_onnxruntime.py` wrote (`benches/compare_peer.sh` runs both)
+//! and adds our time over ONNX Runtime's for the same net and thread count.
 
 use std::time::Instant;
 
@@ -86,13 +88,20 @@ fn main() {
         eprintln!("error: {e}");
         std::process::exit(2)
     });
+    let peer: serde_json::Value = match arg(&args, "--peer") {
+        Some(p) => std::fs::read_to_string(&p).ok().and_then(|t| serde_json::from_str(&t).ok()).unwrap_or_else(|| {
+            eprintln!("error: {p}: not a readable peer results file (JSON)");
+            std::process::exit(2)
+        }),
+        None => serde_json::Value::Null,
+    };
     let bname = match backend {
         Backend::Cpu => "cpu (flex)",
         Backend::Wgpu => "wgpu",
     };
 
-    println!("| net | backend | path | threads | ms/forward (wall) | CPU ms/forward | GMAC | GFLOP/s (wall) |");
-    println!("|---|---|---|---|---|---|---|---|");
+    println!("| net | backend | path | threads | ms/forward (wall) | CPU ms/forward | GMAC | GFLOP/s (wall) | ONNX Runtime ms | ours / ORT |");
+    println!("|---|---|---|---|---|---|---|---|---|---|");
     for name in &nets {
         let net = registry::build(name, &d, 0).unwrap();
         let macs = net.model.macs(INPUT_SIZE, INPUT_SIZE) as f64;
@@ -101,8 +110,10 @@ fn main() {
             for &th in &threads {
                 let pool = rayon::ThreadPoolBuilder::new().num_threads(th).build().unwrap();
                 let (ms, cpu) = pool.install(|| kernels.run(|| time_forward(&net.model, &d, runs)));
+                let ort = peer[name.as_str()][th.to_string()].as_f64();
+                let (ort_ms, ratio) = ort.map_or(("-".into(), "-".into()), |o| (format!("{o:.1}"), format!("{:.2}", ms / o)));
                 println!(
-                    "| {name} | {bname} | {} | {th} | {ms:.1} | {cpu:.1} | {:.3} | {:.1} |",
+                    "| {name} | {bname} | {} | {th} | {ms:.1} | {cpu:.1} | {:.3} | {:.1} | {ort_ms} | {ratio} |",
                     if fast { "fast" } else { "stock" },
                     macs / 1e9,
                     2.0 * macs / (ms * 1e6)

@@ -132,8 +132,12 @@ fn a_smoke_run_reports_what_it_was_and_resumes() {
     assert_eq!(line["seed"], 500_000, "test seeds");
     let latency = &line["attempts"][0]["latency"];
     assert!(latency["step"]["count"].as_u64().unwrap() > 0 && latency["source"]["count"].as_u64().unwrap() > 0, "{latency}");
+    let count = |stage: &str| latency[stage]["count"].as_u64().unwrap_or_else(|| panic!("no stage {stage}: {latency}"));
+    // The net and the placement run on exactly the steps that ran the source; every step renders.
+    assert_eq!((count("net"), count("placement")), (count("source"), count("source")), "{latency}");
+    assert!(count("render") >= count("source") && count("control") > 0 && count("physics") > 0, "{latency}");
     let md = std::fs::read_to_string(dir.join("r/report.md")).unwrap();
-    for want in ["# Benchmark `standard`: test seeds", "**Smoke run:** at most 1 trials", "| commit |", "| sensor |", "| machine |", "| weights | oracle: none |", "| single-seen | oracle | "] {
+    for want in ["# Benchmark `standard`: test seeds", "**Smoke run:** at most 1 trials", "| commit |", "| sensor |", "| machine |", "| weights | oracle: none |", "| single-seen | oracle | ", "## Control step by stage"] {
         assert!(md.contains(want), "no '{want}' in {md}");
     }
     assert!(md.contains("`bin` | not run yet"), "{md}");

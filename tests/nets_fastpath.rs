@@ -80,8 +80,9 @@ fn every_net_trains_on_its_stock_gradients() {
         // f32 summed in a different order by each path. Measured worst, custom ops and Burn ops
         // alike: ≤ 1e-5 of a parameter's largest gradient for GG-CNN, GG-CNN2 and the two
         // single-block ablations; 1.5e-4 to 4.1e-3 through HGG-CNN's SE layer and 16 batch norms on
-        // a batch of two (hggcnn-nose the worst). A wrong gradient is off by its own size.
-        let tol = if name.starts_with("hggcnn") { 2e-2 } else { 1e-4 };
+        // a batch of two (hggcnn-nose the worst), 1.6e-4 through GR-ConvNet's 12 batch norms. A
+        // wrong gradient is off by its own size.
+        let tol = if name.starts_with("hggcnn") || name == "grconvnet" { 2e-2 } else { 1e-4 };
         // A fresh model per path (the same seed), so each path's running statistics can be
         // compared afterwards through an inference pass that reads them.
         let step = |k: Kernels| {

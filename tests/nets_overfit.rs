@@ -66,3 +66,8 @@ fn ggcnn2_overfits_one_sample() {
 fn shipped_hggcnn_overfits_one_sample() {
     overfit(registry::SHIPPED_HGGCNN);
 }
+
+#[test]
+fn grconvnet_overfits_one_sample() {
+    overfit("grconvnet");
+}

@@ -26,6 +26,15 @@ fn hggcnn_is_within_one_percent_of_the_paper() {
 }
 
 #[test]
+fn grconvnet_has_the_published_1900900_parameters_on_rgbd() {
+    let d = Device::flex();
+    let rgbd = graspsim::nets::registry::build_for("grconvnet", graspsim::nets::Input::Rgbd, &d, 0).unwrap();
+    assert_eq!(trainable_params(&rgbd.model), 1_900_900);
+    // Depth input: conv1 has 3·32·81 fewer weights.
+    assert_eq!(trainable_params(&build("grconvnet", &d, 0).unwrap().model), 1_900_900 - 3 * 32 * 81);
+}
+
+#[test]
 fn width_multiplier_shrinks_hggcnn() {
     let d = Device::flex();
     let full = trainable_params(&build("hggcnn", &d, 0).unwrap().model);
@@ -54,6 +63,11 @@ fn macs_at_300() {
     assert_eq!(g, 25_920_000 + 32_000_000 + 720_000 + 360_000 + 8_000_000 + 414_720_000 + 46_080_000);
     let g2 = registry::info("ggcnn2", &d).unwrap().macs;
     assert!((1_500_000_000..1_650_000_000).contains(&g2), "{g2}");
+    let gr = registry::info("grconvnet", &d).unwrap().macs;
+    // conv 233.3M + 737.3M + 737.3M, residual 10·829.4M, convT 737.3M + 747.1M + 7,514.8M, heads 46.1M
+    let res: u64 = 10 * 75 * 75 * 128 * 128 * 9;
+    let want = 233_280_000 + 737_280_000 + 737_280_000 + res + 737_280_000 + 151 * 151 * 64 * 32 * 16 + 301 * 301 * 32 * 32 * 81 + 46_080_000;
+    assert_eq!(gr, want);
 }
 
 #[test]

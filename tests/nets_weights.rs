@@ -20,7 +20,7 @@ fn input(d: &Device) -> Tensor<4> {
 #[test]
 fn round_trip_gives_identical_outputs() {
     let d = Device::flex();
-    for name in ["ggcnn", "ggcnn2", "hggcnn-s"] {
+    for name in ["ggcnn", "ggcnn2", "hggcnn-s", "grconvnet"] {
         let net = build(name, &d, 3).unwrap();
         let p = tmp(&format!("{name}.bpk"));
         weights::save(&net, &p).unwrap();
@@ -42,6 +42,11 @@ fn loading_another_nets_weights_names_both() {
     assert!(matches!(e, NetError::WrongNet { .. }), "{e}");
     let msg = e.to_string();
     assert!(msg.contains("wrong-net.bpk") && msg.contains("ggcnn2") && msg.contains("'ggcnn'"), "{msg}");
+    let p = tmp("grconvnet-as-hggcnn.bpk");
+    weights::save(&build("grconvnet", &d, 0).unwrap(), &p).unwrap();
+    let e = weights::load("hggcnn-s", &p, &d).err().unwrap();
+    assert!(matches!(e, NetError::WrongNet { .. }), "{e}");
+    assert!(e.to_string().contains("'grconvnet'"), "{e}");
 }
 
 #[test]

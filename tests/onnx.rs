@@ -97,6 +97,33 @@ fn exported_hggcnn_runs_as_in_burn() {
     round_trip("hggcnn-s");
 }
 
+#[test]
+fn exported_grconvnet_runs_as_in_burn() {
+    // Seeded weights with batch-norm statistics that are not the identity, so the export's
+    // BatchNormalization nodes and residual sums are checked, not skipped.
+    let d = Device::flex();
+    let mut net = graspsim::nets::build("grconvnet", &d, 4).unwrap();
+    if let graspsim::nets::AnyNet::GrConvNet(m) = &mut net.model {
+        let mut k = 0.0f32;
+        for bn in [&mut m.bn1, &mut m.bn2, &mut m.bn3, &mut m.res2.bn1, &mut m.res5.bn2, &mut m.bn4, &mut m.bn5] {
+            k += 1.0;
+            let [c] = bn.running_mean.value().dims();
+            let mean: Vec<f32> = (0..c).map(|i| 0.01 * k * ((i % 7) as f32 - 3.0)).collect();
+            let var: Vec<f32> = (0..c).map(|i| 0.5 + 0.1 * ((i + k as usize) % 5) as f32).collect();
+            bn.running_mean = burn::module::RunningState::new(Tensor::from_data(TensorData::new(mean, [c]), &d));
+            bn.running_var = burn::module::RunningState::new(Tensor::from_data(TensorData::new(var, [c]), &d));
+        }
+    }
+    let bytes = to_onnx(&net);
+    let onnx = OnnxNet::from_bytes(&bytes, Path::new("grconvnet.onnx")).unwrap();
+    let x = input_plane();
+    let want = burn_forward(&net, &x);
+    let got = onnx.forward(x).unwrap();
+    let diff = max_diff(&got, &want);
+    let scale = want.iter().fold(0.0f32, |m, v| m.max(v.abs()));
+    assert!(diff < 2e-4 * scale.max(1.0), "grconvnet: max abs diff {diff} (outputs up to {scale})");
+}
+
 /// A model with GG-CNN's input and a single `[1, 1, 300, 300]` output: not a grasp net.
 fn one_output_model() -> Vec<u8> {
     use prost::Message;

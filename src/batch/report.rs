@@ -6,6 +6,7 @@ use std::path::{Path, PathBuf};
 use image::{Rgb, RgbImage};
 
 use crate::images::font::{draw_text, text_width};
+use crate::trial::latency::STAGES;
 use super::summary::{Key, Summary};
 
 /// Where the report files of `prefix` go: PREFIX.csv (success), PREFIX_clutter.csv,
@@ -116,14 +117,18 @@ pub fn failures_csv(s: &Summary) -> String {
 pub fn timing_csv(s: &Summary) -> String {
     let mut o = String::from(
         "net,scene,split,settings,control_steps,step_ms,render_ms,grasp_source_ms,control_ms,physics_ms,\
-         approach_steps,step_p50_ms,step_p95_ms,step_max_ms,source_steps,source_p50_ms,source_p95_ms,source_max_ms\n",
+         approach_steps,step_p50_ms,step_p95_ms,step_max_ms,source_steps,source_p50_ms,source_p95_ms,source_max_ms",
     );
+    for stage in STAGES {
+        write!(o, ",{stage}_steps,{stage}_p50_ms,{stage}_p95_ms,{stage}_max_ms").unwrap();
+    }
+    o.push('\n');
     let dist = |p: Option<crate::trial::latency::Percentiles>| match p {
         Some(p) => format!("{},{:.4},{:.4},{:.4}", p.count, p.p50, p.p95, p.max),
         None => ",,,".into(),
     };
     for t in &s.timing {
-        writeln!(
+        write!(
             o,
             "{},{},{},{},{},{:.4},{:.4},{:.4},{:.4},{:.4},{},{}",
             csv_field(&t.key.net),
@@ -140,6 +145,10 @@ pub fn timing_csv(s: &Summary) -> String {
             dist(t.source)
         )
         .unwrap();
+        for p in t.stages {
+            write!(o, ",{}", dist(p)).unwrap();
+        }
+        o.push('\n');
     }
     o
 }
@@ -227,6 +236,18 @@ pub fn markdown_with(s: &Summary, sources: &[String], chart_name: &str, preamble
             super::summary::show_percentiles(t.source)
         )
         .unwrap();
+    }
+    if s.timing.iter().any(|t| t.stages.iter().any(Option::is_some)) {
+        o.push_str(
+            "\n## Control step by stage (wall clock, ms, p50 / p95 / max)\n\nOver the approach steps: render (camera and \
+             sensor model), net (the grasp source's maps) and placement (peaks, pad fit, selection) on the steps that ran \
+             the source, control (the approach's target pose), physics (the resolved-rate controller and MuJoCo's step).\n\n\
+             | net | scene | split | render | net | placement | control | physics |\n|---|---|---|---|---|---|---|---|\n",
+        );
+        for t in &s.timing {
+            let [r, n, p, c, ph] = t.stages.map(super::summary::show_percentiles);
+            writeln!(o, "| {} | {} | {} | {r} | {n} | {p} | {c} | {ph} |", s.label(&t.key), t.key.scene, t.key.split).unwrap();
+        }
     }
     o
 }

@@ -132,6 +132,8 @@ pub struct TimingRow {
     pub step: Option<Percentiles>,
     /// Distribution of the grasp source's time on the steps that ran it.
     pub source: Option<Percentiles>,
+    /// Distribution of each stage of a step (`latency::STAGES`); None where not recorded.
+    pub stages: [Option<Percentiles>; 5],
 }
 
 impl TimingRow {
@@ -247,6 +249,7 @@ pub fn summarize<'a>(records: impl IntoIterator<Item = &'a Record>) -> Summary {
                 physics_ms: t[4] / n,
                 step: Percentiles::of(&latency.step),
                 source: Percentiles::of(&latency.source),
+                stages: latency.stages().map(Percentiles::of),
             }
         })
         .collect();

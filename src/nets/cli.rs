@@ -42,10 +42,11 @@ pub struct NetsArgs {
     /// Weights for --run (a graspsim .bpk file); seeded random weights when absent.
     #[arg(long, value_name = "PATH")]
     pub weights: Option<PathBuf>,
-    /// Convert a dougsm/ggcnn PyTorch state dict (.pt) for --net into a graspsim weight file --out.
+    /// Convert a PyTorch state dict (.pt; dougsm/ggcnn's or GR-ConvNet's layout) for --net into
+    /// a graspsim weight file --out.
     #[arg(long, value_name = "PT", requires_all = ["net", "out"])]
     pub import: Option<PathBuf>,
-    /// Net of --import (ggcnn or ggcnn2).
+    /// Net of --import (ggcnn, ggcnn2 or grconvnet).
     #[arg(long)]
     pub net: Option<String>,
     /// Output path of --import or --export.
@@ -55,6 +56,9 @@ pub struct NetsArgs {
     /// onnxruntime, tract, OpenCV or TensorRT; `--grasp onnx:FILE` runs it back in trials.
     #[arg(long, value_name = "NET", requires = "out", conflicts_with = "import")]
     pub export: Option<String>,
+    /// Export seeded random weights instead (speed comparisons of nets with no weights shipped).
+    #[arg(long, value_name = "SEED", requires = "export", conflicts_with = "weights")]
+    pub seeded: Option<u64>,
 }
 
 /// Entry point for the `nets` subcommand.
@@ -67,10 +71,15 @@ pub fn run(args: &NetsArgs) -> Result<(), NetError> {
         return Ok(());
     }
     if let (Some(name), Some(out)) = (&args.export, &args.out) {
-        let weights = args.weights.clone().unwrap_or_else(|| crate::assets::shipped_weights().join(format!("{name}.bpk")));
-        let net = super::weights::load(name, &weights, &Device::flex())?;
+        let (net, from) = match args.seeded {
+            Some(seed) => (registry::build(name, &Device::flex(), seed)?, format!("seeded random weights, seed {seed}")),
+            None => {
+                let weights = args.weights.clone().unwrap_or_else(|| crate::assets::shipped_weights().join(format!("{name}.bpk")));
+                (super::weights::load(name, &weights, &Device::flex())?, weights.display().to_string())
+            }
+        };
         crate::files::write(out, &super::onnx::to_onnx(&net)).map_err(|e| NetError::Io { path: out.clone(), source: e })?;
-        println!("exported {name} ({}) to {}", weights.display(), out.display());
+        println!("exported {name} ({from}) to {}", out.display());
         return Ok(());
     }
     if let Some(name) = &args.run {

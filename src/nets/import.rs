@@ -1,9 +1,12 @@
-//! Import of the original GG-CNN / GG-CNN2 PyTorch state dicts (dougsm/ggcnn layout), so the
-//! published pretrained weights run in the simulator.
+//! Import of PyTorch state dicts in the published layouts: GG-CNN / GG-CNN2 (dougsm/ggcnn) and
+//! GR-ConvNet (skumra/robotic-grasping's `grconvnet3`), so published weights run in the
+//! simulator.
 //!
-//! GG-CNN's keys (`conv1.weight`, `convt3.bias`, `pos_output.weight`, …) match the Burn field
-//! names directly; GG-CNN2's `features.N.{weight,bias}` map to fields `fN`. Both nets have only
-//! convolutions, whose PyTorch layouts the Burn modules use as they are.
+//! GG-CNN's and GR-ConvNet's keys (`conv1.weight`, `res3.bn2.running_var`, `pos_output.weight`,
+//! …) match the Burn field names directly (Burn's PyTorch adapter renames a batch norm's
+//! `weight`/`bias` to `gamma`/`beta`); GG-CNN2's `features.N.{weight,bias}` map to fields `fN`.
+//! Convolutions keep their PyTorch layouts. A batch norm's `num_batches_tracked` counter has no
+//! use at inference and is skipped.
 
 use std::path::Path;
 
@@ -14,7 +17,7 @@ use super::registry::{self, AnyNet, Net};
 use super::weights::check_applied;
 use super::NetError;
 
-/// Builds net `name` (`ggcnn` or `ggcnn2`) with the weights of the PyTorch file at `path`
+/// Builds net `name` (`ggcnn`, `ggcnn2` or `grconvnet`) with the weights of the PyTorch file at `path`
 /// (a `torch.save`d state dict, or a whole pickled model's state under `state_dict`).
 pub fn import_pytorch(name: &str, path: &Path, device: &Device) -> Result<Net, NetError> {
     let werr = |msg: String| NetError::Weights { path: path.to_path_buf(), msg };
@@ -30,14 +33,16 @@ pub fn import_pytorch(name: &str, path: &Path, device: &Device) -> Result<Net, N
         .allow_partial(true)
         .with_key_remapping(r"^module\.", "")
         .with_key_remapping(r"^features\.(\d+)\.", "f$1.");
-    let r = match &mut net.model {
+    let mut r = match &mut net.model {
         AnyNet::Ggcnn(m) => m.load_from(&mut store),
         AnyNet::Ggcnn2(m) => m.load_from(&mut store),
+        AnyNet::GrConvNet(m) => m.load_from(&mut store),
         AnyNet::Hggcnn(_) => {
-            return Err(werr(format!("PyTorch import covers ggcnn and ggcnn2, not '{name}'")));
+            return Err(werr(format!("PyTorch import covers ggcnn, ggcnn2 and grconvnet, not '{name}'")));
         }
     }
     .map_err(|e| werr(format!("cannot read PyTorch state dict: {e}")))?;
+    r.unused.retain(|k| !k.ends_with("num_batches_tracked"));
     check_applied(path, &r)?;
     Ok(net)
 }

@@ -1,4 +1,4 @@
-//! Grasp networks on Burn: GG-CNN, GG-CNN2, HGG-CNN and its ablations, their pre- and
+//! Grasp networks on Burn: GG-CNN, GG-CNN2, HGG-CNN and its ablations, GR-ConvNet, their pre- and
 //! post-processing, weights, and the fast convolution paths they run on.
 
 pub mod backend;
@@ -6,6 +6,7 @@ pub mod cli;
 pub mod error;
 pub mod ggcnn;
 pub mod ggcnn2;
+pub mod grconvnet;
 pub mod hggcnn;
 pub mod host;
 mod host_train;

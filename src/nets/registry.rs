@@ -6,6 +6,7 @@ use serde::{Deserialize, Serialize};
 
 use super::ggcnn::GgCnn;
 use super::ggcnn2::GgCnn2;
+use super::grconvnet::GrConvNet;
 use super::hggcnn::{HggCnn, HggConfig};
 use super::init::Init;
 use super::input::Input;
@@ -28,6 +29,7 @@ pub enum NetConfig {
     Ggcnn,
     Ggcnn2,
     Hggcnn(HggConfig),
+    Grconvnet,
 }
 
 /// Every registered net, in listing order.
@@ -41,6 +43,7 @@ pub fn names() -> Vec<&'static str> {
         "inception-ggcnn",
         "dense-ggcnn",
         "hggcnn-nose",
+        "grconvnet",
     ]
 }
 
@@ -55,6 +58,7 @@ pub fn config(name: &str) -> Result<NetConfig, NetError> {
         "inception-ggcnn" => NetConfig::Hggcnn(HggConfig { dense: false, se: false, ..full }),
         "dense-ggcnn" => NetConfig::Hggcnn(HggConfig { inception: false, se: false, ..full }),
         "hggcnn-nose" => NetConfig::Hggcnn(HggConfig { se: false, ..full }),
+        "grconvnet" => NetConfig::Grconvnet,
         _ => return Err(NetError::UnknownNet(name.to_string(), names().join(", "))),
     })
 }
@@ -65,6 +69,7 @@ pub enum AnyNet {
     Ggcnn(GgCnn),
     Ggcnn2(GgCnn2),
     Hggcnn(HggCnn),
+    GrConvNet(GrConvNet),
 }
 
 impl AnyNet {
@@ -75,6 +80,7 @@ impl AnyNet {
             NetConfig::Ggcnn => AnyNet::Ggcnn(GgCnn::new(&mut init, cin)),
             NetConfig::Ggcnn2 => AnyNet::Ggcnn2(GgCnn2::new(&mut init, cin)),
             NetConfig::Hggcnn(c) => AnyNet::Hggcnn(HggCnn::new(&mut init, c, cin)),
+            NetConfig::Grconvnet => AnyNet::GrConvNet(GrConvNet::new(&mut init, cin)),
         }
     }
 
@@ -85,6 +91,7 @@ impl AnyNet {
             AnyNet::Ggcnn(m) => m.forward(x),
             AnyNet::Ggcnn2(m) => m.forward(x),
             AnyNet::Hggcnn(m) => m.forward(x),
+            AnyNet::GrConvNet(m) => m.forward(x),
         }
     }
 
@@ -94,6 +101,7 @@ impl AnyNet {
             AnyNet::Ggcnn(m) => m.encode(x),
             AnyNet::Ggcnn2(m) => m.encode(x),
             AnyNet::Hggcnn(m) => m.encode(x),
+            AnyNet::GrConvNet(m) => m.encode(x),
         }
     }
 
@@ -103,6 +111,7 @@ impl AnyNet {
             AnyNet::Ggcnn(m) => m.decode(code),
             AnyNet::Ggcnn2(m) => m.decode(code),
             AnyNet::Hggcnn(m) => m.decode(code),
+            AnyNet::GrConvNet(m) => m.decode(code),
         }
     }
 
@@ -111,6 +120,7 @@ impl AnyNet {
             AnyNet::Ggcnn(m) => m.macs(h, w),
             AnyNet::Ggcnn2(m) => m.macs(h, w),
             AnyNet::Hggcnn(m) => m.macs(h, w),
+            AnyNet::GrConvNet(m) => m.macs(h, w),
         }
     }
 }

@@ -224,6 +224,7 @@ fn approach_and_grasp(
         }
         let (frame, labels) = (&capture.frame, capture.labels.as_deref());
         Clock::add(&mut clock.times.render_ms, t);
+        clock.latency.render.add_since(t);
 
         // Perceive: regenerate the grasp (closed loop), or predict once (open loop).
         let t = Instant::now();
@@ -250,7 +251,10 @@ fn approach_and_grasp(
             let truth = labels.map(|l| GroundTruth { exact: &capture.exact, labels: l, com: &coms });
             let mask = cfg.workspace.as_ref().map(|ws| workspace::inside(frame, ws.center, ws.size));
             let levelled = mask.as_deref().filter(|_| !source.needs_truth()).map(|m| workspace::levelled(frame, m));
+            let t_net = Instant::now();
             let mut maps = source.maps(levelled.as_ref().unwrap_or(frame), truth).map_err(MjError::Invalid)?;
+            clock.latency.net.add_since(t_net);
+            let t_place = Instant::now();
             if let Some(m) = &mask {
                 workspace::crop(&mut maps, m);
             }
@@ -275,6 +279,7 @@ fn approach_and_grasp(
                 }
                 None => {}
             }
+            clock.latency.placement.add_since(t_place);
             shown = Some(maps);
         }
         if let Some(g) = target {
@@ -302,6 +307,7 @@ fn approach_and_grasp(
             let tp = Instant::now();
             ctl.step(&mut world.data, &robot, &hold, |_| {})?;
             Clock::add(&mut clock.times.physics_ms, tp);
+            clock.latency.physics.add_since(tp);
             continue;
         };
         if target_object.is_none() {
@@ -333,12 +339,14 @@ fn approach_and_grasp(
             }
         }
         Clock::add(&mut clock.times.control_ms, t);
+        clock.latency.control.add_since(t);
         let tp = Instant::now();
         let tracking = ctl.step(&mut world.data, &robot, &pose, |_| {})?;
         if let Some(p) = push.as_mut() {
             apply_push(world, p);
         }
         Clock::add(&mut clock.times.physics_ms, tp);
+        clock.latency.physics.add_since(tp);
 
         if robot_collides(world) {
             return fail(Reason::Collision, name_of(world, target_object), Some(g), "the arm or gripper body hit something");

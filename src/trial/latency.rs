@@ -95,17 +95,46 @@ impl Histogram {
 
 /// What an attempt records: every approach step (sense, perceive, act, step the physics), and
 /// of those, the time spent in the grasp source and grasp selection on steps that ran it
-/// (steps after the target froze run no network and are not in `source`).
+/// (steps after the target froze run no network and are not in `source`). The stages split a
+/// step: `render` (the wrist camera and its sensor model), `net` (the grasp source's maps, on
+/// steps that ran it), `placement` (peaks, pad fit and selection, on the same steps),
+/// `control` (the approach's target pose) and `physics` (the resolved-rate controller and
+/// MuJoCo's step). Lines written before the stages were recorded read them as empty.
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct Latency {
     pub step: Histogram,
     pub source: Histogram,
+    #[serde(default)]
+    pub render: Histogram,
+    #[serde(default)]
+    pub net: Histogram,
+    #[serde(default)]
+    pub placement: Histogram,
+    #[serde(default)]
+    pub control: Histogram,
+    #[serde(default)]
+    pub physics: Histogram,
 }
+
+/// The stages of a step, in the order a step runs them, as the report names them.
+pub const STAGES: [&str; 5] = ["render", "net", "placement", "control", "physics"];
 
 impl Latency {
     pub fn merge(&mut self, other: &Latency) {
         self.step.merge(&other.step);
         self.source.merge(&other.source);
+        for (a, b) in self.stages_mut().into_iter().zip(other.stages()) {
+            a.merge(b);
+        }
+    }
+
+    /// The stage histograms, in [`STAGES`] order.
+    pub fn stages(&self) -> [&Histogram; 5] {
+        [&self.render, &self.net, &self.placement, &self.control, &self.physics]
+    }
+
+    fn stages_mut(&mut self) -> [&mut Histogram; 5] {
+        [&mut self.render, &mut self.net, &mut self.placement, &mut self.control, &mut self.physics]
     }
 }
 

@@ -13,6 +13,7 @@ use prost::Message;
 use super::graph::{ConvGeom, Graph};
 use crate::nets::ggcnn::GgCnn;
 use crate::nets::ggcnn2::{interp_matrix, GgCnn2};
+use crate::nets::grconvnet::GrConvNet;
 use crate::nets::hggcnn::{Fc, HggCnn};
 use crate::nets::layers::{Conv, ConvT};
 use crate::nets::registry::{AnyNet, Net, INPUT_SIZE};
@@ -51,12 +52,17 @@ impl Writer {
     }
 
     fn conv_t(&mut self, name: &str, c: &ConvT, x: &str) -> String {
+        let y = self.conv_t_linear(name, c, x);
+        self.g.relu(&y)
+    }
+
+    fn conv_t_linear(&mut self, name: &str, c: &ConvT, x: &str) -> String {
         let k = c.weight.dims()[2];
         let w = self.weight(&format!("{name}.weight"), c.weight.val());
         let b = self.weight(&format!("{name}.bias"), c.bias.val());
         let y = self.g.conv_transpose(x, &w, &b, k, c.stride, c.padding, c.output_padding);
         self.size = self.size.map(|n| c.out_size(n));
-        self.g.relu(&y)
+        y
     }
 
     fn max_pool(&mut self, x: &str, k: usize, stride: usize, padding: usize) -> String {
@@ -130,6 +136,40 @@ impl Writer {
         self.heads([&m.pos_output, &m.cos_output, &m.sin_output, &m.width_output], &x);
     }
 
+    /// A convolution (or transposed one, `x` already through it) then its batch norm, then ReLU
+    /// on request.
+    fn normed(&mut self, name: &str, n: &BatchNorm, y: &str, relu: bool) -> String {
+        let y = self.batch_norm(name, n, y);
+        if relu {
+            self.g.relu(&y)
+        } else {
+            y
+        }
+    }
+
+    fn grconvnet(&mut self, m: &GrConvNet, x: &str) {
+        let y = self.conv("conv1", &m.conv1, x, false);
+        let x = self.normed("bn1", &m.bn1, &y, true);
+        let y = self.conv("conv2", &m.conv2, &x, false);
+        let x = self.normed("bn2", &m.bn2, &y, true);
+        let y = self.conv("conv3", &m.conv3, &x, false);
+        let mut x = self.normed("bn3", &m.bn3, &y, true);
+        for (i, b) in [&m.res1, &m.res2, &m.res3, &m.res4, &m.res5].into_iter().enumerate() {
+            let p = format!("res{}", i + 1);
+            let y = self.conv(&format!("{p}.conv1"), &b.conv1, &x, false);
+            let y = self.normed(&format!("{p}.bn1"), &b.bn1, &y, true);
+            let y = self.conv(&format!("{p}.conv2"), &b.conv2, &y, false);
+            let y = self.normed(&format!("{p}.bn2"), &b.bn2, &y, false);
+            x = self.g.add(&y, &x);
+        }
+        let y = self.conv_t_linear("conv4", &m.conv4, &x);
+        let x = self.normed("bn4", &m.bn4, &y, true);
+        let y = self.conv_t_linear("conv5", &m.conv5, &x);
+        let x = self.normed("bn5", &m.bn5, &y, true);
+        let x = self.conv_t_linear("conv6", &m.conv6, &x);
+        self.heads([&m.pos_output, &m.cos_output, &m.sin_output, &m.width_output], &x);
+    }
+
     fn hggcnn(&mut self, m: &HggCnn, x: &str) {
         let mut x = self.batch_norm("norm0", &m.norm0, x);
         if let Some(inc) = &m.inception {
@@ -184,6 +224,7 @@ pub fn to_onnx(net: &Net) -> Vec<u8> {
         AnyNet::Ggcnn(m) => w.ggcnn(m, &x),
         AnyNet::Ggcnn2(m) => w.ggcnn2(m, &x),
         AnyNet::Hggcnn(m) => w.hggcnn(m, &x),
+        AnyNet::GrConvNet(m) => w.grconvnet(m, &x),
     }
     let doc = format!(
         "graspsim {} ({} input{}): outputs pos, cos (cos 2φ), sin (sin 2φ), width (/150 px)",

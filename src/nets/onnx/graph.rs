@@ -189,6 +189,11 @@ impl Graph {
         self.node("Mul", &[a, b], vec![], None)
     }
 
+    /// Element-wise sum with broadcasting.
+    pub fn add(&mut self, a: &str, b: &str) -> String {
+        self.node("Add", &[a, b], vec![], None)
+    }
+
     /// The finished model, serialised.
     pub fn into_model(self, name: &str, doc: &str) -> pb::ModelProto {
         pb::ModelProto {

@@ -5,7 +5,7 @@ use burn::module::Module;
 use burn::tensor::Tensor;
 
 use super::init::Init;
-use super::layers::{convt_then_heads, Conv, ConvT};
+use super::layers::{chain_macs, chain_macs_t, convt_then_heads, Conv, ConvT};
 
 #[derive(Module, Debug)]
 pub struct GgCnn {
@@ -57,16 +57,9 @@ impl GgCnn {
     }
 
     pub fn macs(&self, h: usize, w: usize) -> u64 {
-        let (mut h, mut w) = (h, w);
-        let mut m = 0;
-        for c in [&self.conv1, &self.conv2, &self.conv3] {
-            m += c.macs(h, w);
-            (h, w) = (c.out_size(h), c.out_size(w));
-        }
-        for t in [&self.convt1, &self.convt2, &self.convt3] {
-            m += t.macs(h, w);
-            (h, w) = (t.out_size(h), t.out_size(w));
-        }
-        m + 4 * self.pos_output.macs(h, w)
+        let mut size = [h, w];
+        let m = chain_macs(&[&self.conv1, &self.conv2, &self.conv3], &mut size)
+            + chain_macs_t(&[&self.convt1, &self.convt2, &self.convt3], &mut size);
+        m + 4 * self.pos_output.macs(size[0], size[1])
     }
 }

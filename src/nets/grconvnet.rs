@@ -26,15 +26,15 @@
 //! ```
 //!
 //! The published model's optional dropout before the heads is left out (its Jacquard models
-//! run without it); the four outputs are raw, like GG-CNN's.
+//! run without it); the four outputs are raw, like GG-CNN's. At inference each batch norm is
+//! folded into the convolution before it (`layers::conv_bn`).
 
 use burn::module::Module;
 use burn::nn::{BatchNorm, BatchNormConfig};
 use burn::tensor::Tensor;
 
 use super::init::Init;
-use super::layers::{fused_heads, Conv, ConvT};
-use super::ops;
+use super::layers::{chain_macs, chain_macs_t, conv_bn, convt_bn, fused_heads, Conv, ConvT};
 
 /// Base channel count (`channel_size` in the published code).
 const CHANNELS: usize = 32;
@@ -58,9 +58,8 @@ impl ResidualBlock {
     }
 
     fn forward(&self, x: Tensor<4>) -> Tensor<4> {
-        let y = ops::batch_norm(&self.bn1, self.conv1.forward(x.clone(), false), true);
-        let y = ops::batch_norm(&self.bn2, self.conv2.forward(y, false), false);
-        y + x
+        let y = conv_bn(&self.conv1, &self.bn1, x.clone(), true);
+        conv_bn(&self.conv2, &self.bn2, y, false) + x
     }
 }
 
@@ -128,9 +127,9 @@ impl GrConvNet {
 
     /// Through the residual blocks: `[n, 128, h/4, w/4]`.
     pub fn encode(&self, x: Tensor<4>) -> Tensor<4> {
-        let x = ops::batch_norm(&self.bn1, self.conv1.forward(x, false), true);
-        let x = ops::batch_norm(&self.bn2, self.conv2.forward(x, false), true);
-        let mut x = ops::batch_norm(&self.bn3, self.conv3.forward(x, false), true);
+        let x = conv_bn(&self.conv1, &self.bn1, x, true);
+        let x = conv_bn(&self.conv2, &self.bn2, x, true);
+        let mut x = conv_bn(&self.conv3, &self.bn3, x, true);
         for block in self.blocks() {
             x = block.forward(x);
         }
@@ -138,26 +137,19 @@ impl GrConvNet {
     }
 
     pub fn decode(&self, x: Tensor<4>) -> Tensor<4> {
-        let x = ops::batch_norm(&self.bn4, self.conv4.forward(x, false), true);
-        let x = ops::batch_norm(&self.bn5, self.conv5.forward(x, false), true);
+        let x = convt_bn(&self.conv4, &self.bn4, x, true);
+        let x = convt_bn(&self.conv5, &self.bn5, x, true);
         let x = self.conv6.forward(x, false);
         fused_heads(&[&self.pos_output, &self.cos_output, &self.sin_output, &self.width_output], x)
     }
 
     pub fn macs(&self, h: usize, w: usize) -> u64 {
-        let (mut h, mut w) = (h, w);
-        let mut m = 0;
-        for c in [&self.conv1, &self.conv2, &self.conv3] {
-            m += c.macs(h, w);
-            (h, w) = (c.out_size(h), c.out_size(w));
-        }
+        let mut size = [h, w];
+        let mut m = chain_macs(&[&self.conv1, &self.conv2, &self.conv3], &mut size);
         for b in self.blocks() {
-            m += b.conv1.macs(h, w) + b.conv2.macs(h, w);
+            m += chain_macs(&[&b.conv1, &b.conv2], &mut size);
         }
-        for t in [&self.conv4, &self.conv5, &self.conv6] {
-            m += t.macs(h, w);
-            (h, w) = (t.out_size(h), t.out_size(w));
-        }
-        m + 4 * self.pos_output.macs(h, w)
+        m += chain_macs_t(&[&self.conv4, &self.conv5, &self.conv6], &mut size);
+        m + 4 * self.pos_output.macs(size[0], size[1])
     }
 }

@@ -46,7 +46,7 @@ use burn::tensor::Tensor;
 use serde::{Deserialize, Serialize};
 
 use super::init::Init;
-use super::layers::{convt_then_heads, Conv, ConvT};
+use super::layers::{chain_macs_t, convt_then_heads, Conv, ConvT};
 use super::{host, ops};
 
 /// Configuration of HGG-CNN and its ablations (stored in weight files).
@@ -314,12 +314,9 @@ impl HggCnn {
         if let Some(se) = &self.se {
             m += (se.fc1.weight.lazy_shape().num_elements() + se.fc2.weight.lazy_shape().num_elements()) as u64;
         }
-        let (mut h, mut w) = (h2, w2);
-        for t in [&self.convt1, &self.convt2, &self.convt3, &self.convt4] {
-            m += t.macs(h, w);
-            (h, w) = (t.out_size(h), t.out_size(w));
-        }
-        m + 4 * self.pos_output.macs(h, w)
+        let mut size = [h2, w2];
+        m += chain_macs_t(&[&self.convt1, &self.convt2, &self.convt3, &self.convt4], &mut size);
+        m + 4 * self.pos_output.macs(size[0], size[1])
     }
 }
 

@@ -2,6 +2,7 @@
 //! that dougsm/ggcnn state dicts map onto them one to one.
 
 use burn::module::{Module, Param};
+use burn::nn::BatchNorm;
 use burn::tensor::Tensor;
 
 use super::init::Init;
@@ -133,6 +134,60 @@ impl ConvT {
         let d = self.weight.lazy_shape().dims::<4>();
         (d[0] * d[1] * d[2] * d[3] * h * w) as u64
     }
+}
+
+/// `bn(conv(x))`, then ReLU on request. At inference on the fast paths the batch norm is folded
+/// into the convolution's weights and bias, so it costs no pass of its own and the ReLU fuses
+/// (ONNX Runtime does the same); in training and on the stock path it runs as written.
+pub fn conv_bn(conv: &Conv, bn: &BatchNorm, x: Tensor<4>, relu: bool) -> Tensor<4> {
+    if let Some((scale, shift)) = inference_fold(bn, &x) {
+        let [co] = scale.dims();
+        let w = conv.weight.val() * scale.clone().reshape([co, 1, 1, 1]);
+        let b = conv.bias.val() * scale + shift;
+        return ops::conv2d(x, w, b, ops::ConvSpec { stride: conv.stride, padding: conv.padding, dilation: conv.dilation, relu });
+    }
+    ops::batch_norm(bn, conv.forward(x, false), relu)
+}
+
+/// [`conv_bn`] for a transposed convolution (weight `[in, out, k, k]`: scaled along `out`).
+pub fn convt_bn(convt: &ConvT, bn: &BatchNorm, x: Tensor<4>, relu: bool) -> Tensor<4> {
+    if let Some((scale, shift)) = inference_fold(bn, &x) {
+        let [co] = scale.dims();
+        let w = convt.weight.val() * scale.clone().reshape([1, co, 1, 1]);
+        let b = convt.bias.val() * scale + shift;
+        let spec = ops::ConvTSpec { stride: convt.stride, padding: convt.padding, output_padding: convt.output_padding, relu };
+        return ops::conv_transpose2d(x, w, b, spec);
+    }
+    ops::batch_norm(bn, convt.forward(x, false), relu)
+}
+
+/// A batch norm at inference as `y = scale · x + shift` per channel, when it may be folded.
+fn inference_fold(bn: &BatchNorm, x: &Tensor<4>) -> Option<(Tensor<1>, Tensor<1>)> {
+    if !ops::fast() || x.device().is_autodiff() {
+        return None;
+    }
+    let scale = bn.gamma.val() / bn.running_var.value().add_scalar(bn.epsilon).sqrt();
+    let shift = bn.beta.val() - bn.running_mean.value() * scale.clone();
+    Some((scale, shift))
+}
+
+/// Multiply-accumulates of `convs` run one after another on a `size` input; `size` becomes
+/// the last one's output size.
+pub fn chain_macs(convs: &[&Conv], size: &mut [usize; 2]) -> u64 {
+    convs.iter().fold(0, |m, c| {
+        let macs = c.macs(size[0], size[1]);
+        *size = size.map(|n| c.out_size(n));
+        m + macs
+    })
+}
+
+/// [`chain_macs`] for transposed convolutions.
+pub fn chain_macs_t(convts: &[&ConvT], size: &mut [usize; 2]) -> u64 {
+    convts.iter().fold(0, |m, c| {
+        let macs = c.macs(size[0], size[1]);
+        *size = size.map(|n| c.out_size(n));
+        m + macs
+    })
 }
 
 /// Runs several 1-channel heads that share an input as one convolution: their weights are

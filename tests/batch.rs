@@ -216,8 +216,11 @@ fn summary_intervals_match_hand_computed_wilson_intervals() {
     let failures = std::fs::read_to_string(dir.join("hand_failures.csv")).unwrap();
     assert!(failures.contains("oracle,single,seen,,missed,7"), "{failures}");
     let timing = std::fs::read_to_string(dir.join("hand_timing.csv")).unwrap();
-    // Lines without latency histograms: means only, the percentile columns empty.
-    assert!(timing.contains("oracle,single,seen,,2000,14.0000,2.0000,10.0000,0.5000,1.5000,,,,,,,,\n"), "{timing}");
+    // Lines without latency histograms: means only, the percentile columns (step, source and the
+    // five stages, four each) empty.
+    let means_only = format!("oracle,single,seen,,2000,14.0000,2.0000,10.0000,0.5000,1.5000{}\n", ",".repeat(28));
+    assert!(timing.contains(&means_only), "{timing}");
+    assert!(!std::fs::read_to_string(dir.join("hand.md")).unwrap().contains("by stage"), "no stage table without stage histograms");
     let md = std::fs::read_to_string(dir.join("hand.md")).unwrap();
     assert!(md.contains("| oracle | single | seen | hemostat | 8/10 | 0.800 | [0.490, 0.943] |"), "{md}");
     let png = image::open(dir.join("hand.png")).unwrap();

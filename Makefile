@@ -7,7 +7,7 @@ CARGO ?= cargo
 SIM := $(CARGO_TARGET_DIR)/release/sim
 OUT ?= out
 
-.PHONY: deps build run test test-wgpu bench clean
+.PHONY: deps build run test test-wgpu bench bench-peer clean
 
 deps:
 	@./scripts/deps.sh
@@ -39,6 +39,10 @@ test-wgpu:
 bench: build
 	$(SIM) bench
 	$(CARGO) bench --bench core
+
+# Every net's forward against ONNX Runtime on its own export (makes .venv-peer on first use).
+bench-peer: build
+	./benches/compare_peer.sh
 
 clean:
 	rm -rf $(OUT)

@@ -5,7 +5,7 @@ use burn::module::Module;
 use burn::tensor::Tensor;
 
 use super::init::Init;
-use super::layers::{chain_macs, chain_macs_t, convt_then_heads, Conv, ConvT};
+use super::layers::{chain_macs, convt_then_heads, Conv, ConvT};
 
 #[derive(Module, Debug)]
 pub struct GgCnn {
@@ -59,7 +59,7 @@ impl GgCnn {
     pub fn macs(&self, h: usize, w: usize) -> u64 {
         let mut size = [h, w];
         let m = chain_macs(&[&self.conv1, &self.conv2, &self.conv3], &mut size)
-            + chain_macs_t(&[&self.convt1, &self.convt2, &self.convt3], &mut size);
+            + chain_macs(&[&self.convt1, &self.convt2, &self.convt3], &mut size);
         m + 4 * self.pos_output.macs(size[0], size[1])
     }
 }

@@ -34,7 +34,7 @@ use burn::nn::{BatchNorm, BatchNormConfig};
 use burn::tensor::Tensor;
 
 use super::init::Init;
-use super::layers::{chain_macs, chain_macs_t, conv_bn, convt_bn, fused_heads, Conv, ConvT};
+use super::layers::{chain_macs, conv_bn, convt_bn, fused_heads, Conv, ConvT};
 
 /// Base channel count (`channel_size` in the published code).
 const CHANNELS: usize = 32;
@@ -149,7 +149,7 @@ impl GrConvNet {
         for b in self.blocks() {
             m += chain_macs(&[&b.conv1, &b.conv2], &mut size);
         }
-        m += chain_macs_t(&[&self.conv4, &self.conv5, &self.conv6], &mut size);
+        m += chain_macs(&[&self.conv4, &self.conv5, &self.conv6], &mut size);
         m + 4 * self.pos_output.macs(size[0], size[1])
     }
 }

@@ -46,7 +46,7 @@ use burn::tensor::Tensor;
 use serde::{Deserialize, Serialize};
 
 use super::init::Init;
-use super::layers::{chain_macs_t, convt_then_heads, Conv, ConvT};
+use super::layers::{chain_macs, convt_then_heads, Conv, ConvT};
 use super::{host, ops};
 
 /// Configuration of HGG-CNN and its ablations (stored in weight files).
@@ -315,7 +315,7 @@ impl HggCnn {
             m += (se.fc1.weight.lazy_shape().num_elements() + se.fc2.weight.lazy_shape().num_elements()) as u64;
         }
         let mut size = [h2, w2];
-        m += chain_macs_t(&[&self.convt1, &self.convt2, &self.convt3, &self.convt4], &mut size);
+        m += chain_macs(&[&self.convt1, &self.convt2, &self.convt3, &self.convt4], &mut size);
         m + 4 * self.pos_output.macs(size[0], size[1])
     }
 }

@@ -171,21 +171,36 @@ fn inference_fold(bn: &BatchNorm, x: &Tensor<4>) -> Option<(Tensor<1>, Tensor<1>
     Some((scale, shift))
 }
 
-/// Multiply-accumulates of `convs` run one after another on a `size` input; `size` becomes
-/// the last one's output size.
-pub fn chain_macs(convs: &[&Conv], size: &mut [usize; 2]) -> u64 {
-    convs.iter().fold(0, |m, c| {
-        let macs = c.macs(size[0], size[1]);
-        *size = size.map(|n| c.out_size(n));
-        m + macs
-    })
+/// What a MAC count needs of a layer: its cost on an input and its output size.
+pub trait Sized2d {
+    fn macs(&self, h: usize, w: usize) -> u64;
+    fn out_size(&self, n: usize) -> usize;
 }
 
-/// [`chain_macs`] for transposed convolutions.
-pub fn chain_macs_t(convts: &[&ConvT], size: &mut [usize; 2]) -> u64 {
-    convts.iter().fold(0, |m, c| {
-        let macs = c.macs(size[0], size[1]);
-        *size = size.map(|n| c.out_size(n));
+impl Sized2d for Conv {
+    fn macs(&self, h: usize, w: usize) -> u64 {
+        Conv::macs(self, h, w)
+    }
+    fn out_size(&self, n: usize) -> usize {
+        Conv::out_size(self, n)
+    }
+}
+
+impl Sized2d for ConvT {
+    fn macs(&self, h: usize, w: usize) -> u64 {
+        ConvT::macs(self, h, w)
+    }
+    fn out_size(&self, n: usize) -> usize {
+        ConvT::out_size(self, n)
+    }
+}
+
+/// Multiply-accumulates of `layers` run one after another on a `size` input; `size` becomes
+/// the last one's output size.
+pub fn chain_macs<L: Sized2d>(layers: &[&L], size: &mut [usize; 2]) -> u64 {
+    layers.iter().fold(0, |m, l| {
+        let macs = l.macs(size[0], size[1]);
+        *size = size.map(|n| l.out_size(n));
         m + macs
     })
 }

@@ -65,13 +65,20 @@ fn gradients(model: &AnyNet, loss: Tensor<1>) -> Vec<(String, Vec<f32>)> {
 
 #[test]
 fn every_net_trains_on_its_stock_gradients() {
-    use graspsim::nets::{train, Input, NetConfig};
+    use graspsim::nets::{regressor, train, Input, NetConfig};
     let d = Device::flex().autodiff();
     let side = 96;
     let v: Vec<f32> = (0..2 * side * side).map(|i| ((i % 211) as f32 * 0.037).sin() * 0.4).collect();
     let x = Tensor::<4>::from_data(TensorData::new(v, [2, 1, side, side]), &d);
     let t: Vec<f32> = (0..2 * 4 * side * side).map(|i| ((i % 97) as f32 * 0.05).cos() * 0.5).collect();
     let t = Tensor::<4>::from_data(TensorData::new(t, [2, 4, side, side]), &d);
+    // The regressor trains on one rectangle per image (`regressor::target_row`'s units).
+    let rect = vec![0.1, -0.05, 0.3, 0.2, 0.1, 1.0, -0.2, 0.1, -1.0, 0.15, 0.05, 1.0];
+    let rect = Tensor::<2>::from_data(TensorData::new(rect, [2, 6]), &d);
+    let loss = |model: &AnyNet| match model {
+        AnyNet::Regressor(m) => regressor::loss(m.regress(x.clone()), rect.clone()),
+        _ => train::loss(model.forward(x.clone()), t.clone()),
+    };
     for name in registry::names() {
         let mut cfg = registry::config(name).unwrap();
         if let NetConfig::Hggcnn(c) = &mut cfg {
@@ -82,12 +89,15 @@ fn every_net_trains_on_its_stock_gradients() {
         // single-block ablations; 1.5e-4 to 4.1e-3 through HGG-CNN's SE layer and 16 batch norms on
         // a batch of two (hggcnn-nose the worst), 1.6e-4 through GR-ConvNet's 12 batch norms. A
         // wrong gradient is off by its own size.
-        let tol = if name.starts_with("hggcnn") || name == "grconvnet" { 2e-2 } else { 1e-4 };
+        let tol = if name.starts_with("hggcnn") || name == "grconvnet" || name == "regressor" { 2e-2 } else { 1e-4 };
         // A fresh model per path (the same seed), so each path's running statistics can be
         // compared afterwards through an inference pass that reads them.
         let step = |k: Kernels| {
-            let model = AnyNet::from_config(&cfg, Input::Depth, &d, 3);
-            let grads = gradients(&model, k.run(|| train::loss(model.forward(x.clone()), t.clone())));
+            let mut model = AnyNet::from_config(&cfg, Input::Depth, &d, 3);
+            if let AnyNet::Regressor(m) = &mut model {
+                m.drop = burn::nn::DropoutConfig::new(0.0).init(); // as for HGG-CNN above
+            }
+            let grads = gradients(&model, k.run(|| loss(&model)));
             let after = Kernels::Stock.run(|| burn::module::Module::valid(&model).forward(x.clone().inner())).into_data();
             (grads, after.try_into_vec::<f32>().unwrap())
         };
@@ -99,8 +109,23 @@ fn every_net_trains_on_its_stock_gradients() {
         assert!(!stock.is_empty());
         for (path, got) in [("custom autodiff ops", &custom), ("Burn ops", &burn_ops)] {
             // Fresh models have fresh parameter ids: parameters pair up in visiting order.
+            let norm = |v: &[f32]| v.iter().map(|x| x * x).sum::<f32>().sqrt();
+            let largest = stock.iter().fold(0.0f32, |m, (_, b)| m.max(norm(b)));
             for ((id, a), (_, b)) in got.iter().zip(&stock) {
                 assert_eq!(a.len(), b.len(), "{name}: parameter {id}");
+                if name == "regressor" {
+                    // Its last convolutions run on 14×14 and 7×7 maps, 98 values per channel in
+                    // a batch of two, so a value within rounding of zero that passes its ReLU on
+                    // one path and not on the other moves its channel's gradients by a tenth
+                    // (measured: 12 % of conv6's largest weight gradient). Compared as a whole
+                    // instead (relative L2; against the largest gradient's size for the biases
+                    // before a batch norm, whose true gradient is zero), the measured worst is
+                    // 8.8e-3 (conv1's weights); a plain linear loss on the outputs gives 1.4e-3.
+                    let d: Vec<f32> = a.iter().zip(b).map(|(p, q)| p - q).collect();
+                    let diff = norm(&d) / norm(b).max(1e-3 * largest);
+                    assert!(diff < tol, "{name}, {path}: parameter {id} gradient differs by {diff} in norm (tolerance {tol})");
+                    continue;
+                }
                 let scale = b.iter().fold(1e-3f32, |m, v| m.max(v.abs()));
                 let diff = max_abs_diff(a, b) / scale;
                 assert!(diff < tol, "{name}, {path}: parameter {id} gradient differs by {diff} of its largest (tolerance {tol})");

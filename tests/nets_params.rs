@@ -102,3 +102,17 @@ fn same_seed_same_weights() {
     let b = build("ggcnn", &d, 7).unwrap().model.forward(depth_input(&d)).into_data();
     assert_eq!(a.try_into_vec::<f32>().unwrap(), b.try_into_vec::<f32>().unwrap());
 }
+
+#[test]
+fn regressor_has_the_counts_its_module_documents() {
+    let d = Device::flex();
+    // Convolutions 6,287,616, batch norms 4,032, FC 51,381,248 + 524,800 + 2,565.
+    assert_eq!(trainable_params(&build("regressor", &d, 0).unwrap().model), 58_200_261);
+    let rgb = graspsim::nets::registry::build_for("regressor", graspsim::nets::Input::Rgb, &d, 0).unwrap();
+    assert_eq!(trainable_params(&rgb.model), 58_200_261 + 2 * 32 * 9);
+    // The 300 → 224 resize, six 3×3 convolutions at 224, 112, …, 7, three FC layers.
+    let resize = 300 * 300 * 224 + 224 * 300 * 224;
+    let convs = 224 * 224 * 32 * 9 + [(112, 32, 64), (56, 64, 128), (28, 128, 256), (14, 256, 512), (7, 512, 1024)].iter().map(|&(s, i, o)| s * s * i * o * 9).sum::<u64>();
+    let fc = 7 * 7 * 1024 * 1024 + 1024 * 512 + 512 * 5;
+    assert_eq!(registry::info("regressor", &d).unwrap().macs, resize + convs + fc);
+}

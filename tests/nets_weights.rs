@@ -20,7 +20,7 @@ fn input(d: &Device) -> Tensor<4> {
 #[test]
 fn round_trip_gives_identical_outputs() {
     let d = Device::flex();
-    for name in ["ggcnn", "ggcnn2", "hggcnn-s", "grconvnet"] {
+    for name in ["ggcnn", "ggcnn2", "hggcnn-s", "grconvnet", "regressor"] {
         let net = build(name, &d, 3).unwrap();
         let p = tmp(&format!("{name}.bpk"));
         weights::save(&net, &p).unwrap();

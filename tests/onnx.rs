@@ -124,6 +124,34 @@ fn exported_grconvnet_runs_as_in_burn() {
     assert!(diff < 2e-4 * scale.max(1.0), "grconvnet: max abs diff {diff} (outputs up to {scale})");
 }
 
+#[test]
+fn exported_regressor_runs_as_in_burn() {
+    // Seeded weights and batch-norm statistics that are not the identity; the export ends at
+    // the five outputs, which the runtime draws into maps as the Burn net does.
+    let d = Device::flex();
+    let mut net = graspsim::nets::build("regressor", &d, 6).unwrap();
+    if let graspsim::nets::AnyNet::Regressor(m) = &mut net.model {
+        for (k, bn) in m.norms.iter_mut().enumerate() {
+            let [c] = bn.running_mean.value().dims();
+            let mean: Vec<f32> = (0..c).map(|i| 0.02 * (k as f32 + 1.0) * ((i % 5) as f32 - 2.0)).collect();
+            let var: Vec<f32> = (0..c).map(|i| 0.6 + 0.1 * ((i + k) % 4) as f32).collect();
+            bn.running_mean = burn::module::RunningState::new(Tensor::from_data(TensorData::new(mean, [c]), &d));
+            bn.running_var = burn::module::RunningState::new(Tensor::from_data(TensorData::new(var, [c]), &d));
+        }
+    }
+    let onnx = OnnxNet::from_bytes(&to_onnx(&net), Path::new("regressor.onnx")).unwrap();
+    let x = input_plane();
+    let t = Tensor::<4>::from_data(TensorData::new(x.clone(), [1, 1, S, S]), &d);
+    let graspsim::nets::AnyNet::Regressor(m) = &net.model else { unreachable!() };
+    let want = net.kernels.run(|| m.regress(t)).into_data().try_into_vec::<f32>().unwrap();
+    let got = onnx.outputs(x.clone()).unwrap();
+    let scale = want.iter().fold(0.0f32, |m, v| m.max(v.abs()));
+    assert!(scale > 1e-3, "the outputs are all but zero ({scale})");
+    assert!(max_diff(&got, &want) < 1e-4 * scale.max(1.0), "regressor: {got:?} against Burn's {want:?}");
+    let maps = max_diff(&onnx.forward(x.clone()).unwrap(), &burn_forward(&net, &x));
+    assert!(maps < 1e-3, "regressor: the drawn maps differ by {maps}");
+}
+
 /// A model with GG-CNN's input and a single `[1, 1, 300, 300]` output: not a grasp net.
 fn one_output_model() -> Vec<u8> {
     use prost::Message;

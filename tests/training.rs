@@ -128,3 +128,32 @@ fn colour_input_trains_and_runs_and_needs_colour_images() {
     let e = train(&s, &mut Quiet).err().expect("refuses a set without colour").to_string();
     assert!(e.contains("r.png") && e.contains("--rgb"), "{e}");
 }
+
+#[test]
+fn the_regressor_trains_on_one_drawn_rectangle_per_image_and_refuses_crops_and_code_penalties() {
+    let root = tmp("regressor");
+    let data = root.join("data");
+    let g = GenSpec { scene: "single".into(), count: 6, seed: 910, split: Split::Seen, objects: None, rgb: false, views: 4, check_every: 0, sensor: graspsim::sensor::SensorSpec::resolve("d435").unwrap(), randomise: false, verify: None, layout: graspsim::dataset::loader::Layout::Cornell };
+    generate(&g, &data, &|_| {}).unwrap();
+    let mut s = spec(data.clone(), root.join("regressor.bpk"), 2);
+    s.net = "regressor".into();
+    s.crop = 300;
+    s.lr = 1e-5;
+    s.steps_per_epoch = Some(6);
+    let o = train(&s, &mut Quiet).unwrap();
+    let losses: Vec<f64> = o.state.history.iter().map(|e| e.loss).collect();
+    eprintln!("regressor losses {losses:?}");
+    assert!(losses[1] < 0.7 * losses[0], "loss did not fall: {losses:?}");
+    assert!(o.state.history.iter().all(|e| e.val_accuracy.is_some()), "validated through its drawn maps");
+    let src = NetGraspSource::new("regressor", Some(&root.join("regressor.bpk")), Backend::Cpu).unwrap();
+    assert_eq!(src.net.name, "regressor");
+
+    let mut cropped = s.clone();
+    cropped.crop = 96;
+    let e = train(&cropped, &mut Quiet).err().expect("refuses a crop").to_string();
+    assert!(e.contains("--crop 96") && e.contains("--crop 300"), "{e}");
+    let mut sparse = s;
+    sparse.penalties.sparse = 0.1;
+    let e = train(&sparse, &mut Quiet).err().expect("refuses a code penalty").to_string();
+    assert!(e.contains("--sparse") && e.contains("regressor"), "{e}");
+}

@@ -28,11 +28,13 @@ pub struct TrainArgs {
     pub batch: usize,
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
-    #[arg(long, default_value_t = 1e-3)]
-    pub lr: f64,
-    /// Side of the random training crops; the nets still run on 300×300.
-    #[arg(long, default_value_t = 192)]
-    pub crop: usize,
+    /// Adam's learning rate [default: 1e-3; the regressor 1e-5].
+    #[arg(long)]
+    pub lr: Option<f64>,
+    /// Side of the random training crops; the nets still run on 300×300 [default: 192; the
+    /// regressor trains on whole images, 300].
+    #[arg(long)]
+    pub crop: Option<usize>,
     /// Which images train and which validate.
     #[arg(long, value_enum, default_value_t = SplitKind::Image)]
     pub split: SplitKind,
@@ -108,6 +110,7 @@ impl Progress for Bars {
 }
 
 pub fn run(a: &TrainArgs) -> CliResult {
+    let defaults = crate::training::run::Defaults::for_net(&a.net)?;
     let spec = TrainSpec {
         net: a.net.clone(),
         input: a.input,
@@ -115,8 +118,8 @@ pub fn run(a: &TrainArgs) -> CliResult {
         epochs: a.epochs,
         batch: a.batch,
         seed: a.seed,
-        lr: a.lr,
-        crop: a.crop,
+        lr: a.lr.unwrap_or(defaults.lr),
+        crop: a.crop.unwrap_or(defaults.crop),
         split: a.split,
         backend: a.backend.parse().map_err(|e: crate::nets::NetError| e.to_string())?,
         out: a.out.clone(),

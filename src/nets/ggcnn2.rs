@@ -28,20 +28,24 @@ fn pool2(x: Tensor<4>) -> Tensor<4> {
     super::ops::max_pool2d(x, 2, 2, 0)
 }
 
-/// Bilinear ×2 upsampling with `align_corners = true` (PyTorch's `UpsamplingBilinear2d`), written
-/// as two small matrix products so that it is exact, differentiable and GEMM-bound.
+/// Bilinear ×2 upsampling with `align_corners = true` (PyTorch's `UpsamplingBilinear2d`).
 pub fn upsample2_align_corners(x: Tensor<4>) -> Tensor<4> {
+    let [_, _, h, w] = x.dims();
+    resize_align_corners(x, [2 * h, 2 * w])
+}
+
+/// Bilinear resampling to `[oh, ow]` with `align_corners = true`, written as two small matrix
+/// products so that it is exact, differentiable and GEMM-bound.
+pub fn resize_align_corners(x: Tensor<4>, [oh, ow]: [usize; 2]) -> Tensor<4> {
     let [n, c, h, w] = x.dims();
     let device = x.device();
-    let ah = interp_matrix(h, 2 * h);
-    let aw = interp_matrix(w, 2 * w);
-    let ah = Tensor::<2>::from_data(TensorData::new(ah, [2 * h, h]), &device);
-    let awt = Tensor::<2>::from_data(TensorData::new(aw, [2 * w, w]), &device).transpose();
-    // Rows: [n*c, h, w] x [w, 2w] -> [n*c, h, 2w]
+    let ah = Tensor::<2>::from_data(TensorData::new(interp_matrix(h, oh), [oh, h]), &device);
+    let awt = Tensor::<2>::from_data(TensorData::new(interp_matrix(w, ow), [ow, w]), &device).transpose();
+    // Rows: [n*c, h, w] x [w, ow] -> [n*c, h, ow]
     let y = x.reshape([n * c, h, w]).matmul(awt.unsqueeze::<3>());
-    // Columns: [2h, h] x [n*c, h, 2w] -> [n*c, 2h, 2w]
+    // Columns: [oh, h] x [n*c, h, ow] -> [n*c, oh, ow]
     let y = ah.unsqueeze::<3>().matmul(y);
-    y.reshape([n, c, 2 * h, 2 * w])
+    y.reshape([n, c, oh, ow])
 }
 
 /// Row-major `[out, inp]` linear-interpolation matrix with aligned corners.

@@ -39,14 +39,14 @@
 //! `dense-ggcnn` (Inception replaced by GG-CNN's 9×9/3 conv to the same 4·b channels, no SE),
 //! `hggcnn-nose` (no SE; the two norms around it collapse to one).
 
-use burn::module::{Module, Param};
+use burn::module::Module;
 use burn::nn::{BatchNorm, BatchNormConfig, Dropout, DropoutConfig};
 use burn::tensor::activation::{relu, sigmoid};
 use burn::tensor::Tensor;
 use serde::{Deserialize, Serialize};
 
 use super::init::Init;
-use super::layers::{chain_macs, convt_then_heads, Conv, ConvT};
+use super::layers::{chain_macs, convt_then_heads, Conv, ConvT, Fc};
 use super::{host, ops};
 
 /// Configuration of HGG-CNN and its ablations (stored in weight files).
@@ -88,24 +88,6 @@ impl HggConfig {
 
     fn ch(&self, c: usize) -> usize {
         ((c as f32 * self.width).round() as usize).max(4)
-    }
-}
-
-/// Fully connected layer, weight `[out, in]` (PyTorch layout).
-#[derive(Module, Debug)]
-pub struct Fc {
-    pub weight: Param<Tensor<2>>,
-    pub bias: Param<Tensor<1>>,
-}
-
-impl Fc {
-    fn new(init: &mut Init, cin: usize, cout: usize) -> Self {
-        Self { weight: init.uniform([cout, cin], cin), bias: init.uniform([cout], cin) }
-    }
-
-    fn forward(&self, x: Tensor<2>) -> Tensor<2> {
-        let [o] = self.bias.dims();
-        x.matmul(self.weight.val().transpose()) + self.bias.val().reshape([1, o])
     }
 }
 

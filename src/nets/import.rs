@@ -37,7 +37,7 @@ pub fn import_pytorch(name: &str, path: &Path, device: &Device) -> Result<Net, N
         AnyNet::Ggcnn(m) => m.load_from(&mut store),
         AnyNet::Ggcnn2(m) => m.load_from(&mut store),
         AnyNet::GrConvNet(m) => m.load_from(&mut store),
-        AnyNet::Hggcnn(_) => {
+        AnyNet::Hggcnn(_) | AnyNet::Regressor(_) => {
             return Err(werr(format!("PyTorch import covers ggcnn, ggcnn2 and grconvnet, not '{name}'")));
         }
     }

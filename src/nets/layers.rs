@@ -63,6 +63,29 @@ impl Conv {
     }
 }
 
+/// Fully connected layer, weight `[out, in]` (PyTorch layout).
+#[derive(Module, Debug)]
+pub struct Fc {
+    pub weight: Param<Tensor<2>>,
+    pub bias: Param<Tensor<1>>,
+}
+
+impl Fc {
+    pub fn new(init: &mut Init, cin: usize, cout: usize) -> Self {
+        Self { weight: init.uniform([cout, cin], cin), bias: init.uniform([cout], cin) }
+    }
+
+    pub fn forward(&self, x: Tensor<2>) -> Tensor<2> {
+        let [o] = self.bias.dims();
+        x.matmul(self.weight.val().transpose()) + self.bias.val().reshape([1, o])
+    }
+
+    /// Multiply-accumulates per sample.
+    pub fn macs(&self) -> u64 {
+        self.weight.lazy_shape().num_elements() as u64
+    }
+}
+
 /// 2-D transposed convolution, weight `[in, out, k, k]` (PyTorch layout).
 #[derive(Module, Debug)]
 pub struct ConvT {

@@ -1,5 +1,6 @@
-//! Grasp networks on Burn: GG-CNN, GG-CNN2, HGG-CNN and its ablations, GR-ConvNet, their pre- and
-//! post-processing, weights, and the fast convolution paths they run on.
+//! Grasp networks on Burn: GG-CNN, GG-CNN2, HGG-CNN and its ablations, GR-ConvNet, the
+//! single-grasp regressor, their pre- and post-processing, weights, and the fast convolution
+//! paths they run on.
 
 pub mod backend;
 pub mod cli;
@@ -16,6 +17,7 @@ pub mod kernels;
 pub mod layers;
 pub mod ops;
 pub mod registry;
+pub mod regressor;
 
 pub use backend::Backend;
 pub use error::NetError;

@@ -9,6 +9,7 @@ use super::ggcnn2::GgCnn2;
 use super::grconvnet::GrConvNet;
 use super::hggcnn::{HggCnn, HggConfig};
 use super::init::Init;
+use super::regressor::Regressor;
 use super::input::Input;
 use super::NetError;
 
@@ -30,6 +31,7 @@ pub enum NetConfig {
     Ggcnn2,
     Hggcnn(HggConfig),
     Grconvnet,
+    Regressor,
 }
 
 /// Every registered net, in listing order.
@@ -44,6 +46,7 @@ pub fn names() -> Vec<&'static str> {
         "dense-ggcnn",
         "hggcnn-nose",
         "grconvnet",
+        "regressor",
     ]
 }
 
@@ -59,6 +62,7 @@ pub fn config(name: &str) -> Result<NetConfig, NetError> {
         "dense-ggcnn" => NetConfig::Hggcnn(HggConfig { inception: false, se: false, ..full }),
         "hggcnn-nose" => NetConfig::Hggcnn(HggConfig { se: false, ..full }),
         "grconvnet" => NetConfig::Grconvnet,
+        "regressor" => NetConfig::Regressor,
         _ => return Err(NetError::UnknownNet(name.to_string(), names().join(", "))),
     })
 }
@@ -70,6 +74,7 @@ pub enum AnyNet {
     Ggcnn2(GgCnn2),
     Hggcnn(HggCnn),
     GrConvNet(GrConvNet),
+    Regressor(Regressor),
 }
 
 impl AnyNet {
@@ -81,6 +86,7 @@ impl AnyNet {
             NetConfig::Ggcnn2 => AnyNet::Ggcnn2(GgCnn2::new(&mut init, cin)),
             NetConfig::Hggcnn(c) => AnyNet::Hggcnn(HggCnn::new(&mut init, c, cin)),
             NetConfig::Grconvnet => AnyNet::GrConvNet(GrConvNet::new(&mut init, cin)),
+            NetConfig::Regressor => AnyNet::Regressor(Regressor::new(&mut init, cin)),
         }
     }
 
@@ -92,6 +98,7 @@ impl AnyNet {
             AnyNet::Ggcnn2(m) => m.forward(x),
             AnyNet::Hggcnn(m) => m.forward(x),
             AnyNet::GrConvNet(m) => m.forward(x),
+            AnyNet::Regressor(m) => m.forward(x),
         }
     }
 
@@ -102,6 +109,7 @@ impl AnyNet {
             AnyNet::Ggcnn2(m) => m.encode(x),
             AnyNet::Hggcnn(m) => m.encode(x),
             AnyNet::GrConvNet(m) => m.encode(x),
+            AnyNet::Regressor(m) => m.encode(x),
         }
     }
 
@@ -112,6 +120,7 @@ impl AnyNet {
             AnyNet::Ggcnn2(m) => m.decode(code),
             AnyNet::Hggcnn(m) => m.decode(code),
             AnyNet::GrConvNet(m) => m.decode(code),
+            AnyNet::Regressor(m) => m.decode(code),
         }
     }
 
@@ -121,6 +130,7 @@ impl AnyNet {
             AnyNet::Ggcnn2(m) => m.macs(h, w),
             AnyNet::Hggcnn(m) => m.macs(h, w),
             AnyNet::GrConvNet(m) => m.macs(h, w),
+            AnyNet::Regressor(m) => m.macs(h, w),
         }
     }
 }

@@ -54,6 +54,7 @@ pub fn save_tagged(model: &AnyNet, name: &str, config: &NetConfig, input: Input,
         AnyNet::Ggcnn2(m) => m.save_into(&mut store),
         AnyNet::Hggcnn(m) => m.save_into(&mut store),
         AnyNet::GrConvNet(m) => m.save_into(&mut store),
+        AnyNet::Regressor(m) => m.save_into(&mut store),
     };
     r.map_err(|e| werr(path, format!("cannot write: {e}")))?;
     std::fs::rename(&tmp, path).map_err(|e| werr(path, format!("cannot write: {e}")))
@@ -127,6 +128,7 @@ fn check_shapes(model: &AnyNet, path: &Path) -> Result<(), NetError> {
         AnyNet::Ggcnn2(m) => m.collect(None, None, false),
         AnyNet::Hggcnn(m) => m.collect(None, None, false),
         AnyNet::GrConvNet(m) => m.collect(None, None, false),
+        AnyNet::Regressor(m) => m.collect(None, None, false),
     };
     let reader = Reader::from_file_exact(path)
         .map_err(|e| werr(path, format!("not a readable burnpack file (truncated or corrupt?): {e}")))?;
@@ -162,6 +164,7 @@ fn apply(model: &mut AnyNet, store: &mut BurnpackStore, path: &Path) -> Result<(
         AnyNet::Ggcnn2(m) => m.load_from(store),
         AnyNet::Hggcnn(m) => m.load_from(store),
         AnyNet::GrConvNet(m) => m.load_from(store),
+        AnyNet::Regressor(m) => m.load_from(store),
     }
     .map_err(|e| werr(path, format!("cannot read tensors (truncated or corrupt?): {e}")))?;
     check_applied(path, &r)

@@ -10,10 +10,15 @@
 //!   fixed variance is β · ½ mean(μ²) up to a constant. Inference decodes the mean. (A learned
 //!   variance would need an extra head and a different weight layout; this keeps every net's
 //!   weights interchangeable between variants.)
+//!
+//! The single-grasp regressor has no map decoder: its objective is the paper's rectangle loss
+//! (`regressor::loss`) on one rectangle per image; of the options only denoising applies.
 use burn::tensor::{Distribution, Tensor};
 use serde::{Deserialize, Serialize};
 
+use super::batch::Batch;
 use crate::nets::registry::AnyNet;
+use crate::nets::regressor;
 use crate::nets::train::loss;
 
 /// Noise scale of the contractive estimate, normalised depth units.
@@ -30,19 +35,23 @@ pub struct Penalties {
 }
 
 impl Penalties {
-    fn any_code_term(&self) -> bool {
+    pub fn any_code_term(&self) -> bool {
         self.contractive > 0.0 || self.sparse > 0.0 || self.vae > 0.0
     }
 }
 
 /// The loss to minimise for one batch.
-pub fn objective(model: &AnyNet, x: Tensor<4>, target: Tensor<4>, p: &Penalties) -> Tensor<1> {
+pub fn objective(model: &AnyNet, batch: Batch, p: &Penalties) -> Tensor<1> {
+    let Batch { input: x, maps: target, rect } = batch;
     let x = if p.denoise > 0.0 {
         let noise = Tensor::random(x.shape(), Distribution::Normal(0.0, p.denoise as f64), &x.device());
         x + noise
     } else {
         x
     };
+    if let AnyNet::Regressor(m) = model {
+        return regressor::loss(m.regress(x), rect);
+    }
     if !p.any_code_term() {
         return loss(model.forward(x), target);
     }

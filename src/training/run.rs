@@ -20,7 +20,7 @@ use crate::dataset::augment::AugmentConfig;
 use crate::dataset::loader::Dataset;
 use crate::dataset::split::{check_trainable, select, SplitKind};
 use crate::nets::train::Trainer;
-use crate::nets::{registry, weights, Backend, Input, Net};
+use crate::nets::{registry, weights, AnyNet, Backend, Input, Net};
 
 #[derive(Clone, Debug)]
 pub struct TrainSpec {
@@ -46,6 +46,23 @@ pub struct TrainSpec {
     pub fresh: bool,
     /// Start from these weights (fine-tuning) instead of a seeded initialisation.
     pub init: Option<PathBuf>,
+}
+
+/// The learning rate and crop a net trains at unless told otherwise.
+pub struct Defaults {
+    pub lr: f64,
+    pub crop: usize,
+}
+
+impl Defaults {
+    pub fn for_net(net: &str) -> Result<Defaults, TrainError> {
+        Ok(match registry::config(net)? {
+            // Adam at 1e-3 moves each of its first FC layer's 51 M weights by about the step
+            // size at once, which throws the outputs far off (the loss grows a hundredfold).
+            registry::NetConfig::Regressor => Defaults { lr: 1e-5, crop: crate::dataset::cornell::SIDE },
+            _ => Defaults { lr: 1e-3, crop: 192 },
+        })
+    }
 }
 
 /// What a run reports as it goes.
@@ -93,7 +110,9 @@ pub fn train(spec: &TrainSpec, progress: &mut dyn Progress) -> Result<Outcome, T
     if spec.batch == 0 || spec.crop < 32 || spec.crop > crate::dataset::cornell::SIDE {
         return Err(TrainError::Invalid(format!("--batch must be ≥ 1 and --crop in 32..=300 (got {} and {})", spec.batch, spec.crop)));
     }
-    registry::config(&spec.net)?;
+    if registry::config(&spec.net)? == registry::NetConfig::Regressor && spec.penalties.any_code_term() {
+        return Err(TrainError::Invalid(format!("--contractive, --sparse and --vae act on a map decoder's bottleneck; {} has none", spec.net)));
+    }
     crate::os::allocator::keep_freed_memory();
     let sets: Vec<Dataset> = spec.data.iter().map(|d| Dataset::load(d)).collect::<Result<_, _>>()?;
     for d in &sets {
@@ -165,9 +184,9 @@ pub fn train(spec: &TrainSpec, progress: &mut dyn Progress) -> Result<Outcome, T
             let samples: Vec<_> = part.iter().map(|&(k, i)| &sets[k].samples[i]).collect();
             let seeds: Vec<u64> = (0..part.len()).map(|j| sample_seed(spec.seed, epoch, step * spec.batch + j)).collect();
             let t_data = Instant::now();
-            let (x, t) = make_batch(&samples, &seeds, spec.input, &aug, &ad);
+            let batch = make_batch(&samples, &seeds, spec.input, &aug, &ad);
             data_s += t_data.elapsed().as_secs_f64();
-            let (model, value) = trainer.step_on(net.model, |m| objective(m, x, t, &spec.penalties));
+            let (model, value) = trainer.step_on(net.model, |m| objective(m, batch, &spec.penalties));
             net.model = model;
             let value = value as f64;
             if !value.is_finite() {
@@ -228,9 +247,17 @@ fn validate(net: &Net, device: &burn::tensor::Device, sets: &[Dataset], ids: &[(
     ok as f64 / n.max(1) as f64
 }
 
-/// The nets are fully convolutional but their strides fix which sizes map onto themselves.
+/// The map-making nets are fully convolutional but their strides fix which sizes map onto
+/// themselves; the regressor sees whole images, so it trains on whole images.
 fn check_crop(name: &str, input: Input, crop: usize, device: &burn::tensor::Device) -> Result<(), TrainError> {
     let net = registry::build_for(name, input, device, 0)?;
+    if let AnyNet::Regressor(_) = net.model {
+        let side = crate::dataset::cornell::SIDE;
+        if crop != side {
+            return Err(TrainError::Invalid(format!("--crop {crop}: {name} regresses one rectangle from the whole {side}x{side} image; use --crop {side}")));
+        }
+        return Ok(());
+    }
     let fits = |c: usize| {
         let y = net.model.forward(burn::tensor::Tensor::zeros([1, input.channels(), c, c], device));
         y.dims()[2] == c && y.dims()[3] == c

@@ -14,9 +14,10 @@ use super::graph::{ConvGeom, Graph};
 use crate::nets::ggcnn::GgCnn;
 use crate::nets::ggcnn2::{interp_matrix, GgCnn2};
 use crate::nets::grconvnet::GrConvNet;
-use crate::nets::hggcnn::{Fc, HggCnn};
-use crate::nets::layers::{Conv, ConvT};
+use crate::nets::hggcnn::HggCnn;
+use crate::nets::layers::{Conv, ConvT, Fc};
 use crate::nets::registry::{AnyNet, Net, INPUT_SIZE};
+use crate::nets::regressor::{self, Regressor};
 
 /// The four GG-CNN output maps, in order.
 pub const OUTPUTS: [&str; 4] = ["pos", "cos", "sin", "width"];
@@ -87,17 +88,23 @@ impl Writer {
     /// Bilinear ×2 with aligned corners as two matrix products (exactly what GG-CNN2 computes).
     fn upsample2(&mut self, name: &str, x: &str) -> String {
         let [h, w] = self.size;
-        let rows = self.g.constant(&format!("{name}.rows"), &[2 * h, h], &interp_matrix(h, 2 * h));
-        let aw = interp_matrix(w, 2 * w);
+        self.resize(name, x, [2 * h, 2 * w])
+    }
+
+    /// Bilinear resampling to `[oh, ow]` with aligned corners (`ggcnn2::resize_align_corners`).
+    fn resize(&mut self, name: &str, x: &str, [oh, ow]: [usize; 2]) -> String {
+        let [h, w] = self.size;
+        let rows = self.g.constant(&format!("{name}.rows"), &[oh, h], &interp_matrix(h, oh));
+        let aw = interp_matrix(w, ow);
         let mut awt = vec![0.0f32; aw.len()];
-        for o in 0..2 * w {
+        for o in 0..ow {
             for i in 0..w {
-                awt[i * 2 * w + o] = aw[o * w + i];
+                awt[i * ow + o] = aw[o * w + i];
             }
         }
-        let cols = self.g.constant(&format!("{name}.cols"), &[w, 2 * w], &awt);
+        let cols = self.g.constant(&format!("{name}.cols"), &[w, ow], &awt);
         let y = self.g.matmul(x, &cols);
-        self.size = [2 * h, 2 * w];
+        self.size = [oh, ow];
         self.g.matmul(&rows, &y)
     }
 
@@ -170,6 +177,26 @@ impl Writer {
         self.heads([&m.pos_output, &m.cos_output, &m.sin_output, &m.width_output], &x);
     }
 
+    /// The regressor's five raw outputs (`regressor.rs`); the maps it draws from them are not
+    /// part of the graph.
+    fn regressor(&mut self, m: &Regressor, x: &str) {
+        let mut x = if self.size == [regressor::SIDE; 2] { x.to_string() } else { self.resize("resize", x, [regressor::SIDE; 2]) };
+        for (i, (conv, norm)) in m.convs.iter().zip(&m.norms).enumerate() {
+            let y = self.conv(&format!("convs.{i}"), conv, &x, false);
+            x = self.normed(&format!("norms.{i}"), norm, &y, true);
+            if i + 1 < m.convs.len() {
+                x = self.max_pool(&x, 2, 2, 0);
+            }
+        }
+        let x = self.g.flatten(&x);
+        let x = self.linear("fc1", &m.fc1, &x);
+        let x = self.g.relu(&x);
+        let x = self.linear("fc2", &m.fc2, &x);
+        let x = self.g.relu(&x);
+        let y = self.linear("fc3", &m.fc3, &x);
+        self.g.output(&y, "rect", &[1, regressor::OUTPUTS]);
+    }
+
     fn hggcnn(&mut self, m: &HggCnn, x: &str) {
         let mut x = self.batch_norm("norm0", &m.norm0, x);
         if let Some(inc) = &m.inception {
@@ -225,9 +252,14 @@ pub fn to_onnx(net: &Net) -> Vec<u8> {
         AnyNet::Ggcnn2(m) => w.ggcnn2(m, &x),
         AnyNet::Hggcnn(m) => w.hggcnn(m, &x),
         AnyNet::GrConvNet(m) => w.grconvnet(m, &x),
+        AnyNet::Regressor(m) => w.regressor(m, &x),
     }
+    let outputs = match &net.model {
+        AnyNet::Regressor(_) => "outputs rect (row and column offsets from the centre, angle, opening, breadth; fractions of the side)",
+        _ => "outputs pos, cos (cos 2φ), sin (sin 2φ), width (/150 px)",
+    };
     let doc = format!(
-        "graspsim {} ({} input{}): outputs pos, cos (cos 2φ), sin (sin 2φ), width (/150 px)",
+        "graspsim {} ({} input{}): {outputs}",
         net.name,
         net.input,
         net.trained_on.as_deref().map_or(String::new(), |s| format!(", trained on {s} images")),

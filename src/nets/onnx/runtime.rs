@@ -3,7 +3,8 @@
 //! The interface: one input `[1, C, 300, 300]` with C = 1 (depth, pre-processed as GG-CNN
 //! does it), 3 (RGB) or 4 (depth then RGB), the planes `Input` describes; and either four
 //! outputs `[1, 1, 300, 300]` (quality, cos 2φ, sin 2φ, width/150 px, the order GG-CNN returns
-//! them) or one `[1, 4, 300, 300]` with the four maps stacked.
+//! them) or one `[1, 4, 300, 300]` with the four maps stacked; or, for a single-grasp
+//! regressor, one `[1, 5]` rectangle in `regressor`'s units, drawn into maps as that net does.
 
 use std::path::{Path, PathBuf};
 
@@ -13,7 +14,7 @@ use tract_onnx::tract_hir::infer::Factoid;
 use crate::grasp::source::GraspSource;
 use crate::nets::input::{assemble, rgb_planes};
 use crate::nets::postprocess::{postprocess, GraspMaps};
-use crate::nets::{Input, INPUT_SIZE};
+use crate::nets::{regressor, Input, INPUT_SIZE};
 use crate::robot::camera::Frame;
 
 /// A loaded ONNX grasp net.
@@ -21,6 +22,8 @@ pub struct OnnxNet {
     path: PathBuf,
     name: String,
     input: Input,
+    /// Whether it outputs one rectangle (`[1, 5]`) rather than maps.
+    regresses: bool,
     plan: std::sync::Arc<TypedRunnableModel>,
 }
 
@@ -63,11 +66,12 @@ impl OnnxNet {
             .collect();
         let four = shapes.len() == 4 && shapes.iter().all(|d| d.as_deref() == Some(&[1, 1, s, s][..]));
         let stacked = shapes.len() == 1 && shapes[0].as_deref() == Some(&[1, 4, s, s][..]);
-        if !four && !stacked {
+        let regresses = shapes.len() == 1 && shapes[0].as_deref() == Some(&[1, regressor::OUTPUTS][..]);
+        if !four && !stacked && !regresses {
             let found: Vec<String> =
                 shapes.iter().map(|d| d.as_ref().map_or("[dynamic]".into(), |d| format!("{d:?}"))).collect();
             return Err(format!(
-                "outputs {} are not GG-CNN's (four [1, 1, {s}, {s}] maps: quality, cos 2φ, sin 2φ, width; or one [1, 4, {s}, {s}])",
+                "outputs {} are not GG-CNN's (four [1, 1, {s}, {s}] maps: quality, cos 2φ, sin 2φ, width; or one [1, 4, {s}, {s}]) nor one rectangle ([1, 5])",
                 found.join(", ")
             ));
         }
@@ -77,7 +81,7 @@ impl OnnxNet {
             _ => Input::Rgbd,
         };
         let plan = typed.into_runnable().map_err(|e| one_line(&e))?;
-        Ok(OnnxNet { path: path.to_path_buf(), name: format!("onnx:{}", path.display()), input, plan })
+        Ok(OnnxNet { path: path.to_path_buf(), name: format!("onnx:{}", path.display()), input, regresses, plan })
     }
 
     /// The input's channel count: 1, 3 or 4, or 1 where the model leaves it open.
@@ -99,6 +103,12 @@ impl OnnxNet {
 
     /// The four raw maps `[4, 300, 300]` for input planes `x` (`Input::channels` × 300²).
     pub fn forward(&self, x: Vec<f32>) -> Result<Vec<f32>, String> {
+        let raw = self.outputs(x)?;
+        Ok(if self.regresses { regressor::maps_of(&raw, [INPUT_SIZE; 2]) } else { raw })
+    }
+
+    /// The model's outputs, concatenated, for input planes `x`.
+    pub fn outputs(&self, x: Vec<f32>) -> Result<Vec<f32>, String> {
         let s = INPUT_SIZE;
         let fail = |e: TractError| format!("{}: {}", self.path.display(), one_line(&e));
         let t = Tensor::from_shape(&[1, self.input.channels(), s, s], &x).map_err(fail)?;

@@ -1,7 +1,8 @@
 //! Tables made from committed results, and the blocks of the README and docs that hold them:
 //! `<!-- table: PATH… -->` … `<!-- /table -->`, where the lines between the markers are
 //! exactly what `sim report --markdown-table PATH…` prints. `sim tables` rewrites them,
-//! `sim tables --check` (and tests/report_tables.rs) says which are stale.
+//! `sim tables --check` (and tests/report_tables.rs) says which are stale. A directory that
+//! names a paper (`papers.rs`) renders as that paper's table.
 use std::fmt::Write;
 use std::path::{Path, PathBuf};
 
@@ -75,6 +76,9 @@ pub fn block(paths: &[PathBuf]) -> Result<String, String> {
     }
     let shown = |p: &Path| format!("`{}`", p.display());
     if let [dir] = paths {
+        if let Some(paper) = super::papers::Paper::of(dir)? {
+            return super::papers::table(dir, &paper);
+        }
         if let Some(m) = Manifest::read(dir)? {
             let suite = Suite::find(&m.suite).map_err(|e| format!("{}: {e}", dir.join(results::MANIFEST).display()))?;
             let by_scenario = scenario_records(&suite, dir)?;
@@ -95,24 +99,32 @@ pub fn block(paths: &[PathBuf]) -> Result<String, String> {
     let mut files = Vec::new();
     for p in paths {
         if p.is_dir() {
-            let mut in_dir: Vec<PathBuf> = std::fs::read_dir(p)
-                .map_err(|e| format!("{}: {e}", p.display()))?
-                .filter_map(|e| e.ok().map(|e| e.path()))
-                .filter(|f| f.extension().is_some_and(|x| x == "jsonl"))
-                .collect();
-            in_dir.sort();
-            files.extend(in_dir);
+            files.extend(jsonl_in(p)?);
         } else {
             files.push(p.clone());
         }
     }
-    let mut groups = Vec::new();
-    for f in &files {
-        let stem = f.file_stem().map_or(String::new(), |s| s.to_string_lossy().into_owned());
-        groups.push((stem, results::records(f)?));
-    }
     let names: Vec<String> = paths.iter().map(|p| shown(p)).collect();
-    Ok(format!("_From {}. Regenerate with `make tables`._\n\n{}", names.join(", "), scenario_table(&groups)))
+    Ok(format!("_From {}. Regenerate with `make tables`._\n\n{}", names.join(", "), scenario_table(&groups(&files)?)))
+}
+
+/// The results files in `dir`, sorted.
+pub fn jsonl_in(dir: &Path) -> Result<Vec<PathBuf>, String> {
+    let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
+        .map_err(|e| format!("{}: {e}", dir.display()))?
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|f| f.extension().is_some_and(|x| x == "jsonl"))
+        .collect();
+    files.sort();
+    Ok(files)
+}
+
+/// Each file's records, as a row group named by the file's stem.
+pub fn groups(files: &[PathBuf]) -> Result<Vec<(String, Vec<Record>)>, String> {
+    files
+        .iter()
+        .map(|f| Ok((f.file_stem().map_or(String::new(), |s| s.to_string_lossy().into_owned()), results::records(f)?)))
+        .collect()
 }
 
 /// A table block in a document.

@@ -1,0 +1,110 @@
+//! A paper's own numbers beside ours. `benchmarks/papers/NNN.json` holds what a paper reports;
+//! its reproduce script (`scripts/reproduce-NNN.sh`) copies it as `paper.json` into a results
+//! directory with its outputs — rectangle-metric evaluations (`eval-image.json`,
+//! `eval-object.json`, as `sim eval --json` writes them), the training's progress
+//! (`train-state.json`) and closed-loop results (`*.jsonl`) — and a `<!-- table: DIR -->` block
+//! on that directory renders them as one table.
+use std::fmt::Write;
+use std::path::Path;
+
+use serde::Deserialize;
+
+use crate::batch::summary::Rate;
+
+/// The file a results directory names its paper in.
+pub const PAPER_FILE: &str = "paper.json";
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Paper {
+    /// Its number under `../shared/papers/`.
+    pub paper: String,
+    pub title: String,
+    /// The registered net that reproduces it.
+    pub net: String,
+    /// What the paper measured on.
+    pub data: String,
+    /// What we measure on.
+    pub ours: String,
+    /// Its rectangle-metric accuracies, by split.
+    pub rectangle: Vec<Published>,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Published {
+    /// `image` (image-wise) or `object` (object-wise).
+    pub split: String,
+    pub accuracy: f64,
+}
+
+#[derive(Deserialize)]
+struct Eval {
+    overall: Score,
+}
+
+#[derive(Deserialize)]
+struct Score {
+    images: usize,
+    correct: usize,
+}
+
+fn read<T: serde::de::DeserializeOwned>(path: &Path) -> Result<T, String> {
+    let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    serde_json::from_str(&text).map_err(|e| format!("{}: {e}", path.display()))
+}
+
+impl Paper {
+    /// The paper a results directory names, if it names one.
+    pub fn of(dir: &Path) -> Result<Option<Paper>, String> {
+        let path = dir.join(PAPER_FILE);
+        if !path.exists() {
+            return Ok(None);
+        }
+        read(&path).map(Some)
+    }
+}
+
+/// The block for a paper's results directory: its rectangle-metric numbers beside ours (with
+/// Wilson 95 % intervals), how long ours trained, then the closed-loop table of its results.
+pub fn table(dir: &Path, paper: &Paper) -> Result<String, String> {
+    let shown = format!("`{}`", dir.display());
+    let mut o = format!(
+        "_{shown}: paper {} ({}), `{}`. Paper: {}. Ours: {}. Regenerate with `make tables`._\n\n",
+        paper.paper, paper.title, paper.net, paper.data, paper.ours
+    );
+    o.push_str("| rectangle metric | paper | graspsim | 95 % CI |\n|---|---|---|---|\n");
+    for p in &paper.rectangle {
+        let path = dir.join(format!("eval-{}.json", p.split));
+        let ours = if path.exists() {
+            let e: Eval = read(&path)?;
+            let r = Rate::new(e.overall.correct, e.overall.images);
+            (format!("{}/{} ({:.1} %)", r.k, r.n, 100.0 * r.rate), format!("[{:.3}, {:.3}]", r.lo, r.hi))
+        } else {
+            ("not run".into(), "—".into())
+        };
+        writeln!(o, "| {}-wise | {:.1} % | {} | {} |", p.split, 100.0 * p.accuracy, ours.0, ours.1).unwrap();
+    }
+    let state = dir.join("train-state.json");
+    if state.exists() {
+        let s: crate::training::checkpoint::State = read(&state)?;
+        let seconds: f64 = s.history.iter().map(|e| e.seconds).sum();
+        let samples: f64 = s.history.iter().map(|e| e.samples_per_s * e.seconds).sum();
+        let best = s.best.map_or(String::new(), |(e, v)| format!("; weights of epoch {e} (validation {:.1} %)", 100.0 * v));
+        writeln!(
+            o,
+            "\nTraining: {} epochs, {} steps, {:.0} s ({:.1} samples/s){best}.",
+            s.epochs_done,
+            s.steps,
+            seconds,
+            samples / seconds.max(1e-9)
+        )
+        .unwrap();
+    }
+    let files = super::tables::jsonl_in(dir)?;
+    if !files.is_empty() {
+        o.push_str("\nClosed loop:\n\n");
+        o.push_str(&super::tables::scenario_table(&super::tables::groups(&files)?));
+    }
+    Ok(o)
+}

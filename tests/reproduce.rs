@@ -1,0 +1,36 @@
+//! The papers' reproduce scripts run end to end on a tiny configuration, and their results
+//! directories render as the paper's table.
+use std::path::Path;
+use std::process::Command;
+
+mod common;
+
+#[test]
+fn reproduce_002_runs_end_to_end_and_renders_the_papers_table() {
+    let root = std::env::temp_dir().join(format!("graspsim-reproduce-002-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&root);
+    let out = root.join("out");
+    let status = Command::new("scripts/reproduce-002.sh")
+        .arg(&out)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .env("SIM", env!("CARGO_BIN_EXE_sim"))
+        .envs([("COUNT", "8"), ("UNSEEN", "4"), ("EPOCHS", "1"), ("STEPS", "2"), ("BATCH", "2"), ("TRIALS", "2"), ("JOBS", "1")])
+        .env("DATA", root.join("data"))
+        .env("WEIGHTS", root.join("weights"))
+        .status()
+        .unwrap();
+    assert!(status.success(), "scripts/reproduce-002.sh failed: {status}");
+    for f in ["eval-image.json", "eval-object.json", "train-state.json", "paper.json", "single-unseen.jsonl"] {
+        assert!(out.join(f).exists(), "no {f}");
+    }
+    assert_eq!(common::results(&out.join("single-unseen.jsonl")).len(), 2);
+    let table = graspsim::benchmark::tables::block(&[out.clone()]).unwrap();
+    for says in ["paper 002", "| image-wise | 88.7 % |", "| object-wise | 87.2 % | ", "/4 (", "Training: 1 epochs, 2 steps", "| single-unseen | regressor |"] {
+        assert!(table.contains(says), "the table lacks {says:?}:\n{table}");
+    }
+    // A paper file with a field the format does not have is an error naming the file.
+    std::fs::write(out.join("paper.json"), r#"{"paper": "002", "titel": "x"}"#).unwrap();
+    let e = graspsim::benchmark::tables::block(&[out.clone()]).err().unwrap();
+    assert!(e.contains("paper.json") && e.contains("titel"), "{e}");
+    assert!(Path::new(env!("CARGO_MANIFEST_DIR")).join("benchmarks/papers/002.json").exists());
+}

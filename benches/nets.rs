@@ -10,6 +10,8 @@ use std::time::Instant;
 use burn::tensor::{Device, Tensor, TensorData};
 use graspsim::nets::registry::{self, AnyNet};
 use graspsim::nets::train::Trainer;
+use graspsim::training::batch::Batch;
+use graspsim::training::objective::{objective, Penalties};
 use graspsim::nets::{Backend, Kernels, INPUT_SIZE};
 
 fn median(mut v: Vec<f64>) -> f64 {
@@ -52,11 +54,14 @@ fn time_train(name: &str, d: &Device, runs: usize) -> f64 {
     let mut model = registry::build(name, &d, 0).unwrap().model;
     let x = input(8, &d);
     let t = Tensor::<4>::zeros([8, 4, INPUT_SIZE, INPUT_SIZE], &d);
+    // The regressor's target: one rectangle per image (`regressor::target_row`'s units).
+    let rect = Tensor::<2>::from_data(TensorData::new([0.05f32, -0.1, 0.3, 0.15, 0.07, 1.0].repeat(8), [8, 6]), &d);
+    let batch = || Batch { input: x.clone(), maps: t.clone(), rect: rect.clone() };
     let mut tr = Trainer::adam(1e-3);
     let mut ts = Vec::new();
     for i in 0..runs + 1 {
         let s = Instant::now();
-        let (m, _) = tr.step(model, x.clone(), t.clone());
+        let (m, _) = tr.step_on(model, |m| objective(m, batch(), &Penalties::default()));
         model = m;
         if i > 0 {
             ts.push(s.elapsed().as_secs_f64() * 1e3);
@@ -123,7 +128,7 @@ fn main() {
     }
     if train {
         println!();
-        println!("| net | path | threads | ms/train step (batch 8, 300x300, fwd+4 MSE+bwd+Adam) |");
+        println!("| net | path | threads | ms/train step (batch 8, 300x300, fwd+loss+bwd+Adam) |");
         println!("|---|---|---|---|");
         let train_nets: Vec<String> = arg(&args, "--train-nets")
             .map(|s| s.split(',').map(String::from).collect())

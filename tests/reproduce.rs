@@ -25,7 +25,7 @@ fn reproduce_002_runs_end_to_end_and_renders_the_papers_table() {
     }
     assert_eq!(common::results(&out.join("single-unseen.jsonl")).len(), 2);
     let table = graspsim::benchmark::tables::block(&[out.clone()]).unwrap();
-    for says in ["paper 002", "| image-wise | 88.7 % |", "| object-wise | 87.2 % | ", "/4 (", "Training: 1 epochs, 2 steps", "| single-unseen | regressor |"] {
+    for says in ["paper 002", "| image-wise | 88.7 % |", "| object-wise | 87.2 % | ", "/4 (", "Training: 1 epochs, 2 steps", "| single-unseen | regressor |", "| `results/standard/single-unseen` | hggcnn-s |"] {
         assert!(table.contains(says), "the table lacks {says:?}:\n{table}");
     }
     // A paper file with a field the format does not have is an error naming the file.
@@ -33,4 +33,28 @@ fn reproduce_002_runs_end_to_end_and_renders_the_papers_table() {
     let e = graspsim::benchmark::tables::block(&[out.clone()]).err().unwrap();
     assert!(e.contains("paper.json") && e.contains("titel"), "{e}");
     assert!(Path::new(env!("CARGO_MANIFEST_DIR")).join("benchmarks/papers/002.json").exists());
+}
+
+#[test]
+fn reproduce_003_runs_end_to_end_and_renders_the_papers_table() {
+    let out = std::env::temp_dir().join(format!("graspsim-reproduce-003-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&out);
+    let status = Command::new("scripts/reproduce-003.sh")
+        .arg(&out)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .env("SIM", env!("CARGO_BIN_EXE_sim"))
+        .envs([("TRIALS", "1"), ("JOBS", "2")])
+        .status()
+        .unwrap();
+    assert!(status.success(), "scripts/reproduce-003.sh failed: {status}");
+    for f in ["open-loop-z-half.jsonl", "closed-loop-z-half.jsonl"] {
+        let lines = common::results(&out.join(f));
+        assert_eq!(lines.len(), 2, "{f}: one trial per net");
+        assert!(lines.iter().all(|l| l["placement"] == "z-half"), "{f}");
+    }
+    assert!(common::results(&out.join("open-loop-z-half.jsonl")).iter().all(|l| l["open_loop"] == true));
+    let table = graspsim::benchmark::tables::block(&[out.clone()]).unwrap();
+    for says in ["paper 003", "83.9 % / 93.7 %", "| open-loop-z-half | ggcnn2", "| closed-loop-z-half | ggcnn |", "| `results/standard/single-unseen` | ggcnn |"] {
+        assert!(table.contains(says), "the table lacks {says:?}:\n{table}");
+    }
 }

@@ -26,8 +26,23 @@ pub struct Paper {
     pub data: String,
     /// What we measure on.
     pub ours: String,
-    /// Its rectangle-metric accuracies, by split.
+    /// Its rectangle-metric accuracies, by split, beside ours (`eval-SPLIT.json`).
+    #[serde(default)]
     pub rectangle: Vec<Published>,
+    /// Other numbers it reports, as it states them.
+    #[serde(default)]
+    pub facts: Vec<Fact>,
+    /// Committed results files (paths from the checkout's root) whose rows join the closed-loop
+    /// table: what the reproduction compares with.
+    #[serde(default)]
+    pub compare: Vec<String>,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Fact {
+    pub measure: String,
+    pub paper: String,
 }
 
 #[derive(Debug, Clone, Deserialize)]
@@ -73,7 +88,16 @@ pub fn table(dir: &Path, paper: &Paper) -> Result<String, String> {
         "_{shown}: paper {} ({}), `{}`. Paper: {}. Ours: {}. Regenerate with `make tables`._\n\n",
         paper.paper, paper.title, paper.net, paper.data, paper.ours
     );
-    o.push_str("| rectangle metric | paper | graspsim | 95 % CI |\n|---|---|---|---|\n");
+    if !paper.facts.is_empty() {
+        o.push_str("| the paper reports | |\n|---|---|\n");
+        for f in &paper.facts {
+            writeln!(o, "| {} | {} |", f.measure, f.paper).unwrap();
+        }
+        o.push('\n');
+    }
+    if !paper.rectangle.is_empty() {
+        o.push_str("| rectangle metric | paper | graspsim | 95 % CI |\n|---|---|---|---|\n");
+    }
     for p in &paper.rectangle {
         let path = dir.join(format!("eval-{}.json", p.split));
         let ours = if path.exists() {
@@ -101,10 +125,14 @@ pub fn table(dir: &Path, paper: &Paper) -> Result<String, String> {
         )
         .unwrap();
     }
-    let files = super::tables::jsonl_in(dir)?;
-    if !files.is_empty() {
-        o.push_str("\nClosed loop:\n\n");
-        o.push_str(&super::tables::scenario_table(&super::tables::groups(&files)?));
+    let mut groups = super::tables::groups(&super::tables::jsonl_in(dir)?)?;
+    for c in &paper.compare {
+        let name = c.strip_suffix(".jsonl").unwrap_or(c);
+        groups.push((format!("`{name}`"), super::results::records(Path::new(c))?));
+    }
+    if !groups.is_empty() {
+        o.push_str("\nClosed loop (each row group a results file: this directory's by their names, then those it compares with):\n\n");
+        o.push_str(&super::tables::scenario_table(&groups));
     }
     Ok(o)
 }

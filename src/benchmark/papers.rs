@@ -93,9 +93,11 @@ pub fn table(dir: &Path, paper: &Paper) -> Result<String, String> {
         for f in &paper.facts {
             writeln!(o, "| {} | {} |", f.measure, f.paper).unwrap();
         }
-        o.push('\n');
     }
     if !paper.rectangle.is_empty() {
+        if !paper.facts.is_empty() {
+            o.push('\n');
+        }
         o.push_str("| rectangle metric | paper | graspsim | 95 % CI |\n|---|---|---|---|\n");
     }
     for p in &paper.rectangle {

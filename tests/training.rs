@@ -19,6 +19,11 @@ fn tmp(name: &str) -> PathBuf {
     d
 }
 
+/// `count` images of seen single tools through the d435, `views` per scene, from `seed`.
+fn single_tools(count: usize, seed: u64, views: usize) -> GenSpec {
+    GenSpec { scene: "single".into(), count, seed, split: Split::Seen, objects: None, rgb: false, views, check_every: 0, sensor: graspsim::sensor::SensorSpec::resolve("d435").unwrap(), randomise: false, verify: None, layout: graspsim::dataset::loader::Layout::Cornell }
+}
+
 fn spec(data: PathBuf, out: PathBuf, epochs: usize) -> TrainSpec {
     TrainSpec {
         net: "ggcnn".into(),
@@ -51,7 +56,7 @@ fn output(path: &std::path::Path) -> Vec<f32> {
 fn training_lowers_the_loss_and_resumes_exactly() {
     let root = tmp("run");
     let data = root.join("data");
-    let g = GenSpec { scene: "single".into(), count: 10, seed: 900, split: Split::Seen, objects: None, rgb: false, views: 5, check_every: 0, sensor: graspsim::sensor::SensorSpec::resolve("d435").unwrap(), randomise: false, verify: None, layout: graspsim::dataset::loader::Layout::Cornell };
+    let g = single_tools(10, 900, 5);
     generate(&g, &data, &|_| {}).unwrap();
 
     // Uninterrupted: 3 epochs.
@@ -96,7 +101,7 @@ fn training_lowers_the_loss_and_resumes_exactly() {
 fn colour_input_trains_and_runs_and_needs_colour_images() {
     let root = tmp("rgbd");
     let data = root.join("data");
-    let g = GenSpec { scene: "single".into(), count: 10, seed: 900, split: Split::Seen, objects: None, rgb: true, views: 5, check_every: 0, sensor: graspsim::sensor::SensorSpec::resolve("d435").unwrap(), randomise: false, verify: None, layout: graspsim::dataset::loader::Layout::Cornell };
+    let g = GenSpec { rgb: true, ..single_tools(10, 900, 5) };
     generate(&g, &data, &|_| {}).unwrap();
     let out = root.join("rgbd.bpk");
     let mut s = spec(data.clone(), out.clone(), 5);
@@ -133,7 +138,7 @@ fn colour_input_trains_and_runs_and_needs_colour_images() {
 fn the_regressor_trains_on_one_drawn_rectangle_per_image_and_refuses_crops_and_code_penalties() {
     let root = tmp("regressor");
     let data = root.join("data");
-    let g = GenSpec { scene: "single".into(), count: 6, seed: 910, split: Split::Seen, objects: None, rgb: false, views: 4, check_every: 0, sensor: graspsim::sensor::SensorSpec::resolve("d435").unwrap(), randomise: false, verify: None, layout: graspsim::dataset::loader::Layout::Cornell };
+    let g = single_tools(6, 910, 4);
     generate(&g, &data, &|_| {}).unwrap();
     let mut s = spec(data.clone(), root.join("regressor.bpk"), 2);
     s.net = "regressor".into();

@@ -157,14 +157,13 @@ impl Regressor {
     }
 }
 
-/// One regressed rectangle in pixels of an `h`×`w` image.
+/// One regressed grasp in pixels of an `h`×`w` image (its breadth is not used, see above).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Regressed {
     pub row: f32,
     pub col: f32,
     pub angle: f32,
     pub length: f32,
-    pub breadth: f32,
 }
 
 impl Regressed {
@@ -175,7 +174,6 @@ impl Regressed {
             col: (w as f32 - 1.0) / 2.0 + o[1] * side,
             angle: o[2],
             length: o[3] * side,
-            breadth: o[4] * side,
         }
     }
 }

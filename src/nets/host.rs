@@ -141,26 +141,32 @@ pub fn conv2d_columns(
         Bands::Whole => g.oh,
         Bands::Cached => (BAND_FLOATS / (rows * g.ow)).clamp(1, g.oh),
     };
-    let wm = wm.reshape([1, co, rows]);
+    let wm = values(wm);
+    let wm = slice(&wm);
     let data = values(x);
     let x = slice(&data);
-    // Bands are independent: they run on the thread pool (one GEMM each, too small for the
-    // GEMM's own threading), and are copied into place in order.
+    // Bands are independent: they run on the thread pool, and are copied into place in order.
+    // With several bands each GEMM runs on one thread (threads inside threads only contend:
+    // measured 3–10 % slower at 2 threads); a lone band lets the GEMM thread itself.
     let jobs: Vec<(usize, usize)> =
         (0..n).flat_map(|b| (0..g.oh).step_by(band).map(move |r0| (b, r0))).collect();
-    let bands: Vec<TensorData> = jobs
+    let threaded = jobs.len() == 1;
+    let bands: Vec<Vec<f32>> = jobs
         .par_iter()
         .map(|&(b, r0)| {
             let r1 = (r0 + band).min(g.oh);
-            let mut cols = vec![0.0f32; rows * (r1 - r0) * g.ow];
+            let len = (r1 - r0) * g.ow;
+            let mut cols = vec![0.0f32; rows * len];
             g.fill_cols(&x[b * g.c * g.h * g.w..][..g.c * g.h * g.w], r0, r1, &mut cols);
-            values(wm.clone().matmul(tensor(cols, [1, rows, (r1 - r0) * g.ow], &device)))
+            let mut y = vec![0.0f32; co * len];
+            crate::os::gemm::matmul_f32(co, len, rows, wm, &cols, &mut y, threaded);
+            y
         })
         .collect();
     let mut out = vec![0.0f32; n * co * g.oh * g.ow];
     for (&(b, r0), y) in jobs.iter().zip(&bands) {
         let len = ((r0 + band).min(g.oh) - r0) * g.ow;
-        for (o, src) in slice(y).chunks_exact(len).enumerate() {
+        for (o, src) in y.chunks_exact(len).enumerate() {
             out[((b * co + o) * g.oh + r0) * g.ow..][..len].copy_from_slice(src);
         }
     }

@@ -20,6 +20,9 @@
   <asset>
     <material name="table_mat" rgba="0.55 0.45 0.35 1"/>
     <material name="steel" rgba="0.78 0.8 0.83 1" specular="0.9" shininess="0.8" reflectance="0.2"/>
+    <!-- Matte light-grey printed plastic (the graded object set, src/tools/graded.rs): grey, so
+         colour segmentation finds it as it finds steel; no reflectance, so no specular holes. -->
+    <material name="plastic" rgba="0.6 0.6 0.58 1" specular="0.1" shininess="0.1"/>
   </asset>
   <worldbody>
     <light name="top" pos="0.45 0 1.5" dir="0 0 -1" directional="true" diffuse="0.6 0.6 0.6"/>

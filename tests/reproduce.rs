@@ -43,18 +43,35 @@ fn reproduce_003_runs_end_to_end_and_renders_the_papers_table() {
         .arg(&out)
         .current_dir(env!("CARGO_MANIFEST_DIR"))
         .env("SIM", env!("CARGO_BIN_EXE_sim"))
-        .envs([("TRIALS", "1"), ("JOBS", "2")])
+        .envs([("TRIALS", "1"), ("GRADED", "1"), ("JOBS", "2")])
         .status()
         .unwrap();
     assert!(status.success(), "scripts/reproduce-003.sh failed: {status}");
-    for f in ["open-loop-z-half.jsonl", "closed-loop-z-half.jsonl"] {
+    for f in ["open-loop-z-half.jsonl", "closed-loop-z-half.jsonl", "graded-open-loop-z-half.jsonl"] {
         let lines = common::results(&out.join(f));
         assert_eq!(lines.len(), 2, "{f}: one trial per net");
         assert!(lines.iter().all(|l| l["placement"] == "z-half"), "{f}");
     }
     assert!(common::results(&out.join("open-loop-z-half.jsonl")).iter().all(|l| l["open_loop"] == true));
+    let graded = common::results(&out.join("graded-closed-loop.jsonl"));
+    assert_eq!(graded.len(), 4, "ggcnn, ggcnn2, hggcnn-s and the verified oracle");
+    // Seed 560000 is object 560000 mod 49 = 28 of A0..G6: difficulty E, complexity 0.
+    assert!(graded.iter().all(|l| l["split"] == "graded" && l["seed"] == 560000), "{graded:?}");
     let table = graspsim::benchmark::tables::block(&[out.clone()]).unwrap();
-    for says in ["paper 003", "83.9 % / 93.7 %", "| open-loop-z-half | ggcnn2", "| closed-loop-z-half | ggcnn |", "| `results/standard/single-unseen` | ggcnn |"] {
+    for says in [
+        "paper 003",
+        "83.9 % / 93.7 %",
+        "| open-loop-z-half | ggcnn2",
+        "| closed-loop-z-half | ggcnn |",
+        "| `results/standard/single-unseen` | ggcnn |",
+        "`graded-closed-loop`, `ggcnn2`: first-attempt success per object",
+        "| A | 0/0 | 0/0 | 0/0 | 0/0 | 0/0 | 0/0 | 0/0 | — | — |",
+    ] {
         assert!(table.contains(says), "the table lacks {says:?}:\n{table}");
     }
+    // One grid per file and source, each with the one trial in object E0's cell (whatever it
+    // found to aim at).
+    let e_rows: Vec<&str> = table.lines().filter(|l| l.starts_with("| E | ")).collect();
+    assert_eq!(e_rows.len(), 6, "{table}");
+    assert!(e_rows.iter().all(|l| l.contains("/1 | 0/0 | 0/0 | 0/0 | 0/0 | 0/0 | 0/0 |")), "{table}");
 }

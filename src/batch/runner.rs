@@ -84,7 +84,7 @@ impl BatchConfig {
 /// Validate `cfg` and work out its sweep and each source's weights.
 pub fn plan(cfg: &BatchConfig) -> Result<(Sweep, Vec<Weights>), String> {
     if !crate::scenes::cli::is_generated(&cfg.scene) {
-        return Err(format!("unknown --scene '{}' for batch (single, clutter or bin)", cfg.scene));
+        return Err(format!("unknown --scene '{}' for batch (single, clutter, bin or graded)", cfg.scene));
     }
     if cfg.trials == 0 {
         return Err("--trials must be at least 1".into());

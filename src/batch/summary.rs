@@ -173,7 +173,9 @@ pub fn summarize<'a>(records: impl IntoIterator<Item = &'a Record>) -> Summary {
     let mut clutter: BTreeMap<Key, (usize, usize, usize, usize)> = BTreeMap::new();
     let mut timing: BTreeMap<Key, ([f64; 5], Latency)> = BTreeMap::new();
     let mut default_objects = BTreeMap::new();
+    let mut piles: BTreeMap<String, bool> = BTreeMap::new();
     for r in records {
+        let pile = *piles.entry(r.scene.clone()).or_insert_with(|| crate::scenes::takes_objects(&r.scene));
         s.trials += 1;
         let k = key_of(r, &mut default_objects);
         if let Some(_e) = &r.error {
@@ -182,7 +184,7 @@ pub fn summarize<'a>(records: impl IntoIterator<Item = &'a Record>) -> Summary {
             continue;
         }
         for a in &r.attempts {
-            let ty = if a.tool.is_empty() && r.scene != "single" {
+            let ty = if a.tool.is_empty() && pile {
                 NO_TARGET.to_string()
             } else if a.tool_type.is_empty() {
                 "unknown".to_string()
@@ -211,7 +213,7 @@ pub fn summarize<'a>(records: impl IntoIterator<Item = &'a Record>) -> Summary {
         if r.stopped.is_some() {
             *s.failures.entry(k.clone()).or_default().entry("stopped (between attempts)".into()).or_default() += 1;
         }
-        if r.scene != "single" {
+        if pile {
             let c = clutter.entry(k.clone()).or_default();
             c.0 += 1;
             c.1 += r.objects;

@@ -2,6 +2,7 @@
 //! machinery on held-out test seeds (or, for tuning, development seeds), one resumable JSONL
 //! per scenario in a results directory, and one report; `sim tables` keeps the tables in the
 //! README and docs equal to what the committed results say, a paper's table among them.
+pub mod grid;
 pub mod machine;
 pub mod papers;
 pub mod results;

@@ -136,5 +136,10 @@ pub fn table(dir: &Path, paper: &Paper) -> Result<String, String> {
         o.push_str("\nClosed loop (each row group a results file: this directory's by their names, then those it compares with):\n\n");
         o.push_str(&super::tables::scenario_table(&groups));
     }
+    for (name, records) in &groups {
+        if let Some(grid) = super::grid::graded_grid(name, records) {
+            o.push_str(&grid);
+        }
+    }
     Ok(o)
 }

@@ -42,7 +42,7 @@ impl std::fmt::Display for SeedRange {
 pub const DATASET_SEEDS: SeedRange = SeedRange { start: 1_000_000, end: u64::MAX };
 
 /// Scenes a scenario can run on (what `sim batch` takes).
-pub const RUNNABLE_SCENES: [&str; 3] = ["single", "clutter", "bin"];
+pub const RUNNABLE_SCENES: [&str; 4] = ["single", "clutter", "bin", "graded"];
 
 /// One scenario: a sweep of `trials` trials per grasp source, on seeds `test_seed..+trials`
 /// (reporting) or `development_seed..+trials` (tuning).

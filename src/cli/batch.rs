@@ -10,7 +10,7 @@ use crate::tools::Split;
 
 #[derive(Args, Debug)]
 pub struct BatchArgs {
-    /// Scene: single or clutter.
+    /// Scene: single, clutter, bin or graded.
     #[arg(long, default_value = "single")]
     pub scene: String,
     /// Trials per grasp source.
@@ -22,9 +22,9 @@ pub struct BatchArgs {
     /// Grasp sources, comma-separated: oracle and/or network names (see `sim nets`).
     #[arg(long, value_delimiter = ',', required = true)]
     pub grasp: Vec<String>,
-    /// Tool split to draw from.
-    #[arg(long, value_enum, default_value_t = Split::Seen)]
-    pub split: Split,
+    /// Tool split to draw from [default: the scene's: seen, graded for the graded scene].
+    #[arg(long, value_enum)]
+    pub split: Option<Split>,
     /// Number of tools in clutter (default 6).
     #[arg(long)]
     pub objects: Option<usize>,
@@ -96,7 +96,9 @@ impl BatchArgs {
             trials: self.trials,
             seed: self.seed,
             grasp: self.grasp.iter().map(|g| g.trim().to_string()).collect(),
-            split: self.split,
+            // A scene that is not a generated one keeps the old default: the batch says what is
+            // wrong with it.
+            split: self.split.unwrap_or_else(|| crate::scenes::config(&self.scene).map_or(Split::Seen, |c| c.split)),
             objects: self.objects,
             jobs: self.jobs,
             open_loop: self.options.open_loop,

@@ -13,7 +13,7 @@ use crate::tools::Split;
 /// Which scene to build: a generated one (seeded) or a restored state.
 #[derive(Debug, Args, Clone, Default)]
 pub struct SceneSource {
-    /// Scene: single, clutter, bin (generated) or a file scene (empty, bar, drop-bin).
+    /// Scene: single, clutter, bin, graded (generated) or a file scene (empty, bar, drop-bin).
     #[arg(long, default_value = "clutter")]
     pub scene: String,
     /// Seed: the only input that decides tools, drop poses and the settled state.
@@ -25,7 +25,7 @@ pub struct SceneSource {
     /// Use this catalogue tool (see `sim tools list`).
     #[arg(long)]
     pub tool: Option<String>,
-    /// Draw tools from this split (default: seen).
+    /// Draw tools from this split [default: the scene's: seen; graded for the graded scene].
     #[arg(long, value_enum)]
     pub split: Option<Split>,
     /// Restore a state saved with --save instead of generating.

@@ -82,6 +82,24 @@ impl CameraCfg {
     }
 }
 
+/// How a scene's seed picks its tools from the split.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Pick {
+    /// Drawn from the seeded RNG, without repeats until the split is used up.
+    #[default]
+    Random,
+    /// The split's tools in catalogue order from index `seed mod size`: any run of consecutive
+    /// seeds sweeps the split evenly (a set graded by level, each level tried equally often).
+    Cycle,
+}
+
+impl Pick {
+    fn is_random(&self) -> bool {
+        *self == Pick::Random
+    }
+}
+
 /// The contents of scenes/<kind>.json.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct SceneConfig {
@@ -99,6 +117,9 @@ pub struct SceneConfig {
     pub spread: f64,
     pub objects: ObjectsCfg,
     pub split: Split,
+    /// How the seed picks the tools (without `--tool`).
+    #[serde(default, skip_serializing_if = "Pick::is_random")]
+    pub pick: Pick,
     pub drop: DropCfg,
     pub settle: SettleCfg,
     /// Robot joint positions held while the tools settle (arm out of the way).

@@ -12,11 +12,13 @@ pub enum ScenesError {
     UnknownTool(String),
     #[error("--tool {0} is a {1} tool, but --split {2} was asked for")]
     SplitMismatch(String, Split, Split),
+    #[error("the {0} split has no tools (see sim tools list)")]
+    EmptySplit(Split),
     #[error("unknown scene '{0}' (known: {1})")]
     UnknownScene(String, String),
     #[error("{path}: {why}")]
     File { path: String, why: String },
-    #[error("only a generated scene (single, clutter, bin) can be settled or saved")]
+    #[error("only a generated scene (single, clutter, bin, graded) can be settled or saved")]
     NotGenerated,
     #[error("scene did not settle within {0} s")]
     NotSettled(f64),
@@ -31,7 +33,7 @@ pub enum ScenesError {
 impl From<crate::assets::SceneError> for ScenesError {
     fn from(e: crate::assets::SceneError) -> Self {
         match e {
-            crate::assets::SceneError::Unknown(n, k) => ScenesError::UnknownScene(n, format!("single, clutter, bin, {k}")),
+            crate::assets::SceneError::Unknown(n, k) => ScenesError::UnknownScene(n, format!("single, clutter, bin, graded, {k}")),
             crate::assets::SceneError::Mujoco(e) => ScenesError::Mujoco(e),
         }
     }

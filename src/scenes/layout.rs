@@ -85,8 +85,17 @@ pub fn layout(kind: &str, seed: u64, opts: &SceneOptions) -> Result<SceneSpec, S
         }
         split = t.split;
         vec![t; n]
+    } else if cfg.pick == Pick::Cycle {
+        let p = pool(split);
+        if p.is_empty() {
+            return Err(ScenesError::EmptySplit(split));
+        }
+        (0..n).map(|i| p[(seed as usize).wrapping_add(i) % p.len()].clone()).collect()
     } else {
         let mut p = pool(split);
+        if p.is_empty() {
+            return Err(ScenesError::EmptySplit(split));
+        }
         let mut out = Vec::new();
         while out.len() < n {
             if p.is_empty() {

@@ -34,6 +34,7 @@ pub const GENERATED_SCENES: &[(&str, &str)] = &[
     ("single", "one tool lying on the table, seeded choice and pose (--tool, --split)"),
     ("clutter", "--objects N tools (1-12, default 6) dropped onto the table and settled"),
     ("bin", "--objects N tools (1-12, default 6) dropped into a walled tray (models/pick_bin.xml) and settled"),
+    ("graded", "one object of the graded set (difficulty A-G x complexity 0-6, like EGAD's), the seed sweeping the 49 in turn"),
 ];
 
 /// Whether a generated scene kind holds several tools (`--objects`), which trials pick one

@@ -218,8 +218,10 @@ pub fn list(json: bool, split: Option<Split>) -> String {
     }
     let count = |sp: Split| infos.iter().filter(|i| i.split == sp).count();
     let mut line = format!("{} tools ({} seen, {} unseen", infos.len(), count(Split::Seen), count(Split::Unseen));
-    if count(Split::Imported) > 0 {
-        line.push_str(&format!(", {} imported", count(Split::Imported)));
+    for extra in [Split::Graded, Split::Imported] {
+        if count(extra) > 0 {
+            line.push_str(&format!(", {} {extra}", count(extra)));
+        }
     }
     s.push_str(&format!("{line})\n"));
     s

@@ -106,6 +106,7 @@ impl ImportedRecord {
             parts,
             grasp: self.grasp_hint.clone(),
             inertial: Some(self.inertial),
+            material: super::Material::Steel,
         }
     }
 

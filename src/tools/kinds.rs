@@ -27,6 +27,8 @@ pub enum ToolKind {
     Probe,
     /// An imported instrument of none of the types above.
     Other,
+    /// An object of the graded set (`graded.rs`), not an instrument.
+    Graded,
 }
 
 impl ToolKind {
@@ -54,12 +56,13 @@ impl ToolKind {
             ToolKind::Retractor => "retractor",
             ToolKind::Probe => "probe",
             ToolKind::Other => "other",
+            ToolKind::Graded => "graded",
         }
     }
 
     /// The kind named `s` (as written by `as_str`).
     pub fn parse(s: &str) -> Option<ToolKind> {
-        ToolKind::ALL.into_iter().chain([ToolKind::Other]).find(|k| k.as_str() == s)
+        ToolKind::ALL.into_iter().chain([ToolKind::Other, ToolKind::Graded]).find(|k| k.as_str() == s)
     }
 
     /// The shape family used for the seen tools and the one held out for unseen tools.
@@ -75,6 +78,7 @@ impl ToolKind {
             ToolKind::Retractor => ("Senn: rake and blade", "Army-Navy: two blades, window handle"),
             ToolKind::Probe => ("straight, eye and handle", "S-bent, double bulb"),
             ToolKind::Other => ("imported", "imported"),
+            ToolKind::Graded => ("graded object", "graded object"),
         }
     }
 }
@@ -107,7 +111,7 @@ pub fn design(kind: ToolKind, unseen: bool, rng: &mut ChaCha8Rng, variant: usize
         ToolKind::NeedleHolder => needle_holder(rng, unseen),
         ToolKind::Retractor => retractor(rng, unseen),
         ToolKind::Probe => probe(rng, unseen),
-        ToolKind::Other => unreachable!("the catalogue designs only ToolKind::ALL"),
+        ToolKind::Other | ToolKind::Graded => unreachable!("the catalogue designs only ToolKind::ALL"),
     }
 }
 

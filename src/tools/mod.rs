@@ -6,6 +6,7 @@
 //! Tool frame: x along the length, y across, z up from the flat underside (z = 0), origin at
 //! the centre of the tool's footprint. Lying flat on the table, a tool's body sits at z = 0.
 pub mod cli;
+pub mod graded;
 pub mod import;
 pub mod imported;
 pub mod kinds;
@@ -24,16 +25,18 @@ pub use prim::{Part, Shape};
 
 /// Stainless steel (AISI 304/420), kg/m^3.
 pub const STEEL_DENSITY: f64 = 7900.0;
+/// Printed PLA, kg/m^3.
+pub const PLA_DENSITY: f64 = 1240.0;
 /// Seed of the catalogue's parameters; changing it changes every tool.
 pub const CATALOG_SEED: u64 = 0x6752_4153_5053_494d; // "gRASPSIM"
 pub const SEEN_PER_KIND: usize = 3;
 pub const UNSEEN_PER_KIND: usize = 1;
-/// Contact attributes every tool geom carries. Stiff contacts (solref 5 ms, solimp up to
+/// Contact attributes every tool geom carries after its material and density. Stiff contacts (solref 5 ms, solimp up to
 /// 0.99, given weight by solmix over the table's defaults) keep resting penetration at
 /// ~0.02 mm, so depth images show a tool's true thickness; friction 0.4 is steel on the
 /// table's laminate (the gripper pads' own friction 1.0 wins where they touch: MuJoCo takes
 /// the larger one).
-pub const GEOM_ATTRS: &str = r#"material="steel" density="7900" contype="1" conaffinity="3" friction="0.4 0.005 0.0001" solref="0.005 1" solimp="0.95 0.99 0.001" solmix="10""#;
+pub const GEOM_ATTRS: &str = r#"contype="1" conaffinity="3" friction="0.4 0.005 0.0001" solref="0.005 1" solimp="0.95 0.99 0.001" solmix="10""#;
 /// The free joint of every tool. A thin instrument's inertia about its long axis is tiny
 /// (a 2.4 mm probe: ~5e-9 kg m^2), so in a falling pile one knock can spin it at hundreds
 /// of rad/s, where explicit Euler's gyroscopic term diverges (omega * dt ~ 1). A rotor-like
@@ -45,6 +48,31 @@ pub const FREE_JOINT_ATTRS: &str = r#"armature="1e-06" damping="1e-05""#;
 pub const STEEL_MATERIAL: &str =
     r#"<material name="steel" rgba="0.78 0.8 0.83 1" specular="0.9" shininess="0.8" reflectance="0.2"/>"#;
 
+/// What a tool is made of: its MJCF material (models/table.xml) and density.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Material {
+    /// Stainless steel, shiny: the surgical instruments.
+    Steel,
+    /// Matte printed PLA (1,240 kg/m^3): the graded object set, as EGAD's objects are printed.
+    Plastic,
+}
+
+impl Material {
+    pub fn name(self) -> &'static str {
+        match self {
+            Material::Steel => "steel",
+            Material::Plastic => "plastic",
+        }
+    }
+
+    pub fn density_kg_m3(self) -> f64 {
+        match self {
+            Material::Steel => STEEL_DENSITY,
+            Material::Plastic => PLA_DENSITY,
+        }
+    }
+}
+
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize, clap::ValueEnum)]
 #[serde(rename_all = "lowercase")]
 pub enum Split {
@@ -53,6 +81,9 @@ pub enum Split {
     /// Tools a user imported (`sim tools import`): their own pool, so importing one never
     /// changes the seeded scenes or datasets of the built-in splits.
     Imported,
+    /// The graded object set (`graded`): 7 grasp difficulties × 7 shape complexities, its own
+    /// scene (`scenes/graded.json`).
+    Graded,
 }
 
 impl Split {
@@ -61,6 +92,7 @@ impl Split {
             Split::Seen => "seen",
             Split::Unseen => "unseen",
             Split::Imported => "imported",
+            Split::Graded => "graded",
         }
     }
 }
@@ -97,6 +129,7 @@ pub struct Tool {
     /// Mass properties computed from an imported mesh; None lets MuJoCo compute them from the
     /// geoms (exact for the built-in tools, whose primitives do not overlap much).
     pub inertial: Option<Inertial>,
+    pub material: Material,
 }
 
 /// A body's mass properties in the tool frame.
@@ -154,13 +187,13 @@ impl Tool {
     }
 
     /// Mass as MuJoCo computes it: from the imported mesh, else from the geoms (sum of
-    /// primitive volumes × density), kg.
+    /// primitive volumes × the material's density), kg.
     pub fn mass_kg(&self) -> f64 {
         if let Some(i) = &self.inertial {
             return i.mass_kg;
         }
         let vol_mm3: f64 = self.parts.iter().map(|p| p.shape.volume()).sum();
-        vol_mm3 * 1e-9 * STEEL_DENSITY
+        vol_mm3 * 1e-9 * self.material.density_kg_m3()
     }
 
     /// The `<mesh>` assets this tool's geoms use (one per line, `indent` before each); empty
@@ -192,10 +225,11 @@ impl Tool {
             kind: self.kind,
             split: self.split,
             style: self.style.to_string(),
-            file: if self.split == Split::Imported {
-                format!("models/tools/imported/{}.xml", self.name)
-            } else {
-                format!("models/tools/{}.xml", self.name)
+            file: match self.split {
+                Split::Imported => format!("models/tools/imported/{}.xml", self.name),
+                // Built by the scenes that use them; no model file of their own.
+                Split::Graded => "src/tools/graded.rs".into(),
+                Split::Seen | Split::Unseen => format!("models/tools/{}.xml", self.name),
             },
             length_mm: round_to(b.max[0] - b.min[0], 3),
             width_mm: round_to(b.max[1] - b.min[1], 3),
@@ -248,9 +282,11 @@ impl Tool {
             };
             writeln!(
                 s,
-                r#"{indent}  <geom name="{instance}/{}{k}" {} {GEOM_ATTRS}/>"#,
+                r#"{indent}  <geom name="{instance}/{}{k}" {} material="{}" density="{}" {GEOM_ATTRS}/>"#,
                 part.role,
-                part.shape.mjcf_attrs()
+                part.shape.mjcf_attrs(),
+                self.material.name(),
+                self.material.density_kg_m3()
             )
             .unwrap();
         }
@@ -297,15 +333,7 @@ fn make_tool(kind: ToolKind, split: Split, variant: usize) -> Tool {
     let mut rng = ChaCha8Rng::seed_from_u64(CATALOG_SEED ^ (ki << 8 | vi));
     let unseen = split == Split::Unseen;
     let d = kinds::design(kind, unseen, &mut rng, variant);
-    let mut parts = d.b.parts;
-    // Centre the footprint on the origin.
-    let (lo, hi) = prim::Builder { parts: parts.clone() }.aabb();
-    let shift = [prim::r2(-0.5 * (lo[0] + hi[0])), prim::r2(-0.5 * (lo[1] + hi[1]))];
-    for p in &mut parts {
-        p.shape.translate(shift);
-    }
-    let g = [d.grasp.0[0] + shift[0], d.grasp.0[1] + shift[1]];
-    let grasp = grasp_hint(&parts, g, d.grasp.1, d.grasp.2);
+    let (parts, grasp) = centred(d.b.parts, d.grasp.0, d.grasp.1, d.grasp.2);
     let code = if unseen { 'u' } else { 's' };
     let (seen_style, unseen_style) = kind.styles();
     Tool {
@@ -316,7 +344,20 @@ fn make_tool(kind: ToolKind, split: Split, variant: usize) -> Tool {
         parts,
         grasp,
         inertial: None,
+        material: Material::Steel,
     }
+}
+
+/// `parts` moved so their footprint is centred on the origin, and the hint for a grasp at `g`
+/// (before the move) on `part`, closing along `yaw`.
+fn centred(mut parts: Vec<Part>, g: [f64; 2], part: &str, yaw: f64) -> (Vec<Part>, GraspHint) {
+    let (lo, hi) = prim::Builder { parts: parts.clone() }.aabb();
+    let shift = [prim::r2(-0.5 * (lo[0] + hi[0])), prim::r2(-0.5 * (lo[1] + hi[1]))];
+    for p in &mut parts {
+        p.shape.translate(shift);
+    }
+    let hint = grasp_hint(&parts, [g[0] + shift[0], g[1] + shift[1]], part, yaw);
+    (parts, hint)
 }
 
 /// The hint for a grasp centred at `g` closing along `yaw`: the width is the extent, across
@@ -358,9 +399,11 @@ fn grasp_hint(parts: &[Part], g: [f64; 2], part: &str, yaw: f64) -> GraspHint {
     }
 }
 
-/// The catalogue: the built-in tools, then the imported ones (models/tools/imported/).
+/// The catalogue: the built-in tools, the graded object set, then the imported tools
+/// (models/tools/imported/).
 pub fn catalog() -> Vec<Tool> {
     let mut all = builtin_catalog();
+    all.extend(graded::set());
     all.extend(imported::tools().iter().cloned());
     all
 }

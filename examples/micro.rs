@@ -19,7 +19,8 @@ fn conv(d: &Device, name: &str, cin: usize, cout: usize, k: usize, s: usize, p: 
     let im = tm(|| conv2d_im2col(x.clone(), w.clone(), b.clone(), s, [(p, p), (p, p)], dil));
     let sh = if s == 1 && dil == 1 { tm(|| conv2d_shift(x.clone(), w.clone(), b.clone(), [(p, p), (p, p)])) } else { f64::NAN };
     let fa = tm(|| graspsim::nets::ops::conv2d_fast(x.clone(), w.clone(), b.clone(), spec));
-    println!("{name:<14} backend {st:7.2}  im2col {im:7.2}  shift {sh:7.2}  chosen {fa:7.2} ms");
+    let di = if s == 1 { tm(|| graspsim::nets::direct::conv2d_direct(x.clone(), w.clone(), b.clone(), [(p, p), (p, p)], dil, false)) } else { f64::NAN };
+    println!("{name:<14} backend {st:7.2}  im2col {im:7.2}  shift {sh:7.2}  direct {di:7.2}  chosen {fa:7.2} ms");
 }
 
 fn convt(d: &Device, name: &str, cin: usize, cout: usize, k: usize, s: usize, p: usize, op: usize, h: usize) {
@@ -53,5 +54,7 @@ fn main() {
         conv(&d, "g2.heads", 16, 4, 1, 1, 0, 1, 300);
         conv(&d, "hs.dense", 120, 18, 3, 1, 1, 1, 25);
         convt(&d, "hs.t4", 8, 4, 9, 3, 3, 1, 100);
+        conv(&d, "h.dense", 480, 72, 3, 1, 1, 1, 25);
+        conv(&d, "gr.res", 128, 128, 3, 1, 1, 1, 75);
     });
 }

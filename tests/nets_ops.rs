@@ -161,3 +161,53 @@ fn fast_convolution_gradients_match_stock() {
         }
     }
 }
+
+/// The direct convolution (`nets::direct`) against Burn's conv: odd channel counts (not a
+/// multiple of its 4-channel blocks), widths that are not whole strips, dilation, asymmetric
+/// padding, ReLU, two images.
+#[test]
+fn direct_convolution_matches_stock() {
+    use burn::tensor::module::conv2d;
+    use burn::tensor::ops::ConvOptions;
+    let d = Device::flex();
+    // (cin, cout, k, pad ((top, bottom), (left, right)), dilation, h, w)
+    let cases: &[(usize, usize, usize, [(usize, usize); 2], usize, usize, usize)] = &[
+        (1, 16, 11, [(5, 5), (5, 5)], 1, 23, 37),
+        (16, 16, 5, [(2, 2), (2, 2)], 1, 20, 61),
+        (16, 32, 5, [(4, 4), (4, 4)], 2, 19, 19),
+        (3, 5, 3, [(1, 0), (0, 2)], 1, 9, 13),
+        (7, 6, 5, [(8, 8), (8, 8)], 4, 11, 30),
+        (2, 3, 4, [(0, 0), (0, 0)], 1, 8, 9),
+        (4, 4, 3, [(1, 1), (1, 1)], 1, 3, 1),
+    ];
+    for (i, &(cin, cout, k, pad, dil, h, w)) in cases.iter().enumerate() {
+        let x = rand_t([2, cin, h, w], 110 + i as u64, &d);
+        let wt = rand_t([cout, cin, k, k], 120 + i as u64, &d);
+        let b = rand_t([cout], 130 + i as u64, &d);
+        for relu in [false, true] {
+            let got = graspsim::nets::direct::conv2d_direct(x.clone(), wt.clone(), b.clone(), pad, dil, relu);
+            let mut want = conv2d(x.clone(), wt.clone(), Some(b.clone()), ConvOptions::new_with_padding([1, 1], pad, [dil, dil], 1));
+            if relu {
+                want = burn::tensor::activation::relu(want);
+            }
+            let diff = max_abs_diff(got, want);
+            assert!(diff < 1e-4, "direct case {i} (relu {relu}): max abs diff {diff}");
+        }
+    }
+}
+
+/// The host's separable bilinear resampling equals the matrix-product formulation (which the
+/// autodiff device runs), upsampling by two and to odd sizes.
+#[test]
+fn host_resampling_matches_the_matrix_products() {
+    use graspsim::nets::ggcnn2::resize_align_corners;
+    let d = Device::flex();
+    let ad = Device::flex().autodiff();
+    for (i, &(h, w, oh, ow)) in [(7, 9, 14, 18), (75, 75, 150, 150), (5, 4, 13, 3), (1, 6, 4, 11)].iter().enumerate() {
+        let x = rand_t([2, 3, h, w], 140 + i as u64, &d);
+        let host = resize_align_corners(x.clone(), [oh, ow]);
+        let burn_ops = resize_align_corners(Tensor::<4>::from_data(x.into_data(), &ad), [oh, ow]);
+        let diff = max_abs_diff(host, Tensor::from_data(burn_ops.into_data(), &d));
+        assert!(diff < 1e-5, "case {i}: max abs diff {diff}");
+    }
+}

@@ -37,6 +37,9 @@ pub fn upsample2_align_corners(x: Tensor<4>) -> Tensor<4> {
 /// Bilinear resampling to `[oh, ow]` with `align_corners = true`, written as two small matrix
 /// products so that it is exact, differentiable and GEMM-bound.
 pub fn resize_align_corners(x: Tensor<4>, [oh, ow]: [usize; 2]) -> Tensor<4> {
+    if super::host::enabled(&x.device()) {
+        return super::host::resize_align_corners(x, [oh, ow]);
+    }
     let [n, c, h, w] = x.dims();
     let device = x.device();
     let ah = Tensor::<2>::from_data(TensorData::new(interp_matrix(h, oh), [oh, h]), &device);

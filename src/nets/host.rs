@@ -393,6 +393,47 @@ pub fn max_pool2d(x: Tensor<4>, k: usize, stride: usize, pad: usize) -> Tensor<4
     tensor(out, [n, c, oh, ow], &device)
 }
 
+/// Bilinear resampling of `x [n, c, h, w]` to `[oh, ow]` with aligned corners, separably (two
+/// taps per axis), with the weights of `ggcnn2::interp_matrix`. The matrix products the Burn
+/// formulation runs cost GG-CNN2 324 M multiply-adds for its two upsamplings, mostly by zeros.
+pub fn resize_align_corners(x: Tensor<4>, [oh, ow]: [usize; 2]) -> Tensor<4> {
+    let device = x.device();
+    let [n, c, h, w] = x.dims();
+    let (rows, cols) = (taps(h, oh), taps(w, ow));
+    let data = values(x);
+    let x = slice(&data);
+    let mut out = vec![0.0f32; n * c * oh * ow];
+    out.par_chunks_mut(oh * ow).zip(x.par_chunks(h * w)).for_each(|(dst, plane)| {
+        // Along the rows first (h × ow), then between rows.
+        let mut wide = vec![0.0f32; h * ow];
+        for (src, drow) in plane.chunks_exact(w).zip(wide.chunks_exact_mut(ow)) {
+            for (d, &(i0, i1, a, b)) in drow.iter_mut().zip(&cols) {
+                *d = a * src[i0] + b * src[i1];
+            }
+        }
+        for (drow, &(r0, r1, a, b)) in dst.chunks_exact_mut(ow).zip(&rows) {
+            let (s0, s1) = (&wide[r0 * ow..][..ow], &wide[r1 * ow..][..ow]);
+            for ((d, u), v) in drow.iter_mut().zip(s0).zip(s1) {
+                *d = a * u + b * v;
+            }
+        }
+    });
+    tensor(out, [n, c, oh, ow], &device)
+}
+
+/// Per output index: the two source indices and their weights (the second 0 at the last index).
+fn taps(inp: usize, out: usize) -> Vec<(usize, usize, f32, f32)> {
+    let m = super::ggcnn2::interp_matrix(inp, out);
+    (0..out)
+        .map(|o| {
+            let row = &m[o * inp..][..inp];
+            let i0 = row.iter().position(|&v| v != 0.0).unwrap_or(0);
+            let i1 = (i0 + 1).min(inp - 1);
+            (i0, i1, row[i0], if i1 == i0 { 0.0 } else { row[i1] })
+        })
+        .collect()
+}
+
 /// Inference batch norm (running statistics) of `x [n, c, ...]`, then ReLU on request:
 /// `y = (x − mean) / sqrt(var + eps) · gamma + beta`.
 pub fn batch_norm(x: Tensor<4>, norm: &burn::nn::BatchNorm, relu: bool) -> Tensor<4> {

@@ -4,6 +4,7 @@
 
 pub mod backend;
 pub mod cli;
+pub mod direct;
 pub mod error;
 pub mod ggcnn;
 pub mod ggcnn2;

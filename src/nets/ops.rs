@@ -16,6 +16,7 @@
 //! convolution and batch norm as one custom autodiff op (`trainable.rs`). A net built with
 //! `Kernels::Stock` runs the stock path (equivalence tests, benchmarks).
 
+use super::direct;
 use super::host;
 use super::trainable;
 use super::kernels::Kernels;
@@ -50,6 +51,13 @@ pub struct ConvTSpec {
 pub fn conv2d(x: Tensor<4>, w: Tensor<4>, b: Tensor<1>, s: ConvSpec) -> Tensor<4> {
     if trainable::enabled(&x.device()) {
         return trainable::conv2d(x, w, b, s.stride, [(s.padding, s.padding); 2], s.dilation, s.relu);
+    }
+    let [co, ci, k, _] = w.dims();
+    let [_, _, h, wd] = x.dims();
+    let out_px = (h + 2 * s.padding).saturating_sub(s.dilation * (k - 1)) * (wd + 2 * s.padding).saturating_sub(s.dilation * (k - 1));
+    if fast() && host::enabled(&x.device()) && takes_direct(ci, co, k, s.stride, s.dilation, out_px) {
+        // The direct kernel applies the ReLU as it writes its output.
+        return direct::conv2d_direct(x, w, b, [(s.padding, s.padding); 2], s.dilation, s.relu);
     }
     let y = if fast() { conv2d_fast(x, w, b, s) } else { conv2d_stock(x, w, b, s) };
     activate(y, s.relu)
@@ -130,6 +138,15 @@ pub fn choose_path(cin: usize, cout: usize, k: usize, stride: usize, dil: usize,
     }
 }
 
+/// Whether a host convolution runs as the direct kernel (`direct.rs`): stride 1 with few output
+/// channels, GG-CNN2's layers (f2 23 -> 18 ms, f18 9.9 -> 7.9, f0 7.7 -> 5.8, f15 5.7 -> 3.6 at
+/// one thread, examples/micro.rs), except the output-light shapes the shift GEMM does better
+/// (HGG-CNN's dense layers: 4.7 ms against 10.3) and 1×1 convs, a plain GEMM. At 128 channels
+/// (GR-ConvNet's residual blocks) the GEMM wins (22 against 31 ms).
+pub fn takes_direct(cin: usize, cout: usize, k: usize, stride: usize, dil: usize, out_px: usize) -> bool {
+    stride == 1 && k > 1 && cout <= 32 && out_px >= 64 * 64 && !(dil == 1 && 2 * k * k * cout <= 9 * cin)
+}
+
 /// Convolution with explicit (possibly asymmetric) padding, via the path `choose_path` picks.
 pub fn conv2d_padded(
     x: Tensor<4>,
@@ -147,6 +164,9 @@ pub fn conv2d_padded(
     let oh = (h + pad[0].0 + pad[0].1 - dil * (k - 1) - 1) / stride + 1;
     let ow = (wd + pad[1].0 + pad[1].1 - dil * (k - 1) - 1) / stride + 1;
     let mut path = choose_path(ci, co, k, stride, dil, oh * ow);
+    if host::enabled(&x.device()) && takes_direct(ci, co, k, stride, dil, oh * ow) {
+        return direct::conv2d_direct(x, w, b, pad, dil, false);
+    }
     if host::enabled(&x.device()) && matches!(path, ConvPath::Backend | ConvPath::SpaceToDepth) && k > 1 {
         // On the host the shapes left to the backend pack their columns band by band (no
         // column matrix beyond a band) for one GEMM per band: GG-CNN2's f0 13 -> 6 ms, f18

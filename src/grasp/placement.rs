@@ -237,27 +237,63 @@ pub fn to_world(view: &DepthView, g: &GraspCandidate, placement: Placement, nois
 pub fn median_filtered(frame: &Frame) -> Frame {
     let (w, h) = (frame.width(), frame.height());
     let mut depth = vec![0.0f32; w * h];
-    let mut window = [0.0f32; 9];
     for row in 0..h {
         for col in 0..w {
-            let mut n = 0;
-            for r in row.saturating_sub(1)..(row + 2).min(h) {
-                for c in col.saturating_sub(1)..(col + 2).min(w) {
-                    let z = frame.depth[r * w + c];
-                    if z > 0.0 {
-                        window[n] = z;
-                        n += 1;
-                    }
-                }
-            }
-            if n >= 5 {
-                let vals = &mut window[..n];
-                vals.sort_by(f32::total_cmp);
-                depth[row * w + col] = vals[n / 2];
-            }
+            let interior = row > 0 && col > 0 && row + 1 < h && col + 1 < w;
+            let full = interior.then(|| {
+                let at = |r: usize, c: usize| frame.depth[r * w + c];
+                [
+                    at(row - 1, col - 1), at(row - 1, col), at(row - 1, col + 1),
+                    at(row, col - 1), at(row, col), at(row, col + 1),
+                    at(row + 1, col - 1), at(row + 1, col), at(row + 1, col + 1),
+                ]
+            });
+            depth[row * w + col] = match full {
+                // Most pixels: nine valid readings, a sorting network instead of a sort.
+                Some(v) if v.iter().all(|&z| z > 0.0) => median9(v),
+                _ => median_of_valid(&frame.depth, w, h, row, col),
+            };
         }
     }
     Frame { intrinsics: frame.intrinsics, pose: frame.pose, depth, rgb: Vec::new() }
+}
+
+/// The median of the valid readings in the 3×3 window at (row, col), 0 with fewer than 5.
+fn median_of_valid(depth: &[f32], w: usize, h: usize, row: usize, col: usize) -> f32 {
+    let mut window = [0.0f32; 9];
+    let mut n = 0;
+    for r in row.saturating_sub(1)..(row + 2).min(h) {
+        for c in col.saturating_sub(1)..(col + 2).min(w) {
+            let z = depth[r * w + c];
+            if z > 0.0 {
+                window[n] = z;
+                n += 1;
+            }
+        }
+    }
+    if n < 5 {
+        return 0.0;
+    }
+    let vals = &mut window[..n];
+    vals.sort_by(f32::total_cmp);
+    vals[n / 2]
+}
+
+/// The median of nine positive readings by the 19-exchange selection network (Paeth's, as in
+/// Devillard's "Fast median search"): the same element a sort puts in the middle.
+#[allow(unused_assignments)] // the last exchanges leave values nothing reads
+fn median9(p: [f32; 9]) -> f32 {
+    let [mut p0, mut p1, mut p2, mut p3, mut p4, mut p5, mut p6, mut p7, mut p8] = p;
+    // Branch-free exchanges: min and max pick the same elements a comparison would (no NaN).
+    macro_rules! exchange {
+        ($($a:ident $b:ident),*) => {$(
+            let lo = $a.min($b);
+            $b = $a.max($b);
+            $a = lo;
+        )*};
+    }
+    exchange!(p1 p2, p4 p5, p7 p8, p0 p1, p3 p4, p6 p7, p1 p2, p4 p5, p7 p8, p0 p3, p5 p8, p4 p7, p3 p6, p1 p4, p2 p5, p4 p7, p4 p2, p6 p4, p4 p2);
+    p4
 }
 
 fn closing_axis(frame: &Frame, angle: f32) -> ((f64, f64), f64) {
@@ -484,6 +520,38 @@ mod tests {
 
     fn candidate(col: usize) -> GraspCandidate {
         GraspCandidate { row: 150, col, angle: 0.0, width_px: 30.0, quality: 0.9 }
+    }
+
+    /// The sorting network gives the sort's median, value for value, on frames full of ties
+    /// and holes.
+    #[test]
+    fn the_median_network_equals_sorting() {
+        let mut f = frame(&[]);
+        let mut state = 12345u64;
+        for z in f.depth.iter_mut() {
+            state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            let r = (state >> 33) as u32;
+            // A few levels (ties) and 10 % holes.
+            *z = if r % 10 == 0 { 0.0 } else { 0.3 + (r % 7) as f32 * 1e-3 + ((r >> 8) % 3) as f32 * 1e-7 };
+        }
+        let got = median_filtered(&f);
+        let (w, h) = (f.width(), f.height());
+        for row in 0..h {
+            for col in 0..w {
+                let want = median_of_valid(&f.depth, w, h, row, col);
+                assert_eq!(got.depth[row * w + col].to_bits(), want.to_bits(), "({row}, {col})");
+            }
+        }
+        for _ in 0..2000 {
+            let mut v = [0.0f32; 9];
+            for z in v.iter_mut() {
+                state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+                *z = 0.2 + ((state >> 40) % 5) as f32 * 0.01;
+            }
+            let mut sorted = v;
+            sorted.sort_by(f32::total_cmp);
+            assert_eq!(median9(v), sorted[4], "{v:?}");
+        }
     }
 
     #[test]

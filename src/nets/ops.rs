@@ -142,7 +142,9 @@ pub fn choose_path(cin: usize, cout: usize, k: usize, stride: usize, dil: usize,
 /// channels, GG-CNN2's layers (f2 23 -> 18 ms, f18 9.9 -> 7.9, f0 7.7 -> 5.8, f15 5.7 -> 3.6 at
 /// one thread, examples/micro.rs), except the output-light shapes the shift GEMM does better
 /// (HGG-CNN's dense layers: 4.7 ms against 10.3) and 1×1 convs, a plain GEMM. At 128 channels
-/// (GR-ConvNet's residual blocks) the GEMM wins (22 against 31 ms).
+/// (GR-ConvNet's residual blocks) the GEMM wins (22 against 31 ms). Below 64 × 64 output pixels
+/// (the sub-pixel phases of GG-CNN's and `hggcnn-s`'s small transposed convs) it gained nothing,
+/// and leaving those layers alone keeps those nets' outputs as they were.
 pub fn takes_direct(cin: usize, cout: usize, k: usize, stride: usize, dil: usize, out_px: usize) -> bool {
     stride == 1 && k > 1 && cout <= 32 && out_px >= 64 * 64 && !(dil == 1 && 2 * k * k * cout <= 9 * cin)
 }

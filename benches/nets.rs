@@ -8,7 +8,7 @@
 use std::time::Instant;
 
 use burn::tensor::{Device, Tensor, TensorData};
-use graspsim::nets::registry::{self, AnyNet};
+use graspsim::nets::registry::{self, Net};
 use graspsim::nets::train::Trainer;
 use graspsim::training::batch::Batch;
 use graspsim::training::objective::{objective, Penalties};
@@ -33,15 +33,15 @@ fn cpu_ms() -> f64 {
 }
 
 /// (median wall ms, median CPU ms) per forward.
-fn time_forward(model: &AnyNet, d: &Device, runs: usize) -> (f64, f64) {
+fn time_forward(net: &Net, d: &Device, runs: usize) -> (f64, f64) {
     for _ in 0..2 {
-        let _ = model.forward(input(1, d)).into_data();
+        let _ = net.forward(input(1, d)).into_data();
     }
     let (mut ts, mut cs) = (Vec::new(), Vec::new());
     for _ in 0..runs {
         let x = input(1, d);
         let (t, c) = (Instant::now(), cpu_ms());
-        let _ = model.forward(x).into_data();
+        let _ = net.forward(x).into_data();
         cs.push(cpu_ms() - c);
         ts.push(t.elapsed().as_secs_f64() * 1e3);
     }
@@ -85,6 +85,7 @@ fn main() {
     let runs: usize = arg(&args, "--runs").map(|s| s.parse().unwrap()).unwrap_or(15);
     let modes: Vec<bool> = if args.iter().any(|a| a == "--stock") { vec![false, true] } else { vec![true] };
     let train = args.iter().any(|a| a == "--train");
+    let thawed = args.iter().any(|a| a == "--thawed");
     let backend: Backend = arg(&args, "--backend").unwrap_or("cpu".into()).parse().unwrap_or_else(|e| {
         eprintln!("error: {e}");
         std::process::exit(2)
@@ -108,13 +109,15 @@ fn main() {
     println!("| net | backend | path | threads | ms/forward (wall) | CPU ms/forward | GMAC | GFLOP/s (wall) | ONNX Runtime ms | ours / ORT |");
     println!("|---|---|---|---|---|---|---|---|---|---|");
     for name in &nets {
-        let net = registry::build(name, &d, 0).unwrap();
-        let macs = net.model.macs(INPUT_SIZE, INPUT_SIZE) as f64;
         for &fast in &modes {
-            let kernels = if fast { Kernels::Fast } else { Kernels::Stock };
+            // Frozen, as a grasp source runs it (`--thawed`: each pass derives its operands again).
+            let net = registry::build(name, &d, 0).unwrap();
+            let mut net = if thawed { net } else { net.freeze() };
+            let macs = net.model.macs(INPUT_SIZE, INPUT_SIZE) as f64;
+            net.kernels = if fast { Kernels::Fast } else { Kernels::Stock };
             for &th in &threads {
                 let pool = rayon::ThreadPoolBuilder::new().num_threads(th).build().unwrap();
-                let (ms, cpu) = pool.install(|| kernels.run(|| time_forward(&net.model, &d, runs)));
+                let (ms, cpu) = pool.install(|| time_forward(&net, &d, runs));
                 let ort = peer[name.as_str()][th.to_string()].as_f64();
                 let (ort_ms, ratio) = ort.map_or(("-".into(), "-".into()), |o| (format!("{o:.1}"), format!("{:.2}", ms / o)));
                 println!(

@@ -133,3 +133,27 @@ fn every_net_trains_on_its_stock_gradients() {
         }
     }
 }
+
+/// A frozen net keeps the operands its layers derive from their weights; its outputs are the
+/// same bits as the unfrozen net's, on every pass and at every input size (a layer's path,
+/// and so what it derives, changes with the size).
+#[test]
+fn frozen_nets_give_the_same_bits() {
+    let d = Device::flex();
+    let image = |side: usize| {
+        let v: Vec<f32> = (0..side * side).map(|i| ((i % 613) as f32 * 0.017).cos() * 0.3).collect();
+        Tensor::<4>::from_data(TensorData::new(v, [1, 1, side, side]), &d)
+    };
+    for name in ["ggcnn2", "grconvnet", "regressor"] {
+        let thawed = build(name, &d, 3).unwrap();
+        let frozen = build(name, &d, 3).unwrap().freeze();
+        for side in [300, 300, 120] {
+            let x = image(side);
+            let a = thawed.forward(x.clone()).into_data().try_into_vec::<f32>().unwrap();
+            let b = frozen.forward(x).into_data().try_into_vec::<f32>().unwrap();
+            assert!(a == b, "{name} at {side} px: frozen and thawed outputs differ by {}", max_abs_diff(&a, &b));
+        }
+        let kept = frozen.frozen().map_or(0, |f| f.len());
+        assert!(kept > 0, "{name}: a frozen net kept nothing");
+    }
+}

@@ -211,3 +211,35 @@ fn host_resampling_matches_the_matrix_products() {
         assert!(diff < 1e-5, "case {i}: max abs diff {diff}");
     }
 }
+
+#[test]
+fn host_max_pooling_matches_burns() {
+    let d = Device::flex();
+    // (channels, height, width, kernel, stride, padding): the nets' pools, odd sides, and
+    // more rows than one pool job holds.
+    let cases = [(3, 9, 11, 2, 2, 0), (2, 10, 7, 3, 3, 1), (1, 13, 13, 4, 4, 0), (4, 8, 9, 3, 2, 1), (5, 150, 151, 2, 2, 0)];
+    for (i, &(c, h, w, k, s, p)) in cases.iter().enumerate() {
+        let x = rand_t([2, c, h, w], 40 + i as u64, &d);
+        let fast = Kernels::Fast.run(|| graspsim::nets::ops::max_pool2d(x.clone(), k, s, p));
+        let stock = Kernels::Stock.run(|| graspsim::nets::ops::max_pool2d(x.clone(), k, s, p));
+        assert_eq!(fast.dims(), stock.dims(), "case {i}");
+        assert_eq!(max_abs_diff(fast, stock), 0.0, "case {i}: {c}x{h}x{w}, k {k}, stride {s}, pad {p}");
+    }
+}
+
+#[test]
+fn split_matrix_vector_products_match_the_whole() {
+    let d = Device::flex();
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(3).build().unwrap();
+    // Large enough to be split, with an output count the three parts do not divide.
+    let w = rand_t([1100, 1000], 50, &d);
+    for n in [1, 3] {
+        let x = rand_t([n, 1000], 51 + n as u64, &d);
+        let split = pool.install(|| Kernels::Fast.run(|| graspsim::nets::ops::linear(x.clone(), w.clone())));
+        let whole = x.matmul(w.clone().transpose());
+        assert_eq!(split.dims(), [n, 1100]);
+        let diff = max_abs_diff(split.unsqueeze(), whole.unsqueeze());
+        // Each output is one dot product either way: measured equal to the bit on AVX2.
+        assert!(diff < 1e-4, "{n} rows: split and whole differ by {diff}");
+    }
+}

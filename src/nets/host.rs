@@ -9,6 +9,8 @@
 //! as the forward of its custom autodiff ops (`trainable.rs`). wgpu keeps the Burn-op formulations
 //! in `ops.rs`, and the tests compare them all (`tests/nets_ops.rs`, `tests/nets_fastpath.rs`).
 
+use std::sync::Arc;
+
 use burn::tensor::{Device, Tensor, TensorData};
 use rayon::prelude::*;
 
@@ -117,12 +119,31 @@ pub enum Bands {
 
 const BAND_FLOATS: usize = 1 << 18;
 
+/// A matrix in host memory, row-major, that clones without copying its values (a frozen net
+/// keeps its convolutions' weight matrices so: a shared tensor would be copied on every read).
+#[derive(Clone, Debug)]
+pub struct HostMatrix {
+    values: Arc<TensorData>,
+    pub rows: usize,
+}
+
+impl HostMatrix {
+    pub fn new(t: Tensor<2>) -> Self {
+        let [rows, _] = t.dims();
+        Self { values: Arc::new(values(t)), rows }
+    }
+
+    pub fn values(&self) -> &[f32] {
+        slice(&self.values)
+    }
+}
+
 /// Convolution as zero-padded im2col + GEMM, for any stride and dilation: `wm [co, kh·kw·c + 1]`
 /// is the weight permuted to (tap, channel) order with the bias as its last column (the
 /// columns end with a row of ones).
 pub fn conv2d_columns(
     x: Tensor<4>,
-    wm: Tensor<2>,
+    wm: &HostMatrix,
     k: [usize; 2],
     stride: usize,
     pad: [(usize, usize); 2],
@@ -132,7 +153,7 @@ pub fn conv2d_columns(
     let device = x.device();
     let g = Geom::new(x.dims(), k, stride, pad, dil);
     let n = x.dims()[0];
-    let co = wm.dims()[0];
+    let co = wm.rows;
     if g.oh == 0 || g.ow == 0 {
         return Tensor::zeros([n, co, g.oh, g.ow], &device);
     }
@@ -141,8 +162,7 @@ pub fn conv2d_columns(
         Bands::Whole => g.oh,
         Bands::Cached => (BAND_FLOATS / (rows * g.ow)).clamp(1, g.oh),
     };
-    let wm = values(wm);
-    let wm = slice(&wm);
+    let wm = wm.values();
     let data = values(x);
     let x = slice(&data);
     // Bands are independent: they run on the thread pool, and are copied into place in order.
@@ -355,42 +375,6 @@ fn add_window(acc: &mut [f32], plane: &[f32], zw: usize, q: [usize; 2], lw: usiz
             *d += w * *v;
         }
     }
-}
-
-/// Max pooling with `-inf` padding (PyTorch's), `x [n, c, h, w]`.
-pub fn max_pool2d(x: Tensor<4>, k: usize, stride: usize, pad: usize) -> Tensor<4> {
-    let device = x.device();
-    let [n, c, h, w] = x.dims();
-    let oh = (h + 2 * pad - k) / stride + 1;
-    let ow = (w + 2 * pad - k) / stride + 1;
-    let data = values(x);
-    let x = slice(&data);
-    let mut out = vec![f32::NEG_INFINITY; n * c * oh * ow];
-    for (plane, dst) in x.chunks_exact(h * w).zip(out.chunks_exact_mut(oh * ow)) {
-        for r in 0..oh {
-            let drow = &mut dst[r * ow..(r + 1) * ow];
-            for i in 0..k {
-                let sr = (r * stride + i) as isize - pad as isize;
-                if sr < 0 || sr >= h as isize {
-                    continue;
-                }
-                let srow = &plane[sr as usize * w..(sr as usize + 1) * w];
-                if pad == 0 && stride == k {
-                    for (d, win) in drow.iter_mut().zip(srow.chunks_exact(k)) {
-                        *d = win.iter().fold(*d, |m, v| m.max(*v));
-                    }
-                    continue;
-                }
-                for (cix, d) in drow.iter_mut().enumerate() {
-                    let c0 = (cix * stride) as isize - pad as isize;
-                    let lo = c0.max(0) as usize;
-                    let hi = ((c0 + k as isize).max(0) as usize).min(w);
-                    *d = srow[lo..hi].iter().fold(*d, |m, v| m.max(*v));
-                }
-            }
-        }
-    }
-    tensor(out, [n, c, oh, ow], &device)
 }
 
 /// Bilinear resampling of `x [n, c, h, w]` to `[oh, ow]` with aligned corners, separably (two

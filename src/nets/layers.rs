@@ -5,6 +5,7 @@ use burn::module::{Module, Param};
 use burn::nn::BatchNorm;
 use burn::tensor::Tensor;
 
+use super::frozen;
 use super::init::Init;
 use super::ops;
 
@@ -43,12 +44,11 @@ impl Conv {
     }
 
     pub fn forward(&self, x: Tensor<4>, relu: bool) -> Tensor<4> {
-        ops::conv2d(
-            x,
-            self.weight.val(),
-            self.bias.val(),
-            ops::ConvSpec { stride: self.stride, padding: self.padding, dilation: self.dilation, relu },
-        )
+        frozen::layer(self.weight.id, || ops::conv2d(x, self.weight.val(), self.bias.val(), self.spec(relu)))
+    }
+
+    fn spec(&self, relu: bool) -> ops::ConvSpec {
+        ops::ConvSpec { stride: self.stride, padding: self.padding, dilation: self.dilation, relu }
     }
 
     pub fn out_size(&self, n: usize) -> usize {
@@ -77,7 +77,7 @@ impl Fc {
 
     pub fn forward(&self, x: Tensor<2>) -> Tensor<2> {
         let [o] = self.bias.dims();
-        x.matmul(self.weight.val().transpose()) + self.bias.val().reshape([1, o])
+        ops::linear(x, self.weight.val()) + self.bias.val().reshape([1, o])
     }
 
     /// Multiply-accumulates per sample.
@@ -163,18 +163,23 @@ impl ConvT {
 /// into the convolution's weights and bias, so it costs no pass of its own and the ReLU fuses
 /// (ONNX Runtime does the same); in training and on the stock path it runs as written.
 pub fn conv_bn(conv: &Conv, bn: &BatchNorm, x: Tensor<4>, relu: bool) -> Tensor<4> {
-    if let Some((scale, shift)) = inference_fold(bn, &x) {
-        let [co] = scale.dims();
-        let w = conv.weight.val() * scale.clone().reshape([co, 1, 1, 1]);
-        let b = conv.bias.val() * scale + shift;
-        return ops::conv2d(x, w, b, ops::ConvSpec { stride: conv.stride, padding: conv.padding, dilation: conv.dilation, relu });
+    if folds(&x) {
+        return frozen::layer(conv.weight.id, || {
+            let (w, b) = frozen::derive("batch-norm-folded", conv.weight.lazy_shape().dims(), || {
+                let (scale, shift) = inference_fold(bn);
+                let [co] = scale.dims();
+                (conv.weight.val() * scale.clone().reshape([co, 1, 1, 1]), conv.bias.val() * scale + shift)
+            });
+            ops::conv2d(x, w, b, conv.spec(relu))
+        });
     }
     ops::batch_norm(bn, conv.forward(x, false), relu)
 }
 
 /// [`conv_bn`] for a transposed convolution (weight `[in, out, k, k]`: scaled along `out`).
 pub fn convt_bn(convt: &ConvT, bn: &BatchNorm, x: Tensor<4>, relu: bool) -> Tensor<4> {
-    if let Some((scale, shift)) = inference_fold(bn, &x) {
+    if folds(&x) {
+        let (scale, shift) = inference_fold(bn);
         let [co] = scale.dims();
         let w = convt.weight.val() * scale.clone().reshape([1, co, 1, 1]);
         let b = convt.bias.val() * scale + shift;
@@ -184,14 +189,16 @@ pub fn convt_bn(convt: &ConvT, bn: &BatchNorm, x: Tensor<4>, relu: bool) -> Tens
     ops::batch_norm(bn, convt.forward(x, false), relu)
 }
 
-/// A batch norm at inference as `y = scale · x + shift` per channel, when it may be folded.
-fn inference_fold(bn: &BatchNorm, x: &Tensor<4>) -> Option<(Tensor<1>, Tensor<1>)> {
-    if !ops::fast() || x.device().is_autodiff() {
-        return None;
-    }
+/// Whether a batch norm after a convolution of `x` is folded into it: at inference on the fast paths.
+fn folds(x: &Tensor<4>) -> bool {
+    ops::fast() && !x.device().is_autodiff()
+}
+
+/// A batch norm at inference as `y = scale · x + shift` per channel.
+fn inference_fold(bn: &BatchNorm) -> (Tensor<1>, Tensor<1>) {
     let scale = bn.gamma.val() / bn.running_var.value().add_scalar(bn.epsilon).sqrt();
     let shift = bn.beta.val() - bn.running_mean.value() * scale.clone();
-    Some((scale, shift))
+    (scale, shift)
 }
 
 /// What a MAC count needs of a layer: its cost on an input and its output size.

@@ -5,6 +5,7 @@
 pub mod backend;
 pub mod cli;
 pub mod direct;
+pub mod frozen;
 pub mod error;
 pub mod ggcnn;
 pub mod ggcnn2;
@@ -17,6 +18,7 @@ pub mod input;
 pub mod kernels;
 pub mod layers;
 pub mod ops;
+mod pool;
 pub mod registry;
 pub mod regressor;
 

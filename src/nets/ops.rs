@@ -17,6 +17,7 @@
 //! `Kernels::Stock` runs the stock path (equivalence tests, benchmarks).
 
 use super::direct;
+use super::frozen;
 use super::host;
 use super::trainable;
 use super::kernels::Kernels;
@@ -173,7 +174,8 @@ pub fn conv2d_padded(
         // On the host the shapes left to the backend pack their columns band by band (no
         // column matrix beyond a band) for one GEMM per band: GG-CNN2's f0 13 -> 6 ms, f18
         // 20 -> 7.7 ms, f2 29 -> 24 ms, f12 5.9 -> 4.1 ms (examples/micro.rs shapes, 1 thread).
-        return host::conv2d_columns(x, tap_major(w, b), [k, k], stride, pad, dil, host::Bands::Cached);
+        let wm = frozen::derive("tap-major", w.dims(), || host::HostMatrix::new(tap_major(w, b)));
+        return host::conv2d_columns(x, &wm, [k, k], stride, pad, dil, host::Bands::Cached);
     }
     if x.device().is_autodiff() && matches!(path, ConvPath::Im2col | ConvPath::Polyphase) && k > 1 {
         // In training (batch 8) these two lose to the backend: the backward of k² (or s²)
@@ -363,7 +365,8 @@ pub fn conv2d_im2col(
     let oh = (hp - dil * (kh - 1) - 1) / stride + 1;
     let ow = (wp - dil * (kw - 1) - 1) / stride + 1;
     if host::enabled(&x.device()) && !(kh == 1 && kw == 1 && stride == 1) {
-        return host::conv2d_columns(x, tap_major(w, b), [kh, kw], stride, pad, dil, host::Bands::Whole);
+        let wm = frozen::derive("tap-major", w.dims(), || host::HostMatrix::new(tap_major(w, b)));
+        return host::conv2d_columns(x, &wm, [kh, kw], stride, pad, dil, host::Bands::Whole);
     }
     let x = if pad == [(0, 0), (0, 0)] { x } else { x.pad([pad[0], pad[1]], PadMode::Constant(0.0)) };
     let cols = if kh == 1 && kw == 1 && stride == 1 {
@@ -599,10 +602,34 @@ fn conv_transpose2d_subpixel(x: Tensor<4>, w: Tensor<4>, b: Tensor<1>, s: ConvTS
     y.slice([0..n, 0..cout, s.padding..s.padding + oh, s.padding..s.padding + ow])
 }
 
+/// `x [n, in] · wᵀ` for a weight `w [out, in]`. A few rows against a large weight is a
+/// matrix-vector product, bound by memory, which the GEMM runs on one thread: on the host the
+/// weight's rows are split across the pool, so every core streams its share (the regressor's
+/// 206 MB first FC layer: 9.5 -> 5.1 ms at two threads, `examples/profile_regressor.rs`).
+pub fn linear(x: Tensor<2>, w: Tensor<2>) -> Tensor<2> {
+    use rayon::prelude::*;
+    let [n, _] = x.dims();
+    let [out, cin] = w.dims();
+    let parts = rayon::current_num_threads().min(out);
+    if !host::enabled(&x.device()) || n > GEMV_ROWS || out * cin < GEMV_WEIGHTS || parts < 2 {
+        return x.matmul(w.transpose());
+    }
+    let per = out.div_ceil(parts);
+    let ys: Vec<Tensor<2>> = (0..out.div_ceil(per))
+        .into_par_iter()
+        .map(|i| x.clone().matmul(w.clone().slice([i * per..((i + 1) * per).min(out)]).transpose()))
+        .collect();
+    Tensor::cat(ys, 1)
+}
+
+/// Up to how many input rows, and from how many weights, [`linear`] splits the weight.
+const GEMV_ROWS: usize = 8;
+const GEMV_WEIGHTS: usize = 1 << 20;
+
 /// Max pooling (kernel `k`, stride, `-inf` padding): the host kernel where it runs, else Burn's.
 pub fn max_pool2d(x: Tensor<4>, k: usize, stride: usize, pad: usize) -> Tensor<4> {
     if host::enabled(&x.device()) {
-        return host::max_pool2d(x, k, stride, pad);
+        return super::pool::max_pool2d(x, k, stride, pad);
     }
     burn::tensor::module::max_pool2d(
         x,

@@ -1,5 +1,7 @@
 //! Net registry: name → configuration → constructor, parameter count and MACs.
 
+use std::sync::Arc;
+
 use burn::module::Module;
 use burn::tensor::{Device, Tensor};
 use serde::{Deserialize, Serialize};
@@ -8,6 +10,7 @@ use super::ggcnn::GgCnn;
 use super::ggcnn2::GgCnn2;
 use super::grconvnet::GrConvNet;
 use super::hggcnn::{HggCnn, HggConfig};
+use super::frozen::Frozen;
 use super::init::Init;
 use super::regressor::Regressor;
 use super::input::Input;
@@ -146,12 +149,34 @@ pub struct Net {
     pub trained_on: Option<String>,
     /// The kernels its forward pass runs (`Kernels::Fast` unless chosen otherwise).
     pub kernels: super::Kernels,
+    /// Set by [`Net::freeze`]: what its layers derive from their weights, kept between passes.
+    frozen: Option<Arc<Frozen>>,
 }
 
 impl Net {
+    pub fn new(name: &str, config: NetConfig, input: Input, model: AnyNet, trained_on: Option<String>) -> Self {
+        Net { name: name.to_string(), config, input, model, trained_on, kernels: Default::default(), frozen: None }
+    }
+
     /// The forward pass, with this net's kernels.
     pub fn forward(&self, x: Tensor<4>) -> Tensor<4> {
-        self.kernels.run(|| self.model.forward(x))
+        self.kernels.run(|| match &self.frozen {
+            Some(frozen) => frozen.run(|| self.model.forward(x)),
+            None => self.model.forward(x),
+        })
+    }
+
+    /// From here on its weights do not change: the operands its layers derive from them (batch
+    /// norm folded in, the GEMM's weight layout) are made on the first pass and kept (see
+    /// `frozen.rs`). For inference only: a net that is trained further must not be frozen.
+    pub fn freeze(mut self) -> Self {
+        self.frozen = Some(Default::default());
+        self
+    }
+
+    /// The operands it keeps, if frozen.
+    pub fn frozen(&self) -> Option<&Frozen> {
+        self.frozen.as_deref()
     }
 }
 
@@ -164,7 +189,7 @@ pub fn build(name: &str, device: &Device, seed: u64) -> Result<Net, NetError> {
 pub fn build_for(name: &str, input: Input, device: &Device, seed: u64) -> Result<Net, NetError> {
     let config = config(name)?;
     let model = AnyNet::from_config(&config, input, device, seed);
-    Ok(Net { name: name.to_string(), config, input, model, trained_on: None, kernels: Default::default() })
+    Ok(Net::new(name, config, input, model, None))
 }
 
 /// One row of `sim nets`.

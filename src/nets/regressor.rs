@@ -45,6 +45,7 @@ use burn::module::Module;
 use burn::nn::{BatchNorm, BatchNormConfig, Dropout, DropoutConfig};
 use burn::tensor::activation::relu;
 use burn::tensor::{Tensor, TensorData};
+use rayon::prelude::*;
 
 use super::ggcnn2::resize_align_corners;
 use super::init::Init;
@@ -193,10 +194,14 @@ pub fn maps_of(outputs: &[f32], [h, w]: [usize; 2]) -> Vec<f32> {
         let r = Regressed::from_outputs(o, [h, w]);
         let (quality, rest) = m.split_at_mut(plane);
         let (row, col) = (r.row.clamp(0.0, (h - 1) as f32), r.col.clamp(0.0, (w - 1) as f32));
-        for (i, q) in quality.iter_mut().enumerate() {
-            let (dr, dc) = ((i / w) as f32 - row, (i % w) as f32 - col);
-            *q = (-(dr * dr + dc * dc) / (2.0 * BLOB_SIGMA * BLOB_SIGMA)).exp();
-        }
+        // Row by row on the pool (the net's output is one rectangle; this is 90,000 exponentials).
+        quality.par_chunks_mut(w).enumerate().for_each(|(i, qrow)| {
+            let dr = i as f32 - row;
+            for (j, q) in qrow.iter_mut().enumerate() {
+                let dc = j as f32 - col;
+                *q = (-(dr * dr + dc * dc) / (2.0 * BLOB_SIGMA * BLOB_SIGMA)).exp();
+            }
+        });
         rest[..plane].fill((2.0 * r.angle).cos());
         rest[plane..2 * plane].fill((2.0 * r.angle).sin());
         rest[2 * plane..].fill(r.length.max(0.0) / 150.0);

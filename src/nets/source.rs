@@ -26,6 +26,8 @@ impl NetGraspSource {
             Some(p) => weights::load(name, p, &device)?,
             None => registry::build(name, &device, 0)?,
         };
+        // A grasp source never trains its net.
+        let net = net.freeze();
         Ok(Self { net, device, peaks: PeakParams::default() })
     }
 

@@ -42,7 +42,9 @@ pub fn run(a: &EvalArgs) -> CliResult {
         return Err(format!("{}: no test images in the {:?} split", a.data.display(), a.split).into());
     }
     let pb = super::progress::bar(test.len(), "eval");
-    let report = evaluate(&net.model, net.input, &device, &data, &test, &|n| pb.set_position(n as u64));
+    // Its weights are fixed here: what its layers derive from them is made once (`nets::frozen`).
+    let frozen = std::sync::Arc::new(crate::nets::frozen::Frozen::default());
+    let report = frozen.run(|| evaluate(&net.model, net.input, &device, &data, &test, &|n| pb.set_position(n as u64)));
     pb.finish_and_clear();
     if a.json {
         println!("{}", serde_json::to_string(&report)?);

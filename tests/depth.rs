@@ -81,3 +81,22 @@ fn segmentation_names_the_geom_under_each_pixel() {
     assert_eq!(ids[150 * 300 + 150], bar);
     assert_eq!(ids[20 * 300 + 20], table);
 }
+
+/// The segmentation pass gives the colour pass's depth, to the bit, on the thin bar and the
+/// table seen from the wrist camera (a step that needs no colour renders once,
+/// `Renderer::render_depth_and_geom_ids`).
+#[test]
+fn the_segmentation_pass_gives_the_colour_pass_depth() {
+    let model = graspsim::assets::load_scene("bar").unwrap();
+    let mut world = World::from_model(model).unwrap();
+    let mut r = Renderer::new(&world.model, 300, 300).unwrap();
+    let cam = graspsim::robot::camera::WRIST_CAMERA;
+    let colour = r.render(&mut world.data, cam).unwrap();
+    let (depth_only, ids) = r.render_depth_and_geom_ids(&mut world.data, cam).unwrap();
+    assert!(depth_only.rgb.is_empty() && colour.rgb.len() == 3 * 300 * 300);
+    assert_eq!(ids, r.render_geom_ids(&mut world.data, cam).unwrap());
+    let seen = colour.depth.iter().filter(|&&z| z > 0.0).count();
+    assert!(seen > 300 * 300 / 2, "the wrist camera sees the table ({seen} pixels)");
+    let differ = colour.depth.iter().zip(&depth_only.depth).filter(|(a, b)| a.to_bits() != b.to_bits()).count();
+    assert_eq!(differ, 0, "{differ} pixels' depth differs between the passes");
+}

@@ -36,7 +36,7 @@ fn the_robot_believes_the_nominal_camera_mounting() {
     let mut w = open(5, true);
     let err = w.randomisation().unwrap().camera_error();
     let mut cam = WristSensing::new(&w, &SensorSpec::resolve("ideal").unwrap(), 64, 5).unwrap();
-    let c = cam.capture(&mut w, false).unwrap();
+    let c = cam.capture(&mut w, false, false).unwrap();
     // `exact` carries the camera's true pose; the sensor frame the believed (nominal) one.
     let believed_true = c.frame.pose * err;
     assert!((believed_true.translation.vector - c.exact.pose.translation.vector).norm() < 1e-9);
@@ -99,7 +99,7 @@ fn levelling_on_the_table_removes_the_mounting_errors_tilt_and_height() {
     for seed in [5, 6, 7] {
         let mut w = open(seed, true);
         let mut cam = WristSensing::new(&w, &SensorSpec::resolve("d435").unwrap(), 300, seed).unwrap();
-        let c = cam.capture(&mut w, false).unwrap();
+        let c = cam.capture(&mut w, false, false).unwrap();
         // Heights the believed pose gives the table (its top is z = 0): the mean reading of
         // a 21 × 21 patch at each corner of the view, the worst of the four.
         let table_z = |f: &graspsim::robot::camera::Frame| {

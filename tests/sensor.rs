@@ -160,7 +160,7 @@ fn colour_segmentation_recovers_the_tool_masks() {
         let src = graspsim::scenes::cli::SceneSource { scene: scene.into(), seed, objects: None, tool: None, split: None, load: None, randomise: false, robot: Default::default() };
         let mut world = graspsim::scenes::World::open(&src).unwrap();
         let mut camera = WristSensing::new(&world, &SensorSpec::resolve("d435").unwrap(), 300, seed).unwrap();
-        let cap = camera.capture(&mut world, true).unwrap();
+        let cap = camera.capture(&mut world, true, true).unwrap();
         let labels = cap.labels.unwrap();
         let mask = tool_mask(&cap.frame.rgb, 300, 300);
         let inter = (0..300 * 300).filter(|&i| mask[i] && labels[i] >= 0).count() as f64;
@@ -173,5 +173,30 @@ fn colour_segmentation_recovers_the_tool_masks() {
         let (t, b) = (cap.exact.depth[tool_px], cap.exact.depth[table_px]);
         assert!((seg.depth[table_px] - b).abs() < 0.002, "table {} vs exact {b}", seg.depth[table_px]);
         assert!(seg.depth[tool_px] < seg.depth[table_px] && (seg.depth[tool_px] - t).abs() < 0.004, "tool {} vs exact {t}", seg.depth[tool_px]);
+    }
+}
+
+/// A step that needs no colour renders once (the segmentation pass gives the depth): the
+/// sensor's depth and the labels are the same bits as with the colour pass, on single tools
+/// and a pile, and the frame carries no colour.
+#[test]
+fn frames_without_colour_have_the_same_depth() {
+    use graspsim::trial::sensing::WristSensing;
+    for (scene, seed) in [("single", 3u64), ("clutter", 4)] {
+        let src = graspsim::scenes::cli::SceneSource { scene: scene.into(), seed, objects: None, tool: None, split: None, load: None, randomise: false, robot: Default::default() };
+        let mut world = graspsim::scenes::World::open(&src).unwrap();
+        let spec = SensorSpec::resolve("d435").unwrap();
+        let mut with = WristSensing::new(&world, &spec, 300, seed).unwrap();
+        let mut without = WristSensing::new(&world, &spec, 300, seed).unwrap();
+        for want_labels in [true, false] {
+            let a = with.capture(&mut world, want_labels, true).unwrap();
+            let b = without.capture(&mut world, want_labels, false).unwrap();
+            assert!(a.frame.rgb.len() == 3 * 300 * 300 && b.frame.rgb.is_empty());
+            let bits = |f: &graspsim::robot::camera::Frame| f.depth.iter().map(|z| z.to_bits()).collect::<Vec<_>>();
+            assert!(bits(&a.frame) == bits(&b.frame), "{scene} seed {seed}: the sensor's depth differs without colour");
+            assert!(bits(&a.exact) == bits(&b.exact), "{scene} seed {seed}: the exact depth differs without colour");
+            assert_eq!(a.labels, b.labels);
+            assert!(a.frame.depth.iter().filter(|&&z| z == 0.0).count() > 100, "the d435 model made holes");
+        }
     }
 }

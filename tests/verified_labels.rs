@@ -76,7 +76,7 @@ fn verified_labels_hold_when_replayed_and_read_back_in_jacquard_format() {
         let src = SceneSource { scene: "single".into(), seed: e.scene_seed, split: Some(Split::Seen), ..Default::default() };
         let mut world = World::open(&src).unwrap();
         let mut camera = WristSensing::new(&world, &ideal, 300, e.scene_seed).unwrap();
-        let capture = camera.capture(&mut world, false).unwrap();
+        let capture = camera.capture(&mut world, false, false).unwrap();
         let hand = world.with_arm(&Arm::Hand).unwrap();
         for (k, r) in s.rects.iter().enumerate() {
             let g = GraspCandidate { row: r.row.round() as usize, col: r.col.round() as usize, angle: r.angle, width_px: r.length, quality: 1.0 };

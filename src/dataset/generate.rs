@@ -204,7 +204,7 @@ fn scene_views(spec: &GenSpec, k: usize) -> Result<(Vec<View>, VerifyStats), Sce
             continue;
         }
         world.data.forward().map_err(sim_err)?;
-        let capture = camera.capture(&mut world, true).map_err(sim_err)?;
+        let capture = camera.capture(&mut world, true, true).map_err(sim_err)?;
         let (frame, exact) = (&capture.frame, &capture.exact);
         let labels = capture.labels.as_deref().expect("labels were asked for");
         if let (Some(cfg), 0) = (&spec.verify, v) {
@@ -332,6 +332,9 @@ struct FixedGrasp(GraspCandidate);
 impl GraspSource for FixedGrasp {
     fn name(&self) -> &str {
         "label"
+    }
+    fn wants_rgb(&self) -> bool {
+        false
     }
     fn maps(&mut self, frame: &Frame) -> Result<GraspMaps, String> {
         let s = frame.width();

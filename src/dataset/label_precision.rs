@@ -88,7 +88,7 @@ fn check_scene(spec: &PrecisionSpec, seed: u64) -> Result<Vec<CheckedLabel>, Str
     // Labels come from exact geometry whatever sensor renders a dataset's images.
     let ideal = SensorSpec::resolve("ideal")?;
     let mut camera = WristSensing::new(&world, &ideal, SIDE, seed).map_err(|e| e.to_string())?;
-    let capture = camera.capture(&mut world, true).map_err(|e| e.to_string())?;
+    let capture = camera.capture(&mut world, true, true).map_err(|e| e.to_string())?;
     let exact = &capture.exact;
     let labels = capture.labels.as_deref().expect("labels were asked for");
     let cands = match &spec.verified {

@@ -11,6 +11,11 @@ pub trait GraspSource {
     fn name(&self) -> &str;
     /// Grasp maps for the frame the wrist sensor reported.
     fn maps(&mut self, frame: &Frame) -> Result<GraspMaps, String>;
+    /// Does it read the frame's colour? Without, the trial renders no colour pass and hands it
+    /// frames whose `rgb` is empty.
+    fn wants_rgb(&self) -> bool {
+        true
+    }
 }
 
 /// A trial's grasp source.
@@ -38,6 +43,14 @@ impl Source {
             Source::Oracle(_) => "oracle",
             Source::VerifiedOracle => VERIFIED_ORACLE,
             Source::Fixed { .. } => "label",
+        }
+    }
+
+    /// Does this source read the frames' colour?
+    pub fn wants_rgb(&self) -> bool {
+        match self {
+            Source::Perception(s) => s.wants_rgb(),
+            Source::Oracle(_) | Source::VerifiedOracle | Source::Fixed { .. } => false,
         }
     }
 

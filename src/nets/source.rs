@@ -77,6 +77,9 @@ impl GraspSource for NetGraspSource {
     fn name(&self) -> &str {
         &self.net.name
     }
+    fn wants_rgb(&self) -> bool {
+        self.net.input.uses_rgb()
+    }
     fn maps(&mut self, frame: &Frame) -> Result<GraspMaps, String> {
         if frame.width() != INPUT_SIZE || frame.height() != INPUT_SIZE {
             return Err(format!("the networks take {0}x{0} depth images", INPUT_SIZE));

@@ -102,25 +102,26 @@ impl Renderer {
     pub fn render(&mut self, data: &mut Data, camera: &str) -> Result<Frame, MjError> {
         let cam = data.model().id(ObjKind::Camera, camera)?;
         self.gl.render_raw(data, cam, false, &mut self.raw_rgb, &mut self.raw_depth)?;
-        let (w, h) = (self.width, self.height);
-        let mut depth = vec![0.0f32; w * h];
-        let mut rgb = vec![0u8; 3 * w * h];
-        let (n, f) = (self.near, self.far);
-        for row in 0..h {
-            let src = (h - 1 - row) * w;
-            let dst = row * w;
-            for col in 0..w {
-                let d = self.raw_depth[src + col] as f64;
-                // d = 1 is the far plane: nothing there.
-                depth[dst + col] = if d >= 1.0 { 0.0 } else { (n * f / (f - d * (f - n))) as f32 };
-            }
-            rgb[3 * dst..3 * (dst + w)].copy_from_slice(&self.raw_rgb[3 * src..3 * (src + w)]);
+        let mut frame = self.depth_frame(data, cam);
+        let w = self.width;
+        frame.rgb = vec![0u8; 3 * w * self.height];
+        for (row, dst) in frame.rgb.chunks_exact_mut(3 * w).enumerate() {
+            let src = self.height - 1 - row;
+            dst.copy_from_slice(&self.raw_rgb[3 * src * w..3 * (src + 1) * w]);
         }
-        Ok(Frame { intrinsics: self.intrinsics(data.model(), cam), pose: camera_pose(data, cam), depth, rgb })
+        Ok(frame)
     }
 
     /// Per-pixel geom id seen by the named camera (-1 for background), top row first.
     pub fn render_geom_ids(&mut self, data: &mut Data, camera: &str) -> Result<Vec<i32>, MjError> {
+        Ok(self.render_depth_and_geom_ids(data, camera)?.1)
+    }
+
+    /// One segmentation pass: exact metric depth (a frame without colour: its `rgb` is empty)
+    /// and the geom ids of [`Renderer::render_geom_ids`]. The depth is the colour pass's, the
+    /// same geometry rasterised the same way (`tests/render.rs` compares them), so a step that
+    /// needs no colour renders once.
+    pub fn render_depth_and_geom_ids(&mut self, data: &mut Data, camera: &str) -> Result<(Frame, Vec<i32>), MjError> {
         let cam = data.model().id(ObjKind::Camera, camera)?;
         self.gl.render_raw(data, cam, true, &mut self.raw_rgb, &mut self.raw_depth)?;
         let (w, h) = (self.width, self.height);
@@ -137,7 +138,23 @@ impl Renderer {
                 }
             }
         }
-        Ok(ids)
+        Ok((self.depth_frame(data, cam), ids))
+    }
+
+    /// The last pass's depth buffer as metric depth, top row first, in a frame without colour.
+    fn depth_frame(&self, data: &Data, cam: usize) -> Frame {
+        let (w, h) = (self.width, self.height);
+        let mut depth = vec![0.0f32; w * h];
+        let (n, f) = (self.near, self.far);
+        for (row, dst) in depth.chunks_exact_mut(w).enumerate() {
+            let src = &self.raw_depth[(h - 1 - row) * w..][..w];
+            for (z, &d) in dst.iter_mut().zip(src) {
+                let d = d as f64;
+                // d = 1 is the far plane: nothing there.
+                *z = if d >= 1.0 { 0.0 } else { (n * f / (f - d * (f - n))) as f32 };
+            }
+        }
+        Frame { intrinsics: self.intrinsics(data.model(), cam), pose: camera_pose(data, cam), depth, rgb: Vec::new() }
     }
 
     fn intrinsics(&self, model: &Model, cam: usize) -> Intrinsics {

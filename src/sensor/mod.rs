@@ -45,7 +45,8 @@ impl Sensor {
             geom_ids.map(|ids| ids.iter().map(|&g| if g >= 0 { self.geom_reflectance[g as usize] } else { 0.0 }).collect());
         let input = depth::DepthInput { intrinsics: &exact.intrinsics, exact: &exact.depth, reflectance: reflectance.as_deref() };
         let depth = depth::observe(&self.spec, &input, &draws);
-        let rgb = if self.spec.is_ideal() { exact.rgb.clone() } else { rgb::observe(&self.spec.rgb, &exact.rgb, &draws) };
+        // A frame without colour stays without (the colour pass was not rendered).
+        let rgb = if self.spec.is_ideal() || exact.rgb.is_empty() { exact.rgb.clone() } else { rgb::observe(&self.spec.rgb, &exact.rgb, &draws) };
         Frame { intrinsics: exact.intrinsics, pose: exact.pose, depth, rgb }
     }
 }

@@ -216,7 +216,8 @@ fn approach_and_grasp(
         // Sense.
         let t = Instant::now();
         // The verified oracle reads the truth once, when it searches.
-        let mut capture = camera.capture(world, source.needs_truth() && !frozen && tracked.is_none())?;
+        let want_rgb = source.wants_rgb() || cfg.height == HeightSource::ColourSeg;
+        let mut capture = camera.capture(world, source.needs_truth() && !frozen && tracked.is_none(), want_rgb)?;
         if self_correct {
             if let Some((pose, _)) = table_calibration::levelled_pose(&capture.frame) {
                 capture.frame.pose = pose;

@@ -32,12 +32,26 @@ impl WristSensing {
         Ok(WristSensing { renderer, sensor: Sensor::new(spec.clone(), &world.model), seed, frames: 0, mount_error })
     }
 
-    pub fn capture(&mut self, world: &mut World, want_labels: bool) -> Result<Capture, MjError> {
-        let mut exact = self.renderer.render(&mut world.data, WRIST_CAMERA)?;
-        let ids = if want_labels || self.sensor.needs_geom_ids() {
-            Some(self.renderer.render_geom_ids(&mut world.data, WRIST_CAMERA)?)
-        } else {
-            None
+    /// This step's view. Without `want_rgb` the frames carry no colour (`rgb` empty) and a step
+    /// that needs geom ids renders once, the segmentation pass giving the depth too.
+    pub fn capture(&mut self, world: &mut World, want_labels: bool, want_rgb: bool) -> Result<Capture, MjError> {
+        let need_ids = want_labels || self.sensor.needs_geom_ids();
+        let (mut exact, ids) = match (want_rgb, need_ids) {
+            (false, true) => {
+                let (frame, ids) = self.renderer.render_depth_and_geom_ids(&mut world.data, WRIST_CAMERA)?;
+                (frame, Some(ids))
+            }
+            (true, true) => {
+                let frame = self.renderer.render(&mut world.data, WRIST_CAMERA)?;
+                (frame, Some(self.renderer.render_geom_ids(&mut world.data, WRIST_CAMERA)?))
+            }
+            (_, false) => {
+                let mut frame = self.renderer.render(&mut world.data, WRIST_CAMERA)?;
+                if !want_rgb {
+                    frame.rgb = Vec::new();
+                }
+                (frame, None)
+            }
         };
         let mut frame = self.sensor.observe(&exact, ids.as_deref(), frame_seed(self.seed, self.frames));
         if let Some(e) = self.mount_error {

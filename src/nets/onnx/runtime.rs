@@ -140,6 +140,10 @@ impl GraspSource for OnnxNet {
         &self.name
     }
 
+    fn wants_rgb(&self) -> bool {
+        self.input.uses_rgb()
+    }
+
     fn maps(&mut self, frame: &Frame) -> Result<GraspMaps, String> {
         let rgb = (!frame.rgb.is_empty()).then_some(frame.rgb.as_slice());
         Ok(postprocess(&self.raw_image(&frame.depth, rgb)?, INPUT_SIZE))

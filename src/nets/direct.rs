@@ -47,6 +47,17 @@ fn conv2d_direct_on(isa: Isa, x: Tensor<4>, w: Tensor<4>, b: Tensor<1>, pad: [(u
     if n == 0 || co == 0 || oh == 0 || ow == 0 {
         return Tensor::zeros([n, co, oh, ow], &device);
     }
+    if c * h * wd == 0 {
+        // An empty input, padded: every tap reads padding, so each output is its channel's bias.
+        let bias = super::host::values(b);
+        let plane = oh * ow;
+        let mut out = vec![0.0f32; n * co * plane];
+        for (i, dst) in out.chunks_exact_mut(plane).enumerate() {
+            let v = super::host::slice(&bias)[i % co];
+            dst.fill(if relu { v.max(0.0) } else { v });
+        }
+        return super::host::tensor(out, [n, co, oh, ow], &device);
+    }
     let lanes = lanes(isa);
     let t = strip_vectors(ow, lanes);
     let strip = t * lanes;
@@ -276,5 +287,25 @@ mod tests {
         assert_eq!(simd.len(), 10 * 21 * 37);
         assert!(simd.iter().zip(&scalar).all(|(a, b)| a.to_bits() == b.to_bits()), "the SIMD and scalar outputs differ");
         assert!(simd.iter().any(|&v| v > 0.0) && simd.iter().any(|&v| v == 0.0), "ReLU left nothing or everything");
+    }
+
+    /// An input without rows (or columns), padded, reads only padding: the bias, through the ReLU.
+    #[test]
+    fn an_empty_padded_input_gives_the_bias() {
+        let d = Device::flex();
+        let w = Tensor::<4>::ones([3, 2, 3, 3], &d);
+        let b = Tensor::<1>::from_data(TensorData::new(vec![0.5f32, -1.0, 2.0], [3]), &d);
+        for (shape, relu) in [([1, 2, 0, 5], true), ([2, 2, 4, 0], false)] {
+            let x = Tensor::<4>::zeros(shape, &d);
+            let y = conv2d_direct_on(Isa::Widest, x, w.clone(), b.clone(), [(2, 2), (2, 2)], 1, relu);
+            let [n, _, h, wd] = shape;
+            assert_eq!(y.dims(), [n, 3, h + 2, wd + 2]);
+            let v = y.into_data().try_into_vec::<f32>().unwrap();
+            let plane = (h + 2) * (wd + 2);
+            for (i, got) in v.iter().enumerate() {
+                let want = [0.5f32, if relu { 0.0 } else { -1.0 }, 2.0][(i / plane) % 3];
+                assert_eq!(*got, want, "{shape:?}, output {i}");
+            }
+        }
     }
 }

@@ -55,13 +55,20 @@ pub fn conv2d(x: Tensor<4>, w: Tensor<4>, b: Tensor<1>, s: ConvSpec) -> Tensor<4
     }
     let [co, ci, k, _] = w.dims();
     let [_, _, h, wd] = x.dims();
-    let out_px = (h + 2 * s.padding).saturating_sub(s.dilation * (k - 1)) * (wd + 2 * s.padding).saturating_sub(s.dilation * (k - 1));
+    let p = (s.padding, s.padding);
+    let out_px = out_len(h, p, k, s.stride, s.dilation) * out_len(wd, p, k, s.stride, s.dilation);
     if fast() && host::enabled(&x.device()) && takes_direct(ci, co, k, s.stride, s.dilation, out_px) {
         // The direct kernel applies the ReLU as it writes its output.
         return direct::conv2d_direct(x, w, b, [(s.padding, s.padding); 2], s.dilation, s.relu);
     }
     let y = if fast() { conv2d_fast(x, w, b, s) } else { conv2d_stock(x, w, b, s) };
     activate(y, s.relu)
+}
+
+/// A convolution's output length along one axis: `n` samples padded by `pad`, a `k`-tap
+/// kernel dilated by `dil`, stride `stride`; 0 where the kernel does not fit.
+fn out_len(n: usize, pad: (usize, usize), k: usize, stride: usize, dil: usize) -> usize {
+    (n + pad.0 + pad.1).checked_sub(dil * (k - 1) + 1).map_or(0, |span| span / stride + 1)
 }
 
 /// ReLU on request; in place on the host where the host kernels run.
@@ -164,8 +171,7 @@ pub fn conv2d_padded(
     }
     let [co, ci, k, _] = w.dims();
     let [_, _, h, wd] = x.dims();
-    let oh = (h + pad[0].0 + pad[0].1 - dil * (k - 1) - 1) / stride + 1;
-    let ow = (wd + pad[1].0 + pad[1].1 - dil * (k - 1) - 1) / stride + 1;
+    let (oh, ow) = (out_len(h, pad[0], k, stride, dil), out_len(wd, pad[1], k, stride, dil));
     let mut path = choose_path(ci, co, k, stride, dil, oh * ow);
     if host::enabled(&x.device()) && takes_direct(ci, co, k, stride, dil, oh * ow) {
         return direct::conv2d_direct(x, w, b, pad, dil, false);

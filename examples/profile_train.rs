@@ -1,6 +1,7 @@
 //! Splits one training step (batch 8, 300×300) into forward, backward and Adam, in process CPU ms.
-//! `cargo run --release --example profile_train -- ggcnn [stock|burn-ops|fast] [THREADS]` (default:
-//! `fast`, the custom autodiff ops of `nets/trainable.rs`, on one thread)
+//! `cargo run --release --example profile_train -- ggcnn [stock|burn-ops|fast] [THREADS] [STEPS]` (default:
+//! `fast`, the custom autodiff ops of `nets/trainable.rs`, on one thread), and `STEPS` (default 3)
+//! after them, e.g. for `perf` past the first step's page faults.
 use burn::optim::{AdamConfig, GradientsParams};
 use burn::tensor::{Device, Distribution, Tensor};
 use graspsim::nets::{registry, train, Kernels};
@@ -27,7 +28,8 @@ fn main() {
         let x = Tensor::<4>::random([8, 1, 300, 300], Distribution::Default, &d);
         let t = Tensor::<4>::random([8, 4, 300, 300], Distribution::Default, &d);
         let mut opt = AdamConfig::new().init();
-        for it in 0..3 {
+        let steps = std::env::args().nth(4).and_then(|t| t.parse().ok()).unwrap_or(3);
+        for it in 0..steps {
             let c0 = cpu_ms();
             let l = train::loss(model.forward(x.clone()), t.clone());
             let v = l.clone().into_scalar::<f32>();

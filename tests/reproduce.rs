@@ -75,3 +75,40 @@ fn reproduce_003_runs_end_to_end_and_renders_the_papers_table() {
     assert_eq!(e_rows.len(), 6, "{table}");
     assert!(e_rows.iter().all(|l| l.contains("/1 | 0/0 | 0/0 | 0/0 | 0/0 | 0/0 | 0/0 |")), "{table}");
 }
+
+#[test]
+fn reproduce_000_runs_end_to_end_and_renders_the_ablation_table() {
+    let root = std::env::temp_dir().join(format!("graspsim-reproduce-000-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&root);
+    let out = root.join("out");
+    // Two of the five nets: the table still lists all five, the others "not run".
+    let status = Command::new("scripts/reproduce-000.sh")
+        .arg(&out)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .env("SIM", env!("CARGO_BIN_EXE_sim"))
+        .envs([("COUNT", "8"), ("UNSEEN", "4"), ("EPOCHS", "1"), ("STEPS", "1"), ("BATCH", "2"), ("CROP", "96"), ("JOBS", "1")])
+        .env("NETS", "ggcnn hggcnn")
+        .env("DATA", root.join("data"))
+        .env("WEIGHTS", root.join("weights"))
+        .status()
+        .unwrap();
+    assert!(status.success(), "scripts/reproduce-000.sh failed: {status}");
+    for net in ["ggcnn", "hggcnn"] {
+        for f in [format!("eval-image-{net}.json"), format!("eval-object-{net}.json"), format!("train-state-{net}.json")] {
+            assert!(out.join(&f).exists(), "no {f}");
+        }
+    }
+    let table = graspsim::benchmark::tables::block(&[out.clone()]).unwrap();
+    for says in [
+        "paper 000",
+        "| `ggcnn` | image-wise | 83.8 % | ",
+        "| `hggcnn` | object-wise | 92.5 % | ",
+        "| `dense-ggcnn` | object-wise | 92.1 % | not run |",
+        "Object-wise, by tool type (images, then accuracy per net):",
+        "| tool type | images | `ggcnn` | `hggcnn` |",
+        "Training `hggcnn`: 1 epochs, 1 steps",
+    ] {
+        assert!(table.contains(says), "the table lacks {says:?}:\n{table}");
+    }
+    assert!(Path::new(env!("CARGO_MANIFEST_DIR")).join("benchmarks/papers/000.json").exists());
+}

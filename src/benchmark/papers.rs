@@ -1,9 +1,10 @@
 //! A paper's own numbers beside ours. `benchmarks/papers/NNN.json` holds what a paper reports;
 //! its reproduce script (`scripts/reproduce-NNN.sh`) copies it as `paper.json` into a results
 //! directory with its outputs — rectangle-metric evaluations (`eval-image.json`,
-//! `eval-object.json`, as `sim eval --json` writes them), the training's progress
-//! (`train-state.json`) and closed-loop results (`*.jsonl`) — and a `<!-- table: DIR -->` block
-//! on that directory renders them as one table.
+//! `eval-object.json`, as `sim eval --json` writes them; `eval-SPLIT-NET.json` where the paper
+//! compares several nets), the training's progress (`train-state.json`, or
+//! `train-state-NET.json`) and closed-loop results (`*.jsonl`) — and a `<!-- table: DIR -->`
+//! block on that directory renders them as one table.
 use std::fmt::Write;
 use std::path::Path;
 
@@ -48,14 +49,28 @@ pub struct Fact {
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Published {
+    /// The net it is for, where the paper compares several (its files are `eval-SPLIT-NET.json`).
+    #[serde(default)]
+    pub net: Option<String>,
     /// `image` (image-wise) or `object` (object-wise).
     pub split: String,
     pub accuracy: f64,
 }
 
+impl Published {
+    fn eval_file(&self) -> String {
+        match &self.net {
+            Some(net) => format!("eval-{}-{net}.json", self.split),
+            None => format!("eval-{}.json", self.split),
+        }
+    }
+}
+
 #[derive(Deserialize)]
 struct Eval {
     overall: Score,
+    #[serde(default)]
+    per_kind: std::collections::BTreeMap<String, Score>,
 }
 
 #[derive(Deserialize)]
@@ -80,6 +95,40 @@ impl Paper {
     }
 }
 
+/// Object-wise accuracy by tool type, a column per net that has its `eval-object-NET.json`.
+fn per_kind_table(dir: &Path, paper: &Paper) -> Result<String, String> {
+    let mut evals = Vec::new();
+    for p in paper.rectangle.iter().filter(|p| p.split == "object") {
+        let (Some(net), path) = (&p.net, dir.join(p.eval_file())) else { continue };
+        if path.exists() {
+            evals.push((net.as_str(), read::<Eval>(&path)?));
+        }
+    }
+    if evals.is_empty() {
+        return Ok(String::new());
+    }
+    let mut kinds: Vec<&String> = evals.iter().flat_map(|(_, e)| e.per_kind.keys()).collect();
+    kinds.sort();
+    kinds.dedup();
+    let mut o = String::from("\nObject-wise, by tool type (images, then accuracy per net):\n\n| tool type | images |");
+    for (net, _) in &evals {
+        write!(o, " `{net}` |").unwrap();
+    }
+    writeln!(o, "\n|---|---|{}", "---|".repeat(evals.len())).unwrap();
+    for kind in kinds {
+        let images = evals.iter().filter_map(|(_, e)| e.per_kind.get(kind)).map(|s| s.images).max().unwrap_or(0);
+        write!(o, "| {kind} | {images} |").unwrap();
+        for (_, e) in &evals {
+            match e.per_kind.get(kind) {
+                Some(s) if s.images > 0 => write!(o, " {:.1} % |", 100.0 * s.correct as f64 / s.images as f64).unwrap(),
+                _ => o.push_str(" — |"),
+            }
+        }
+        o.push('\n');
+    }
+    Ok(o)
+}
+
 /// The block for a paper's results directory: its rectangle-metric numbers beside ours (with
 /// Wilson 95 % intervals), how long ours trained, then the closed-loop table of its results.
 pub fn table(dir: &Path, paper: &Paper) -> Result<String, String> {
@@ -94,14 +143,15 @@ pub fn table(dir: &Path, paper: &Paper) -> Result<String, String> {
             writeln!(o, "| {} | {} |", f.measure, f.paper).unwrap();
         }
     }
+    let by_net = paper.rectangle.iter().any(|p| p.net.is_some());
     if !paper.rectangle.is_empty() {
         if !paper.facts.is_empty() {
             o.push('\n');
         }
-        o.push_str("| rectangle metric | paper | graspsim | 95 % CI |\n|---|---|---|---|\n");
+        o.push_str(if by_net { "| net | rectangle metric | paper | graspsim | 95 % CI |\n|---|---|---|---|---|\n" } else { "| rectangle metric | paper | graspsim | 95 % CI |\n|---|---|---|---|\n" });
     }
     for p in &paper.rectangle {
-        let path = dir.join(format!("eval-{}.json", p.split));
+        let path = dir.join(p.eval_file());
         let ours = if path.exists() {
             let e: Eval = read(&path)?;
             let r = Rate::new(e.overall.correct, e.overall.images);
@@ -109,17 +159,31 @@ pub fn table(dir: &Path, paper: &Paper) -> Result<String, String> {
         } else {
             ("not run".into(), "—".into())
         };
-        writeln!(o, "| {}-wise | {:.1} % | {} | {} |", p.split, 100.0 * p.accuracy, ours.0, ours.1).unwrap();
+        let net = p.net.as_ref().map_or(String::new(), |n| format!("| `{n}` "));
+        writeln!(o, "{net}| {}-wise | {:.1} % | {} | {} |", p.split, 100.0 * p.accuracy, ours.0, ours.1).unwrap();
     }
-    let state = dir.join("train-state.json");
-    if state.exists() {
+    if by_net {
+        o.push_str(&per_kind_table(dir, paper)?);
+    }
+    let mut nets: Vec<Option<&str>> = vec![None];
+    for p in &paper.rectangle {
+        if let Some(n) = p.net.as_deref().filter(|n| !nets.contains(&Some(*n))) {
+            nets.push(Some(n));
+        }
+    }
+    for net in nets {
+        let state = dir.join(net.map_or("train-state.json".into(), |n| format!("train-state-{n}.json")));
+        if !state.exists() {
+            continue;
+        }
         let s: crate::training::checkpoint::State = read(&state)?;
         let seconds: f64 = s.history.iter().map(|e| e.seconds).sum();
         let samples: f64 = s.history.iter().map(|e| e.samples_per_s * e.seconds).sum();
         let best = s.best.map_or(String::new(), |(e, v)| format!("; weights of epoch {e} (validation {:.1} %)", 100.0 * v));
+        let whose = net.map_or(String::new(), |n| format!(" `{n}`"));
         writeln!(
             o,
-            "\nTraining: {} epochs, {} steps, {:.0} s ({:.1} samples/s){best}.",
+            "\nTraining{whose}: {} epochs, {} steps, {:.0} s ({:.1} samples/s){best}.",
             s.epochs_done,
             s.steps,
             seconds,

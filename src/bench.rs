@@ -19,6 +19,9 @@ pub struct CoreBench {
     pub sensor: String,
     pub ms_per_segmentation_render: f64,
     pub ms_per_sensor_model: f64,
+    /// The sensor model on a frame without colour, as a trial whose source reads none runs it
+    /// (its one render pass is the segmentation pass).
+    pub ms_per_sensor_model_depth_only: f64,
 }
 
 fn median_ms(mut f: impl FnMut() -> Result<(), MjError>, n: usize) -> Result<f64, MjError> {
@@ -60,6 +63,15 @@ pub fn core(scene_name: &str, steps: usize, frame_size: usize, frames: usize, se
         },
         frames,
     )?;
+    let depth_only = crate::robot::camera::Frame { rgb: Vec::new(), ..exact.clone() };
+    let depth_ms = median_ms(
+        || {
+            k += 1;
+            std::hint::black_box(model.observe(&depth_only, Some(&ids), k));
+            Ok(())
+        },
+        frames,
+    )?;
     let timestep = sim.model.timestep();
     Ok(CoreBench {
         scene: scene_name.into(),
@@ -71,5 +83,6 @@ pub fn core(scene_name: &str, steps: usize, frame_size: usize, frames: usize, se
         sensor: sensor.name.clone(),
         ms_per_segmentation_render: seg_ms,
         ms_per_sensor_model: sensor_ms,
+        ms_per_sensor_model_depth_only: depth_ms,
     })
 }

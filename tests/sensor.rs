@@ -200,3 +200,15 @@ fn frames_without_colour_have_the_same_depth() {
         }
     }
 }
+
+/// `sim bench` times the render passes and the sensor model, with colour and on depth alone.
+#[test]
+fn sim_bench_reports_the_sensor_model_with_and_without_colour() {
+    let out = sim(&["bench", "--frames", "3", "--steps", "50", "--json"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let r: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(r["sensor"], "d435");
+    for key in ["physics_steps_per_s", "ms_per_depth_rgb_frame", "ms_per_segmentation_render", "ms_per_sensor_model", "ms_per_sensor_model_depth_only"] {
+        assert!(r[key].as_f64().is_some_and(|v| v > 0.0), "{key}: {}", r[key]);
+    }
+}

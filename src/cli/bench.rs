@@ -34,7 +34,8 @@ pub fn run(args: &BenchArgs) -> CliResult {
     } else {
         println!(
             "{}: {:.0} physics steps/s at dt = {} s ({:.1}x real time); {:.2} ms per {}x{} depth+RGB frame; \
-             {} sensor model {:.2} ms per frame (+ {:.2} ms segmentation render for reflective surfaces)",
+             {} sensor model {:.2} ms per frame (+ {:.2} ms segmentation render for reflective surfaces), \
+             {:.2} ms on depth alone (a source that reads no colour: one render pass, the segmentation one)",
             r.scene,
             r.physics_steps_per_s,
             r.timestep_s,
@@ -44,7 +45,8 @@ pub fn run(args: &BenchArgs) -> CliResult {
             r.frame_size,
             r.sensor,
             r.ms_per_sensor_model,
-            r.ms_per_segmentation_render
+            r.ms_per_segmentation_render,
+            r.ms_per_sensor_model_depth_only
         );
     }
     Ok(())

@@ -114,16 +114,23 @@ impl Renderer {
 
     /// Per-pixel geom id seen by the named camera (-1 for background), top row first.
     pub fn render_geom_ids(&mut self, data: &mut Data, camera: &str) -> Result<Vec<i32>, MjError> {
-        Ok(self.render_depth_and_geom_ids(data, camera)?.1)
+        let cam = data.model().id(ObjKind::Camera, camera)?;
+        self.gl.render_raw(data, cam, true, &mut self.raw_rgb, &mut self.raw_depth)?;
+        Ok(self.geom_ids())
     }
 
     /// One segmentation pass: exact metric depth (a frame without colour: its `rgb` is empty)
     /// and the geom ids of [`Renderer::render_geom_ids`]. The depth is the colour pass's, the
-    /// same geometry rasterised the same way (`tests/render.rs` compares them), so a step that
+    /// same geometry rasterised the same way (`tests/depth.rs` compares them), so a step that
     /// needs no colour renders once.
     pub fn render_depth_and_geom_ids(&mut self, data: &mut Data, camera: &str) -> Result<(Frame, Vec<i32>), MjError> {
         let cam = data.model().id(ObjKind::Camera, camera)?;
         self.gl.render_raw(data, cam, true, &mut self.raw_rgb, &mut self.raw_depth)?;
+        Ok((self.depth_frame(data, cam), self.geom_ids()))
+    }
+
+    /// The last (segmentation) pass's colours decoded as geom ids, top row first.
+    fn geom_ids(&self) -> Vec<i32> {
         let (w, h) = (self.width, self.height);
         let mut ids = vec![-1i32; w * h];
         for row in 0..h {
@@ -138,7 +145,7 @@ impl Renderer {
                 }
             }
         }
-        Ok((self.depth_frame(data, cam), ids))
+        ids
     }
 
     /// The last pass's depth buffer as metric depth, top row first, in a frame without colour.

@@ -7,11 +7,13 @@
 #
 # Usage: scripts/reproduce-000.sh [OUT_DIR]     (default: results/papers/000), then `make tables`
 # Environment (defaults are the full run; the test suite runs a tiny one). The three 5.9-GMAC
-# nets take about 1.2 s a step at a 192 px crop on two cores, so about 25 min each here:
+# nets take about 1.2 s a step at a 192 px crop on two cores, so about an hour each here:
 #   DATA=data/d435       datasets, made as scripts/reproduce-002.sh makes them (shared with it)
 #   WEIGHTS=data/weights where the trained weights go (000-NET.bpk; not committed)
 #   COUNT=2400 UNSEEN=400 images in the training and unseen sets
-#   EPOCHS=4 STEPS=      epochs, and steps per epoch (empty: one pass over the training images)
+#   EPOCHS=12 STEPS=     epochs, and steps per epoch (empty: one pass over the training images);
+#                        GG-CNN predicts no grasp at all for its first 4 epochs of this set (5: 17 %,
+#                        7: 63 % on validation), so fewer would compare the others with an untrained net
 #   CROP=192 BATCH=8     training crop and batch, the shipped weights' recipe
 #   NETS="ggcnn inception-ggcnn dense-ggcnn hggcnn-nose hggcnn"
 #   JOBS=2
@@ -24,7 +26,7 @@ DATA=${DATA:-data/d435}
 WEIGHTS=${WEIGHTS:-data/weights}
 COUNT=${COUNT:-2400}
 UNSEEN=${UNSEEN:-400}
-EPOCHS=${EPOCHS:-4}
+EPOCHS=${EPOCHS:-12}
 STEPS=${STEPS:-}
 CROP=${CROP:-192}
 BATCH=${BATCH:-8}

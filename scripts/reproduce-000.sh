@@ -17,8 +17,8 @@
 #   CROP=192 BATCH=8     training crop and batch, the shipped weights' recipe
 #   NETS="ggcnn inception-ggcnn dense-ggcnn hggcnn-nose hggcnn"
 #   JOBS=2
-# A net whose weights exist in WEIGHTS is not trained again (delete them to retrain); an
-# interrupted training resumes from its checkpoint.
+# Each net's training resumes from its checkpoint in WEIGHTS (an interrupted one goes on, a
+# finished one returns at once, more EPOCHS add epochs); delete WEIGHTS/000-NET.bpk* to retrain.
 set -euo pipefail
 SIM=${SIM:-${CARGO_TARGET_DIR:-$HOME/.cache/graspsim-target}/release/sim}
 OUT=${1:-results/papers/000}
@@ -40,11 +40,9 @@ gen single-unseen --scene single --count "$UNSEEN" --views 4 --seed 2000000 --sp
 
 for net in $NETS; do
   w="$WEIGHTS/000-$net.bpk"
-  if [ ! -f "$w" ]; then
-    # One recipe for every net: the same images, seed, epochs, steps per epoch, crop and batch.
-    "$SIM" train --net "$net" --data "$DATA/single-seen" --batch "$BATCH" --seed 1 --max-val 100 \
-      --epochs "$EPOCHS" ${STEPS:+--steps-per-epoch "$STEPS"} --crop "$CROP" --out "$w" 2>&1 | tee "$OUT/train-$net.log"
-  fi
+  # One recipe for every net: the same images, seed, epochs, steps per epoch, crop and batch.
+  "$SIM" train --net "$net" --data "$DATA/single-seen" --batch "$BATCH" --seed 1 --max-val 100 \
+    --epochs "$EPOCHS" ${STEPS:+--steps-per-epoch "$STEPS"} --crop "$CROP" --out "$w" 2>&1 | tee -a "$OUT/train-$net.log"
   cp "$w.ckpt/state.json" "$OUT/train-state-$net.json"
   "$SIM" eval --net "$net" --weights "$w" --data "$DATA/single-seen" --split image --json > "$OUT/eval-image-$net.json"
   "$SIM" eval --net "$net" --weights "$w" --data "$DATA/single-unseen" --split object --json > "$OUT/eval-object-$net.json"

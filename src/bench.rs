@@ -54,24 +54,21 @@ pub fn core(scene_name: &str, steps: usize, frame_size: usize, frames: usize, se
     let exact = renderer.render(&mut sim.data, WRIST_CAMERA)?;
     let ids = renderer.render_geom_ids(&mut sim.data, WRIST_CAMERA)?;
     let model = crate::sensor::Sensor::new(sensor.clone(), &sim.model);
-    let mut k = 0;
-    let sensor_ms = median_ms(
-        || {
-            k += 1;
-            std::hint::black_box(model.observe(&exact, Some(&ids), k));
-            Ok(())
-        },
-        frames,
-    )?;
+    // The model with colour, and on depth alone as a source that reads no colour runs it.
     let depth_only = crate::robot::camera::Frame { rgb: Vec::new(), ..exact.clone() };
-    let depth_ms = median_ms(
-        || {
-            k += 1;
-            std::hint::black_box(model.observe(&depth_only, Some(&ids), k));
-            Ok(())
-        },
-        frames,
-    )?;
+    let mut k = 0;
+    let mut observe_ms = |frame: &crate::robot::camera::Frame| {
+        median_ms(
+            || {
+                k += 1;
+                std::hint::black_box(model.observe(frame, Some(&ids), k));
+                Ok(())
+            },
+            frames,
+        )
+    };
+    let sensor_ms = observe_ms(&exact)?;
+    let depth_ms = observe_ms(&depth_only)?;
     let timestep = sim.model.timestep();
     Ok(CoreBench {
         scene: scene_name.into(),

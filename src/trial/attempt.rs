@@ -200,6 +200,8 @@ fn approach_and_grasp(
     let overtravel = if self_correct { TOUCH_OVERTRAVEL } else { 0.0 };
     let mut hold_z = None;
     let mut tracked: Option<Tracked> = None;
+    // Colour is rendered only for a source that reads it, or for the colour-segmentation height.
+    let want_rgb = source.wants_rgb() || cfg.height == HeightSource::ColourSeg;
 
     loop {
         clock.next_step();
@@ -216,7 +218,6 @@ fn approach_and_grasp(
         // Sense.
         let t = Instant::now();
         // The verified oracle reads the truth once, when it searches.
-        let want_rgb = source.wants_rgb() || cfg.height == HeightSource::ColourSeg;
         let mut capture = camera.capture(world, source.needs_truth() && !frozen && tracked.is_none(), want_rgb)?;
         if self_correct {
             if let Some((pose, _)) = table_calibration::levelled_pose(&capture.frame) {

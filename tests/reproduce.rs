@@ -112,3 +112,66 @@ fn reproduce_000_runs_end_to_end_and_renders_the_ablation_table() {
     }
     assert!(Path::new(env!("CARGO_MANIFEST_DIR")).join("benchmarks/papers/000.json").exists());
 }
+
+#[test]
+fn reproduce_001_runs_end_to_end_and_renders_the_encoder_decoder_table() {
+    let root = std::env::temp_dir().join(format!("graspsim-reproduce-001-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&root);
+    let out = root.join("out");
+    let script = |variants: &str| {
+        Command::new("scripts/reproduce-001.sh")
+            .arg(&out)
+            .current_dir(env!("CARGO_MANIFEST_DIR"))
+            .env("SIM", env!("CARGO_BIN_EXE_sim"))
+            .envs([("COUNT", "8"), ("UNSEEN", "4"), ("EPOCHS", "1"), ("STEPS", "1"), ("BATCH", "2"), ("CROP", "96")])
+            .envs([("TRIALS", "1"), ("CLUTTER", "0"), ("JOBS", "2")])
+            .env("VARIANTS", variants)
+            .env("DATA", root.join("data"))
+            .env("WEIGHTS", root.join("weights"))
+            .output()
+            .unwrap()
+    };
+    // A variant the script does not know stops it before any work, naming the variant.
+    let bad = script("ggcnn-rgb ggcnn-rgb-sharp");
+    assert_eq!(bad.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("'ggcnn-rgb-sharp'"), "{bad:?}");
+    assert!(!root.join("data").exists());
+
+    // Four of the fourteen: the two RGB nets the closed loop runs, a depth net and a penalty.
+    let run = script("ggcnn-rgb ggcnn2-rgb ggcnn-depth ggcnn-rgb-vae");
+    assert!(run.status.success(), "scripts/reproduce-001.sh failed: {}", String::from_utf8_lossy(&run.stderr));
+    for v in ["ggcnn-rgb", "ggcnn2-rgb", "ggcnn-depth", "ggcnn-rgb-vae"] {
+        for f in [format!("eval-object-{v}.json"), format!("train-state-{v}.json")] {
+            assert!(out.join(&f).exists(), "no {f}");
+        }
+    }
+    let state: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("train-state-ggcnn-rgb.json")).unwrap()).unwrap();
+    assert_eq!(state["steps"], 1, "{state}");
+    for pipeline in ["open-loop", "closed-loop"] {
+        for scenario in ["single-seen", "single-unseen"] {
+            let lines = common::results(&out.join(format!("{scenario}-rgb-colour-seg-{pipeline}.jsonl")));
+            assert_eq!(lines.len(), 2, "{scenario} {pipeline}: one trial per net");
+            assert!(lines.iter().all(|l| l["height"] == "colour-seg" && l["open_loop"] == (pipeline == "open-loop")), "{lines:?}");
+        }
+    }
+    let table = graspsim::benchmark::tables::block(&[out.clone()]).unwrap();
+    for says in [
+        "paper 001",
+        "| `ggcnn-rgb` | object-wise | 79.0 % | ",
+        "| `ggcnn2-rgb-contractive` | object-wise | 98.0 % | not run |",
+        "| `ggcnn-depth` | object-wise | — | ",
+        "Training `ggcnn-rgb-vae`: 1 epochs, 1 steps",
+        "| single-unseen-rgb-colour-seg-open-loop | ggcnn2 |",
+        "| `results/standard/clutter-6-unseen` | hggcnn-s |",
+    ] {
+        assert!(table.contains(says), "the table lacks {says:?}:\n{table}");
+    }
+    assert!(!table.contains("by tool type"), "paper 001's table has no per-type breakdown:\n{table}");
+
+    // A second run finds every variant's results and trains nothing again.
+    let log = || std::fs::read_to_string(out.join("train-ggcnn-rgb.log")).unwrap();
+    let before = log();
+    let again = script("ggcnn-rgb ggcnn2-rgb ggcnn-depth ggcnn-rgb-vae");
+    assert!(again.status.success(), "{}", String::from_utf8_lossy(&again.stderr));
+    assert_eq!(log(), before, "the second run trained ggcnn-rgb again");
+}

@@ -37,6 +37,13 @@ pub struct Paper {
     /// table: what the reproduction compares with.
     #[serde(default)]
     pub compare: Vec<String>,
+    /// Whether the table breaks object-wise accuracy down by tool type, a column per net.
+    #[serde(default = "yes")]
+    pub by_tool_type: bool,
+}
+
+fn yes() -> bool {
+    true
 }
 
 #[derive(Debug, Clone, Deserialize)]
@@ -54,7 +61,9 @@ pub struct Published {
     pub net: Option<String>,
     /// `image` (image-wise) or `object` (object-wise).
     pub split: String,
-    pub accuracy: f64,
+    /// None where the paper has no figure for a variant we train beside its own.
+    #[serde(default)]
+    pub accuracy: Option<f64>,
 }
 
 impl Published {
@@ -160,9 +169,10 @@ pub fn table(dir: &Path, paper: &Paper) -> Result<String, String> {
             ("not run".into(), "—".into())
         };
         let net = p.net.as_ref().map_or(String::new(), |n| format!("| `{n}` "));
-        writeln!(o, "{net}| {}-wise | {:.1} % | {} | {} |", p.split, 100.0 * p.accuracy, ours.0, ours.1).unwrap();
+        let published = p.accuracy.map_or("—".into(), |a| format!("{:.1} %", 100.0 * a));
+        writeln!(o, "{net}| {}-wise | {published} | {} | {} |", p.split, ours.0, ours.1).unwrap();
     }
-    if by_net {
+    if by_net && paper.by_tool_type {
         o.push_str(&per_kind_table(dir, paper)?);
     }
     let mut nets: Vec<Option<&str>> = vec![None];

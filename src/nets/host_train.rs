@@ -17,6 +17,9 @@ use super::host::{slice, tensor, values, Geom};
 /// Columns per band, at most (32 MiB): HGG-CNN's 25×25 layers take one band per image, GG-CNN2's
 /// 300×300 ones two or three, and every band's GEMM still runs over thousands of pixels.
 const BAND_FLOATS: usize = 1 << 23;
+/// Columns per band, at most, when they feed only the weight gradient: 1 MiB, so a band is read
+/// from cache right after it is written.
+const DW_BAND_FLOATS: usize = 1 << 18;
 
 fn device() -> Device {
     Device::flex()
@@ -53,8 +56,12 @@ impl Geom {
         });
     }
 
-    fn band(&self) -> usize {
-        (BAND_FLOATS / (self.rows() * self.ow.max(1))).clamp(1, self.oh.max(1))
+    /// Output rows per band: `BAND_FLOATS` of columns where they feed both gradients (the ∂x
+    /// GEMM wants long rows), `DW_BAND_FLOATS` where they feed ∂w alone (its GEMM's inner
+    /// dimension is the band, so a cache-resident band loses nothing).
+    fn band(&self, need_x: bool) -> usize {
+        let floats = if need_x { BAND_FLOATS } else { DW_BAND_FLOATS };
+        (floats / (self.rows() * self.ow.max(1))).clamp(1, self.oh.max(1))
     }
 }
 
@@ -97,8 +104,23 @@ pub fn conv2d_backward(
     let reach = [dil * (k[0] - 1), dil * (k[1] - 1)];
     let adjoint_pad = [(reach[0].checked_sub(pad[0].0), reach[0].checked_sub(pad[0].1)), (reach[1].checked_sub(pad[1].0), reach[1].checked_sub(pad[1].1))];
     let db = bias_grad(gy, co, g.oh * g.ow);
+    let ci = dims[1];
     match adjoint_pad {
-        [(Some(t), Some(b)), (Some(l), Some(r))] if stride == 1 && co <= dims[1] => {
+        [(Some(t), Some(b)), (Some(l), Some(r))]
+            if stride == 1 && need_x && k[0] == k[1] && super::ops::takes_direct(co, ci, k[0], 1, dil, dims[2] * dims[3]) =>
+        {
+            // ∂x is the adjoint conv run forward, on the direct kernel (no column matrix); the
+            // columns then serve ∂w alone, in cache-sized bands.
+            let adjoint = [(t, b), (l, r)];
+            let dx = input_grad_direct(gy, [dims[0], co, g.oh, g.ow], w, [co, ci, k[0], k[1]], adjoint, dil);
+            let dw = if co <= ci {
+                conv2d_backward_adjoint(x, dims, w, k, adjoint, dil, gy, co, false).0
+            } else {
+                conv2d_backward_columns(x, dims, w, g, gy, co, false).0
+            };
+            ConvGrads { x: Some(dx), w: dw, b: db }
+        }
+        [(Some(t), Some(b)), (Some(l), Some(r))] if stride == 1 && co <= ci => {
             let (dw, dx) = conv2d_backward_adjoint(x, dims, w, k, [(t, b), (l, r)], dil, gy, co, need_x);
             ConvGrads { x: dx, w: dw, b: db }
         }
@@ -107,6 +129,37 @@ pub fn conv2d_backward(
             ConvGrads { x: dx, w: dw, b: db }
         }
     }
+}
+
+/// `∂x` of a stride-1 convolution as the adjoint convolution `∂y ⊛ w̃` on the direct kernel:
+/// `w̃[c, o, i, j] = w[o, c, kh−1−i, kw−1−j]`, padding `dil·(k−1) − p` (`adjoint_pad`).
+fn input_grad_direct(
+    gy: &[f32],
+    gy_dims: [usize; 4],
+    w: &[f32],
+    [co, ci, kh, kw]: [usize; 4],
+    adjoint_pad: [(usize, usize); 2],
+    dil: usize,
+) -> Vec<f32> {
+    let taps = kh * kw;
+    let mut wt = vec![0.0f32; ci * co * taps];
+    for o in 0..co {
+        for c in 0..ci {
+            for t in 0..taps {
+                wt[(c * co + o) * taps + taps - 1 - t] = w[(o * ci + c) * taps + t];
+            }
+        }
+    }
+    let d = device();
+    let dx = super::direct::conv2d_direct(
+        tensor(gy.to_vec(), gy_dims, &d),
+        tensor(wt, [ci, co, kh, kw], &d),
+        tensor(vec![0.0f32; ci], [ci], &d),
+        adjoint_pad,
+        dil,
+        false,
+    );
+    to_vec(dx)
 }
 
 /// `∂b[o] = Σ gy[·, o, ·, ·]`.
@@ -154,7 +207,7 @@ fn conv2d_backward_adjoint(
         tensor(v, [ci, kr], &device())
     });
     let (img, out) = (ci * h * wd, co * oh * ow);
-    let band = ga.band();
+    let band = ga.band(need_x);
     let (dwa, dx) = per_image(n, img, kr * ci, need_x, |b, mut dx| {
         let xb = &x[b * img..][..img];
         let gb = &gy[b * out..][..out];
@@ -214,7 +267,7 @@ fn conv2d_backward_columns(
         }
         tensor(v, [co, taps * ci], &device())
     });
-    let band = g.band();
+    let band = g.band(need_x);
     let (dwm, dx) = per_image(n, img, co * (rows - 1), need_x, |b, mut dx| {
         let xb = &x[b * img..][..img];
         let gb = &gy[b * out..][..out];

@@ -262,7 +262,7 @@ pub fn pixel_shuffle(z: Tensor<4>, s: usize, p: usize, out_size: [usize; 2], rel
     let data = values(z);
     let z = slice(&data);
     let mut out = vec![0.0f32; n * co * oh * ow];
-    for (bo, plane) in out.chunks_exact_mut(oh * ow).enumerate() {
+    out.par_chunks_exact_mut(oh * ow).enumerate().for_each(|(bo, plane)| {
         let (b, o) = (bo / co, bo % co);
         for rh in 0..s {
             for rw in 0..s {
@@ -284,7 +284,7 @@ pub fn pixel_shuffle(z: Tensor<4>, s: usize, p: usize, out_size: [usize; 2], rel
                 }
             }
         }
-    }
+    });
     tensor(out, [n, co, oh, ow], &device)
 }
 

@@ -362,23 +362,27 @@ pub fn conv_transpose2d_backward(
     let cz = co * s * s;
     // ∂z: the adjoint of the pixel shuffle and its crop.
     let mut gz = vec![0.0f32; n * cz * zh * zw];
-    for (bz, plane) in gz.chunks_exact_mut(zh * zw).enumerate() {
+    gz.par_chunks_exact_mut(zh * zw).enumerate().for_each(|(bz, plane)| {
         let (b, c) = (bz / cz, bz % cz);
         let (o, rh, rw) = (c / (s * s), c / s % s, c % s);
         let src = &gy[(b * co + o) * oh * ow..][..oh * ow];
+        // Columns qc with 0 <= qc·s + rw − p < ow.
+        let (q_lo, q_hi) = (p.saturating_sub(rw).div_ceil(s), (ow + p).saturating_sub(rw).div_ceil(s).min(zw));
+        if q_lo >= q_hi {
+            return;
+        }
         for q in 0..zh {
             let r = (q * s + rh) as isize - p as isize;
             if r < 0 || r >= oh as isize {
                 continue;
             }
-            for qc in 0..zw {
-                let cc = (qc * s + rw) as isize - p as isize;
-                if cc >= 0 && cc < ow as isize {
-                    plane[q * zw + qc] = src[r as usize * ow + cc as usize];
-                }
+            let srow = &src[r as usize * ow..][..ow];
+            let dst = &mut plane[q * zw + q_lo..q * zw + q_hi];
+            for (d, v) in dst.iter_mut().zip(srow[q_lo * s + rw - p..].iter().step_by(s)) {
+                *d = *v;
             }
         }
-    }
+    });
     let idx = super::ops::subpixel_index(ci, co, k, s, t);
     let zero = ci * co * k * k;
     let wk: Vec<f32> = idx.iter().map(|&i| if (i as usize) < zero { w[i as usize] } else { 0.0 }).collect();

@@ -25,7 +25,8 @@
 #                        510000.. unseen; clutter-6-unseen piles 530000..); 0 skips the closed loop
 #   JOBS=2
 # A variant whose results (eval-object-VARIANT.json and train-state-VARIANT.json) are in OUT
-# is not trained again; its training otherwise resumes from its checkpoint in WEIGHTS.
+# is not trained again; its training otherwise resumes from its checkpoint in WEIGHTS. The
+# closed loop runs the weights of ggcnn-rgb and ggcnn2-rgb, which OUT/weights/ keeps.
 set -euo pipefail
 SIM=${SIM:-${CARGO_TARGET_DIR:-$HOME/.cache/graspsim-target}/release/sim}
 OUT=${1:-results/papers/001}
@@ -80,17 +81,22 @@ for v in $VARIANTS; do
     --max-val 100 --epochs "$EPOCHS" ${STEPS:+--steps-per-epoch "$STEPS"} --crop "$CROP" --out "$w" 2>&1 | tee -a "$OUT/train-$v.log"
   cp "$w.ckpt/state.json" "$OUT/train-state-$v.json"
   "$SIM" eval --net "$net" --weights "$w" --data "$DATA/single-unseen" --split object --json > "$OUT/eval-object-$v.json"
+  # The closed loop's two nets are kept with the results (GG-CNN-sized, a quarter of a MB each).
+  if [ "$input" = rgb ] && [ -z "${penalty:-}" ]; then
+    mkdir -p "$OUT/weights"
+    cp "$w" "$OUT/weights/$net.bpk"
+  fi
 done
 
 # The paper's pipeline in the closed loop: its RGB nets, its colour-segmentation height.
 if [ "$TRIALS" -gt 0 ]; then
-  rgb="$WEIGHTS/001-rgb"
-  mkdir -p "$rgb"
   for net in ggcnn ggcnn2; do
-    [ -f "$WEIGHTS/001-$net-rgb.bpk" ] || { echo "reproduce-001: no $WEIGHTS/001-$net-rgb.bpk (train variant $net-rgb first)" >&2; exit 2; }
-    cp "$WEIGHTS/001-$net-rgb.bpk" "$rgb/$net.bpk"
+    [ -f "$OUT/weights/$net.bpk" ] || {
+      echo "reproduce-001: no $OUT/weights/$net.bpk for the closed loop: train variant $net-rgb (delete $OUT/eval-object-$net-rgb.json to train it again)" >&2
+      exit 2
+    }
   done
-  run() { "$SIM" batch --grasp ggcnn,ggcnn2 --weights-dir "$rgb" --height colour-seg --jobs "$JOBS" --quiet --out "$OUT/$1.jsonl" "${@:2}"; }
+  run() { "$SIM" batch --grasp ggcnn,ggcnn2 --weights-dir "$OUT/weights" --height colour-seg --jobs "$JOBS" --quiet --out "$OUT/$1.jsonl" "${@:2}"; }
   for pipeline in open-loop closed-loop; do
     loop=(); [ "$pipeline" = open-loop ] && loop=(--open-loop)
     run "single-seen-rgb-colour-seg-$pipeline" --scene single --split seen --seed 500000 --trials "$TRIALS" "${loop[@]}"

@@ -145,6 +145,10 @@ fn reproduce_001_runs_end_to_end_and_renders_the_encoder_decoder_table() {
             assert!(out.join(&f).exists(), "no {f}");
         }
     }
+    // The closed loop's two nets are kept with the results; the others are not.
+    let kept: Vec<String> = std::fs::read_dir(out.join("weights")).unwrap().map(|e| e.unwrap().file_name().into_string().unwrap()).collect();
+    assert_eq!(kept.len(), 2, "{kept:?}");
+    assert!(kept.contains(&"ggcnn.bpk".into()) && kept.contains(&"ggcnn2.bpk".into()), "{kept:?}");
     let state: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("train-state-ggcnn-rgb.json")).unwrap()).unwrap();
     assert_eq!(state["steps"], 1, "{state}");
     for pipeline in ["open-loop", "closed-loop"] {
@@ -174,4 +178,10 @@ fn reproduce_001_runs_end_to_end_and_renders_the_encoder_decoder_table() {
     let again = script("ggcnn-rgb ggcnn2-rgb ggcnn-depth ggcnn-rgb-vae");
     assert!(again.status.success(), "{}", String::from_utf8_lossy(&again.stderr));
     assert_eq!(log(), before, "the second run trained ggcnn-rgb again");
+
+    // Without the kept weights the closed loop cannot run, and says what to do.
+    std::fs::remove_file(out.join("weights/ggcnn2.bpk")).unwrap();
+    let missing = script("ggcnn-rgb");
+    assert_eq!(missing.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&missing.stderr).contains("weights/ggcnn2.bpk"), "{missing:?}");
 }

@@ -15,7 +15,8 @@
 #                        GG-CNN predicts no grasp at all for its first 4 epochs of this set (5: 17 %,
 #                        7: 63 % on validation), so fewer would compare the others with an untrained net
 #   CROP=192 BATCH=8     training crop and batch, the shipped weights' recipe
-#   NETS="ggcnn inception-ggcnn dense-ggcnn hggcnn-nose hggcnn"
+#   NETS="ggcnn inception-ggcnn dense-ggcnn hggcnn-nose hggcnn"   (the table also has rows for
+#                        grconvnet, not in the paper, on the same images: NETS=grconvnet runs it)
 #   JOBS=2
 # Each net's training resumes from its checkpoint in WEIGHTS (an interrupted one goes on, a
 # finished one returns at once, more EPOCHS add epochs); delete WEIGHTS/000-NET.bpk* to retrain.

@@ -4,7 +4,9 @@
 //! The convolutions' gradients come from column matrices (`host::Geom`) and the backend's GEMM.
 //! For `y = conv(x, w) + b`, stride 1 with no more output than input channels (most layers),
 //! the columns `G` of `∂y` for the adjoint conv give both `∂x = W̃ · G` and `∂W̃ = G · xᵀ`;
-//! otherwise the columns `C` of `x` give `∂w = ∂y · Cᵀ` and `∂x = col2im(wᵀ · ∂y)`. A transposed
+//! otherwise the columns `C` of `x` give `∂w = ∂y · Cᵀ` and `∂x = col2im(wᵀ · ∂y)`. Where the adjoint
+//! conv is a shape the direct kernel takes (few channels, large images: GG-CNN2's), `∂x` is that
+//! conv run forward on it, and the columns serve `∂w` alone, in cache-sized bands. A transposed
 //! conv is differentiated through the conv its forward runs (sub-pixel, or flipped at stride 1).
 //! Images run in parallel on the thread pool; within an image, bands of rows bound the column
 //! matrix (`BAND_FLOATS`) while keeping the GEMMs' inner dimension long.

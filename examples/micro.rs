@@ -1,4 +1,5 @@
 //! Per-layer timing of the convolution formulations on the nets' layer shapes (1 thread, min of 7).
+//! `cargo run --release --example micro [NAME]`: only the layers whose names contain NAME.
 use std::time::Instant;
 use burn::tensor::{Device, Distribution, Tensor};
 use graspsim::nets::ops::{conv2d_im2col, conv2d_shift, conv2d_stock, conv_transpose2d_fast, conv_transpose2d_stock, ConvSpec, ConvTSpec};
@@ -11,6 +12,9 @@ fn tm<F: FnMut() -> Tensor<4>>(mut f: F) -> f64 {
 }
 
 fn conv(d: &Device, name: &str, cin: usize, cout: usize, k: usize, s: usize, p: usize, dil: usize, h: usize) {
+    if !selected(name) {
+        return;
+    }
     let x = Tensor::<4>::random([1, cin, h, h], Distribution::Default, d);
     let w = Tensor::<4>::random([cout, cin, k, k], Distribution::Default, d);
     let b = Tensor::<1>::zeros([cout], d);
@@ -20,10 +24,19 @@ fn conv(d: &Device, name: &str, cin: usize, cout: usize, k: usize, s: usize, p: 
     let sh = if s == 1 && dil == 1 { tm(|| conv2d_shift(x.clone(), w.clone(), b.clone(), [(p, p), (p, p)])) } else { f64::NAN };
     let fa = tm(|| graspsim::nets::ops::conv2d_fast(x.clone(), w.clone(), b.clone(), spec));
     let di = if s == 1 { tm(|| graspsim::nets::direct::conv2d_direct(x.clone(), w.clone(), b.clone(), [(p, p), (p, p)], dil, false)) } else { f64::NAN };
-    println!("{name:<14} backend {st:7.2}  im2col {im:7.2}  shift {sh:7.2}  direct {di:7.2}  chosen {fa:7.2} ms");
+    let wi = if k == 3 && s == 1 && dil == 1 {
+        let wt = graspsim::nets::winograd::Weights::new(w.clone(), b.clone());
+        tm(|| graspsim::nets::winograd::conv2d(x.clone(), &wt, [(p, p), (p, p)], false))
+    } else {
+        f64::NAN
+    };
+    println!("{name:<14} backend {st:7.2}  im2col {im:7.2}  shift {sh:7.2}  direct {di:7.2}  winograd {wi:7.2}  chosen {fa:7.2} ms");
 }
 
 fn convt(d: &Device, name: &str, cin: usize, cout: usize, k: usize, s: usize, p: usize, op: usize, h: usize) {
+    if !selected(name) {
+        return;
+    }
     let x = Tensor::<4>::random([1, cin, h, h], Distribution::Default, d);
     let w = Tensor::<4>::random([cin, cout, k, k], Distribution::Default, d);
     let b = Tensor::<1>::zeros([cout], d);
@@ -31,6 +44,11 @@ fn convt(d: &Device, name: &str, cin: usize, cout: usize, k: usize, s: usize, p:
     let st = tm(|| conv_transpose2d_stock(x.clone(), w.clone(), b.clone(), spec));
     let f = tm(|| conv_transpose2d_fast(x.clone(), w.clone(), b.clone(), spec));
     println!("{name:<14} stock   {st:7.2}  fast   {f:7.2} ms");
+}
+
+/// The layers whose names contain the first argument (all without one).
+fn selected(name: &str) -> bool {
+    std::env::args().nth(1).is_none_or(|f| name.contains(&f))
 }
 
 fn main() {
@@ -55,6 +73,14 @@ fn main() {
         conv(&d, "hs.dense", 120, 18, 3, 1, 1, 1, 25);
         convt(&d, "hs.t4", 8, 4, 9, 3, 3, 1, 100);
         conv(&d, "h.dense", 480, 72, 3, 1, 1, 1, 25);
+        conv(&d, "h.dense.last", 1208, 72, 3, 1, 1, 1, 25);
+        conv(&d, "h.convt1", 1280, 128, 3, 1, 1, 1, 25);
         conv(&d, "gr.res", 128, 128, 3, 1, 1, 1, 75);
+        conv(&d, "hs.convt1", 320, 32, 3, 1, 1, 1, 25);
+        conv(&d, "r.c2", 32, 64, 3, 1, 1, 1, 112);
+        conv(&d, "r.c3", 64, 128, 3, 1, 1, 1, 56);
+        conv(&d, "r.c4", 128, 256, 3, 1, 1, 1, 28);
+        conv(&d, "r.c5", 256, 512, 3, 1, 1, 1, 14);
+        conv(&d, "r.c6", 512, 1024, 3, 1, 1, 1, 7);
     });
 }

@@ -196,6 +196,35 @@ fn direct_convolution_matches_stock() {
     }
 }
 
+/// The Winograd F(2×2, 3×3) path, reached through `ops::conv2d` and `ops::conv2d_padded` (the
+/// shapes `winograd::takes`), equals Burn's convolution: odd and even sides, asymmetric padding.
+#[test]
+fn winograd_convolution_matches_stock() {
+    use burn::tensor::module::conv2d;
+    use burn::tensor::ops::ConvOptions;
+    use graspsim::nets::ops::{self, ConvSpec};
+    let d = Device::flex();
+    // (cin, cout, pad ((top, bottom), (left, right)), h, w)
+    let cases: &[(usize, usize, [(usize, usize); 2], usize, usize)] =
+        &[(32, 48, [(1, 1), (1, 1)], 25, 25), (40, 64, [(0, 2), (2, 1)], 13, 30), (64, 48, [(0, 0), (0, 0)], 9, 8)];
+    for (i, &(cin, cout, pad, h, w)) in cases.iter().enumerate() {
+        assert!(graspsim::nets::winograd::takes(cin, cout, 3, 1, 1), "case {i} would not take the Winograd path");
+        let x = rand_t([2, cin, h, w], 210 + i as u64, &d);
+        let wt = rand_t([cout, cin, 3, 3], 220 + i as u64, &d);
+        let b = rand_t([cout], 230 + i as u64, &d);
+        let want = conv2d(x.clone(), wt.clone(), Some(b.clone()), ConvOptions::new_with_padding([1, 1], pad, [1, 1], 1));
+        let got = ops::conv2d_padded(x.clone(), wt.clone(), b.clone(), 1, pad, 1);
+        // Sums of 9·cin products of values in [-1, 1]: the error grows with them.
+        let diff = max_abs_diff(got, want.clone());
+        assert!(diff < 1e-4 * cin as f32, "winograd case {i}: max abs diff {diff}");
+        if pad[0].0 == pad[0].1 && pad[1].0 == pad[1].1 && pad[0] == pad[1] {
+            let spec = ConvSpec { stride: 1, padding: pad[0].0, dilation: 1, relu: true };
+            let diff = max_abs_diff(ops::conv2d(x, wt, b, spec), burn::tensor::activation::relu(want));
+            assert!(diff < 1e-4 * cin as f32, "winograd case {i} with ReLU: max abs diff {diff}");
+        }
+    }
+}
+
 /// The host's separable bilinear resampling equals the matrix-product formulation (which the
 /// autodiff device runs), upsampling by two and to odd sizes.
 #[test]

@@ -101,6 +101,12 @@ fn lanes(isa: Isa) -> usize {
     dispatch(isa, Lanes)
 }
 
+/// Runs `op` on the widest SIMD this CPU has (pulp's `Arch` would need its `x86-v3` feature
+/// for AVX2; this asks for each level itself).
+pub(super) fn widest<Op: WithSimd>(op: Op) -> Op::Output {
+    dispatch(Isa::Widest, op)
+}
+
 /// Runs `op` on `isa`.
 fn dispatch<Op: WithSimd>(isa: Isa, op: Op) -> Op::Output {
     #[cfg(target_arch = "x86_64")]

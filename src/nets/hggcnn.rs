@@ -47,7 +47,7 @@ use serde::{Deserialize, Serialize};
 
 use super::init::Init;
 use super::layers::{chain_macs, convt_then_heads, Conv, ConvT, Fc};
-use super::{host, ops};
+use super::{frozen, host, ops, winograd};
 
 /// Configuration of HGG-CNN and its ablations (stored in weight files).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -261,6 +261,14 @@ impl HggCnn {
         for layer in &self.dense {
             let a = buf.normalised(&layer.norm);
             let [co, c, kh, kw] = layer.conv.weight.dims();
+            if winograd::takes(c, co, kh, 1, 1) {
+                let (weight, bias) = (&layer.conv.weight, &layer.conv.bias);
+                let wt = frozen::layer(weight.id, || {
+                    frozen::derive("winograd", weight.dims(), || winograd::Weights::new(weight.val(), bias.val()))
+                });
+                buf.append_winograd(a, &wt);
+                continue;
+            }
             let [n, _, h, w] = a.dims();
             let wt = layer.conv.weight.val().permute([2, 3, 0, 1]).reshape([1, kh * kw * co, c]);
             let y = wt.matmul(a.reshape([n, c, h * w])).reshape([n, kh * kw * co, h, w]);

@@ -542,6 +542,17 @@ impl DenseBuffer {
         self.used += co;
     }
 
+    /// Appends a stride-1 "same" 3×3 conv of `a` (the channels so far, normalised), computed
+    /// in the Winograd domain straight into the buffer.
+    pub fn append_winograd(&mut self, a: Tensor<4>, wt: &super::winograd::Weights) {
+        let plane = self.hw[0] * self.hw[1];
+        let dims = a.dims();
+        let data = values(a);
+        let dst = &mut self.v[self.used * plane..];
+        super::winograd::conv2d_into(slice(&data), dims, wt, [(1, 1), (1, 1)], false, dst, self.total * plane);
+        self.used += wt.out_channels();
+    }
+
     pub fn into_tensor(self) -> Tensor<4> {
         let [h, w] = self.hw;
         debug_assert_eq!(self.used, self.total);

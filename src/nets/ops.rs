@@ -21,6 +21,7 @@ use super::frozen;
 use super::host;
 use super::trainable;
 use super::kernels::Kernels;
+use super::winograd;
 
 use burn::tensor::activation::relu;
 use burn::tensor::module::{conv2d as burn_conv2d, conv_transpose2d as burn_conv_transpose2d};
@@ -57,6 +58,10 @@ pub fn conv2d(x: Tensor<4>, w: Tensor<4>, b: Tensor<1>, s: ConvSpec) -> Tensor<4
     let [_, _, h, wd] = x.dims();
     let p = (s.padding, s.padding);
     let out_px = out_len(h, p, k, s.stride, s.dilation) * out_len(wd, p, k, s.stride, s.dilation);
+    if fast() && host::enabled(&x.device()) && winograd::takes(ci, co, k, s.stride, s.dilation) {
+        let wt = frozen::derive("winograd", w.dims(), || winograd::Weights::new(w, b));
+        return winograd::conv2d(x, &wt, [p, p], s.relu);
+    }
     if fast() && host::enabled(&x.device()) && takes_direct(ci, co, k, s.stride, s.dilation, out_px) {
         // The direct kernel applies the ReLU as it writes its output.
         return direct::conv2d_direct(x, w, b, [(s.padding, s.padding); 2], s.dilation, s.relu);
@@ -173,6 +178,10 @@ pub fn conv2d_padded(
     let [_, _, h, wd] = x.dims();
     let (oh, ow) = (out_len(h, pad[0], k, stride, dil), out_len(wd, pad[1], k, stride, dil));
     let mut path = choose_path(ci, co, k, stride, dil, oh * ow);
+    if host::enabled(&x.device()) && winograd::takes(ci, co, k, stride, dil) {
+        let wt = frozen::derive("winograd", w.dims(), || winograd::Weights::new(w, b));
+        return winograd::conv2d(x, &wt, pad, false);
+    }
     if host::enabled(&x.device()) && takes_direct(ci, co, k, stride, dil, oh * ow) {
         return direct::conv2d_direct(x, w, b, pad, dil, false);
     }

@@ -109,12 +109,15 @@ pub fn conv2d_backward(
     let ci = dims[1];
     match adjoint_pad {
         [(Some(t), Some(b)), (Some(l), Some(r))]
-            if stride == 1 && need_x && k[0] == k[1] && super::ops::takes_direct(co, ci, k[0], 1, dil, dims[2] * dims[3]) =>
+            if stride == 1
+                && need_x
+                && k[0] == k[1]
+                && (super::ops::takes_direct(co, ci, k[0], 1, dil, dims[2] * dims[3]) || super::winograd::takes(co, ci, k[0], 1, dil)) =>
         {
-            // ∂x is the adjoint conv run forward, on the direct kernel (no column matrix); the
-            // columns then serve ∂w alone, in cache-sized bands.
+            // ∂x is the adjoint conv run forward, on the direct kernel or the Winograd one (no
+            // column matrix); the columns then serve ∂w alone, in cache-sized bands.
             let adjoint = [(t, b), (l, r)];
-            let dx = input_grad_direct(gy, [dims[0], co, g.oh, g.ow], w, [co, ci, k[0], k[1]], adjoint, dil);
+            let dx = input_grad_adjoint(gy, [dims[0], co, g.oh, g.ow], w, [co, ci, k[0], k[1]], adjoint, dil);
             let dw = if co <= ci {
                 conv2d_backward_adjoint(x, dims, w, k, adjoint, dil, gy, co, false).0
             } else {
@@ -133,9 +136,11 @@ pub fn conv2d_backward(
     }
 }
 
-/// `∂x` of a stride-1 convolution as the adjoint convolution `∂y ⊛ w̃` on the direct kernel:
-/// `w̃[c, o, i, j] = w[o, c, kh−1−i, kw−1−j]`, padding `dil·(k−1) − p` (`adjoint_pad`).
-fn input_grad_direct(
+/// `∂x` of a stride-1 convolution as the adjoint convolution `∂y ⊛ w̃`, `w̃[c, o, i, j] =
+/// w[o, c, kh−1−i, kw−1−j]`, padding `dil·(k−1) − p` (`adjoint_pad`), on the Winograd kernel
+/// where its shape takes it (HGG-CNN's dense layers, 72 → up to 1208 channels), else on the
+/// direct one.
+fn input_grad_adjoint(
     gy: &[f32],
     gy_dims: [usize; 4],
     w: &[f32],
@@ -153,14 +158,12 @@ fn input_grad_direct(
         }
     }
     let d = device();
-    let dx = super::direct::conv2d_direct(
-        tensor(gy.to_vec(), gy_dims, &d),
-        tensor(wt, [ci, co, kh, kw], &d),
-        tensor(vec![0.0f32; ci], [ci], &d),
-        adjoint_pad,
-        dil,
-        false,
-    );
+    let (gy, wt, zero) = (tensor(gy.to_vec(), gy_dims, &d), tensor(wt, [ci, co, kh, kw], &d), tensor(vec![0.0f32; ci], [ci], &d));
+    let dx = if kh == kw && super::winograd::takes(co, ci, kh, 1, dil) {
+        super::winograd::conv2d(gy, &super::winograd::Weights::new(wt, zero), adjoint_pad, false)
+    } else {
+        super::direct::conv2d_direct(gy, wt, zero, adjoint_pad, dil, false)
+    };
     to_vec(dx)
 }
 

@@ -206,9 +206,9 @@ fn winograd_convolution_matches_stock() {
     let d = Device::flex();
     // (cin, cout, pad ((top, bottom), (left, right)), h, w)
     let cases: &[(usize, usize, [(usize, usize); 2], usize, usize)] =
-        &[(32, 48, [(1, 1), (1, 1)], 25, 25), (40, 64, [(0, 2), (2, 1)], 13, 30), (64, 48, [(0, 0), (0, 0)], 9, 8)];
+        &[(32, 48, [(1, 1), (1, 1)], 25, 25), (40, 64, [(0, 2), (2, 1)], 13, 30), (64, 48, [(0, 0), (0, 0)], 12, 13)];
     for (i, &(cin, cout, pad, h, w)) in cases.iter().enumerate() {
-        assert!(graspsim::nets::winograd::takes(cin, cout, 3, 1, 1), "case {i} would not take the Winograd path");
+        assert!(graspsim::nets::winograd::takes(cin, cout, 3, 1, 1, (h + pad[0].0 + pad[0].1 - 2) * (w + pad[1].0 + pad[1].1 - 2)), "case {i} would not take the Winograd path");
         let x = rand_t([2, cin, h, w], 210 + i as u64, &d);
         let wt = rand_t([cout, cin, 3, 3], 220 + i as u64, &d);
         let b = rand_t([cout], 230 + i as u64, &d);

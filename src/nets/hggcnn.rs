@@ -261,7 +261,7 @@ impl HggCnn {
         for layer in &self.dense {
             let a = buf.normalised(&layer.norm);
             let [co, c, kh, kw] = layer.conv.weight.dims();
-            if winograd::takes(c, co, kh, 1, 1) {
+            if winograd::takes(c, co, kh, 1, 1, a.dims()[2] * a.dims()[3]) {
                 let (weight, bias) = (&layer.conv.weight, &layer.conv.bias);
                 let wt = frozen::layer(weight.id, || {
                     frozen::derive("winograd", weight.dims(), || winograd::Weights::new(weight.val(), bias.val()))

@@ -112,7 +112,7 @@ pub fn conv2d_backward(
             if stride == 1
                 && need_x
                 && k[0] == k[1]
-                && (super::ops::takes_direct(co, ci, k[0], 1, dil, dims[2] * dims[3]) || super::winograd::takes(co, ci, k[0], 1, dil)) =>
+                && (super::ops::takes_direct(co, ci, k[0], 1, dil, dims[2] * dims[3]) || super::winograd::takes(co, ci, k[0], 1, dil, dims[2] * dims[3])) =>
         {
             // ∂x is the adjoint conv run forward, on the direct kernel or the Winograd one (no
             // column matrix); the columns then serve ∂w alone, in cache-sized bands.
@@ -159,7 +159,9 @@ fn input_grad_adjoint(
     }
     let d = device();
     let (gy, wt, zero) = (tensor(gy.to_vec(), gy_dims, &d), tensor(wt, [ci, co, kh, kw], &d), tensor(vec![0.0f32; ci], [ci], &d));
-    let dx = if kh == kw && super::winograd::takes(co, ci, kh, 1, dil) {
+    let [_, _, h, w] = gy_dims;
+    let out_px = (h + adjoint_pad[0].0 + adjoint_pad[0].1 + 1).saturating_sub(kh) * (w + adjoint_pad[1].0 + adjoint_pad[1].1 + 1).saturating_sub(kw);
+    let dx = if kh == kw && super::winograd::takes(co, ci, kh, 1, dil, out_px) {
         super::winograd::conv2d(gy, &super::winograd::Weights::new(wt, zero), adjoint_pad, false)
     } else {
         super::direct::conv2d_direct(gy, wt, zero, adjoint_pad, dil, false)

@@ -58,7 +58,7 @@ pub fn conv2d(x: Tensor<4>, w: Tensor<4>, b: Tensor<1>, s: ConvSpec) -> Tensor<4
     let [_, _, h, wd] = x.dims();
     let p = (s.padding, s.padding);
     let out_px = out_len(h, p, k, s.stride, s.dilation) * out_len(wd, p, k, s.stride, s.dilation);
-    if fast() && host::enabled(&x.device()) && winograd::takes(ci, co, k, s.stride, s.dilation) {
+    if fast() && host::enabled(&x.device()) && winograd::takes(ci, co, k, s.stride, s.dilation, out_px) {
         let wt = frozen::derive("winograd", w.dims(), || winograd::Weights::new(w, b));
         return winograd::conv2d(x, &wt, [p, p], s.relu);
     }
@@ -178,7 +178,7 @@ pub fn conv2d_padded(
     let [_, _, h, wd] = x.dims();
     let (oh, ow) = (out_len(h, pad[0], k, stride, dil), out_len(wd, pad[1], k, stride, dil));
     let mut path = choose_path(ci, co, k, stride, dil, oh * ow);
-    if host::enabled(&x.device()) && winograd::takes(ci, co, k, stride, dil) {
+    if host::enabled(&x.device()) && winograd::takes(ci, co, k, stride, dil, oh * ow) {
         let wt = frozen::derive("winograd", w.dims(), || winograd::Weights::new(w, b));
         return winograd::conv2d(x, &wt, pad, false);
     }

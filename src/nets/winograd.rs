@@ -46,12 +46,15 @@ const SIZES: Sizes = Sizes { chunk_floats: 1 << 18, min_tiles: 128 };
 /// (`examples/micro.rs`, ms, against the path the layer took before): HGG-CNN's dense layers
 /// 480 → 72 at 25 px 3.5 against 4.6 (shift GEMM), 1208 → 72 9.1 against 11.5, its first
 /// transposed conv 1280 → 128 14.8 against 23.1; GR-ConvNet's residual convs 128 → 128 at
-/// 75 px 12.2 against 24.7 (banded im2col 20); the regressor's 32 → 64 at 112 px to 512 → 1024
-/// at 7 px 1.3–1.9× faster. It loses with few output channels: `hggcnn-s`'s dense layers
+/// 75 px 12.2 against 24.7 (banded im2col 20); the regressor's 32 → 64 at 112 px to 256 → 512
+/// at 14 px 1.3–2.0× faster. It loses with few output channels: `hggcnn-s`'s dense layers
 /// (→ 18) 0.47 against 0.43, its 320 → 32 transposed conv 1.60 against 1.44, GG-CNN2's
-/// 16- and 32-channel layers against the direct kernel (f18 10.9 against 7.8).
-pub fn takes(cin: usize, cout: usize, k: usize, stride: usize, dil: usize) -> bool {
-    k == 3 && stride == 1 && dil == 1 && cin >= 32 && cout >= 48
+/// 16- and 32-channel layers against the direct kernel (f18 10.9 against 7.8). And it loses
+/// where the weights outweigh the pixels (fewer than 100 output pixels), since its transformed
+/// weights are 16/9 the size: the regressor's 512 → 1024 at 7 × 7 px (34 MB against 19) 9.5
+/// against 6.7 ms in the frozen net (`examples/profile_regressor.rs`).
+pub fn takes(cin: usize, cout: usize, k: usize, stride: usize, dil: usize, out_px: usize) -> bool {
+    k == 3 && stride == 1 && dil == 1 && cin >= 32 && cout >= 48 && out_px >= 100
 }
 
 /// A layer's weights in the transform domain, `U[ξ][o][c] = (G g_{o,c} Gᵀ)[ξ]`, and its bias.

@@ -35,6 +35,24 @@ fn main() {
             let f = fb(|| ops::conv2d_im2col(x.clone(), w.clone(), b.clone(), 3, [(3, 3), (3, 3)], 1));
             println!("conv1 as im2col: fwd {:.0} bwd {:.0}", f.0, f.1);
         }
+        if std::env::args().any(|a| a == "wino") {
+            // The layers the Winograd path takes, at batch 8: HGG-CNN's dense block and first
+            // transposed conv at a 192 px crop (16 px) and at 300 px (25 px), GR-ConvNet's blocks.
+            for (name, ci, co, h) in [("h.dense@192", 480, 72, 16), ("h.dense.last@192", 1208, 72, 16), ("h.convt1@192", 1280, 128, 16), ("h.dense@300", 480, 72, 25), ("h.dense.last@300", 1208, 72, 25), ("gr.res@192", 128, 128, 48)] {
+                let (x, w, b) = (r([8, ci, h, h]), r([co, ci, 3, 3]), r1(co));
+                let spec = ConvSpec { stride: 1, padding: 1, dilation: 1, relu: false };
+                let f = fb(|| ops::conv2d_fast(x.clone(), w.clone(), b.clone(), spec));
+                let (xs, gs) = (x.clone().into_data().to_vec::<f32>().unwrap(), Tensor::<4>::random([8, co, h, h], Distribution::Default, &d).into_data().to_vec::<f32>().unwrap());
+                let mut dw = f64::MAX;
+                for _ in 0..3 {
+                    let c0 = cpu_ms();
+                    std::hint::black_box(graspsim::nets::winograd::weight_grad(&xs, [8, ci, h, h], &gs, co, [(1, 1), (1, 1)]));
+                    dw = dw.min(cpu_ms() - c0);
+                }
+                println!("{name}: fast fwd {:.0} bwd {:.0} (winograd ∂w alone {dw:.0})", f.0, f.1);
+            }
+            return;
+        }
         let only_g2 = std::env::args().any(|a| a == "g2");
         let convs: Vec<(&str, usize, usize, usize, usize, usize, usize)> = if only_g2 {
             vec![("g2.f0", 1, 16, 11, 1, 5, 300), ("g2.f18", 16, 16, 3, 1, 1, 300), ("g2.f15", 32, 16, 3, 1, 1, 150)]

@@ -98,6 +98,8 @@ const CONV_CASES: &[(usize, usize, usize, usize, usize, usize, usize)] = &[
     (8, 3, 7, 1, 3, 1, 100),  // space-to-depth, k=7
     (16, 4, 1, 1, 0, 1, 7),  // 1x1
     (16, 8, 5, 1, 4, 2, 40),  // dilated, input-heavy: backend (on the host: three bands of columns)
+    (64, 48, 3, 1, 1, 1, 11), // Winograd forward, input gradient and weight gradient (dense-block-like)
+    (48, 64, 3, 1, 1, 1, 10), // the same with more output than input channels
 ];
 
 #[test]

@@ -6,7 +6,8 @@
 //! the columns `G` of `∂y` for the adjoint conv give both `∂x = W̃ · G` and `∂W̃ = G · xᵀ`;
 //! otherwise the columns `C` of `x` give `∂w = ∂y · Cᵀ` and `∂x = col2im(wᵀ · ∂y)`. Where the adjoint
 //! conv is a shape the direct kernel takes (few channels, large images: GG-CNN2's), `∂x` is that
-//! conv run forward on it, and the columns serve `∂w` alone, in cache-sized bands. A transposed
+//! conv run forward on it, and the columns serve `∂w` alone, in cache-sized bands; where the
+//! forward ran on the Winograd kernel, its input transform gives `∂w` too (`winograd::weight_grad`). A transposed
 //! conv is differentiated through the conv its forward runs (sub-pixel, or flipped at stride 1).
 //! Images run in parallel on the thread pool; within an image, bands of rows bound the column
 //! matrix (`BAND_FLOATS`) while keeping the GEMMs' inner dimension long.
@@ -115,10 +116,13 @@ pub fn conv2d_backward(
                 && (super::ops::takes_direct(co, ci, k[0], 1, dil, dims[2] * dims[3]) || super::winograd::takes(co, ci, k[0], 1, dil, dims[2] * dims[3])) =>
         {
             // ∂x is the adjoint conv run forward, on the direct kernel or the Winograd one (no
-            // column matrix); the columns then serve ∂w alone, in cache-sized bands.
+            // column matrix); ∂w from the Winograd transforms where the forward took them, else
+            // from columns in cache-sized bands.
             let adjoint = [(t, b), (l, r)];
             let dx = input_grad_adjoint(gy, [dims[0], co, g.oh, g.ow], w, [co, ci, k[0], k[1]], adjoint, dil);
-            let dw = if co <= ci {
+            let dw = if k[0] == 3 && super::winograd::takes(ci, co, 3, 1, dil, g.oh * g.ow) {
+                super::winograd::weight_grad(x, dims, gy, co, pad)
+            } else if co <= ci {
                 conv2d_backward_adjoint(x, dims, w, k, adjoint, dil, gy, co, false).0
             } else {
                 conv2d_backward_columns(x, dims, w, g, gy, co, false).0

@@ -235,7 +235,7 @@ fn block(x: &[f32], g: &Geom, ty0: usize, ty1: usize, wt: &Weights, relu: bool, 
             super::direct::widest(InputOp { x, g, b: &b, r, chans: c0..c0 + nc, v: &mut *v, s: &mut scratch });
             for j in 0..4 {
                 let xi = 4 * r + j;
-                let p = Product { m: co, n: tiles, k: nc, lhs_rs: c, rhs_rs: tiles, out_rs: tiles, accumulate: c0 > 0, threaded: false };
+                let p = Product { m: co, n: tiles, k: nc, lhs_rs: c, rhs_rs: tiles, out_rs: tiles, rhs_transposed: false, accumulate: c0 > 0, threaded: false };
                 matmul_f32_strided(p, &wt.u[xi * co * c + c0..], &v[j * nc * tiles..][..nc * tiles], &mut mr[j * co * tiles..][..co * tiles]);
             }
         }
@@ -449,6 +449,121 @@ fn transform_output(op: OutputOp<'_>) {
     }
 }
 
+/// The weight gradient of [`conv2d`]: `∂w [co, c, 3, 3]`, summed over the images, of
+/// `y = x ⊛ w + b` (`x [n, c, h, w]`, padding `pad`) given `gy = ∂y [n, co, oh, ow]`.
+///
+/// `Y` is linear in the transformed weights `U = G g Gᵀ`, so `∂U[ξ][o][c] = Σ_tiles (A ∂Y Aᵀ)[ξ] ·
+/// (Bᵀ d B)[ξ]`: 16 GEMMs `[co, tiles] · [tiles, c]` on the forward's own input transform, then
+/// `∂g = Gᵀ ∂U G`; 16 multiplies per (channel pair, tile) against the column path's 36. Output
+/// positions past the edge (odd sides, the spare tile of each row) take a zero gradient. The four
+/// groups of ξ run in parallel, each over the images and tiles in order, so the sums do not
+/// depend on the number of threads.
+pub fn weight_grad(x: &[f32], dims: [usize; 4], gy: &[f32], co: usize, pad: [(usize, usize); 2]) -> Vec<f32> {
+    weight_grad_sized(x, dims, gy, co, pad, SIZES.chunk_floats)
+}
+
+fn weight_grad_sized(x: &[f32], dims: [usize; 4], gy: &[f32], co: usize, pad: [(usize, usize); 2], chunk_floats: usize) -> Vec<f32> {
+    let [n, c, h, w] = dims;
+    let g = Geom::new(dims, pad);
+    let plane = g.oh * g.ow;
+    assert!(x.len() >= n * c * h * w && gy.len() >= n * co * plane, "winograd::weight_grad: a slice is shorter than its shape");
+    let mut du = vec![0.0f32; XI * co * c];
+    if n > 0 && plane > 0 && c > 0 {
+        // Blocks of tile rows whose transformed output gradient (4·co per tile) stays near 1 MiB:
+        // the GEMMs' inner dimension is the block's tiles, so long blocks waste nothing.
+        let rows = (chunk_floats / (4 * co.max(1) * (g.tw + 1))).clamp(1, g.th);
+        du.par_chunks_mut(4 * co * c).enumerate().for_each(|(r, dur)| {
+            for b in 0..n {
+                let (xb, gb) = (&x[b * c * h * w..][..c * h * w], &gy[b * co * plane..][..co * plane]);
+                for ty0 in (0..g.th).step_by(rows) {
+                    let band = Band::new(&g, ty0, (ty0 + rows).min(g.th));
+                    let tiles = band.tiles;
+                    let z = transform_output_grad(gb, &g, &band, co, r);
+                    let cb = (chunk_floats / (4 * tiles)).clamp(1, c);
+                    let mut v = vec![0.0f32; 4 * cb * tiles];
+                    let mut scratch = Scratch::new(&band);
+                    for c0 in (0..c).step_by(cb) {
+                        let nc = cb.min(c - c0);
+                        let v = &mut v[..4 * nc * tiles];
+                        super::direct::widest(InputOp { x: xb, g: &g, b: &band, r, chans: c0..c0 + nc, v: &mut *v, s: &mut scratch });
+                        for j in 0..4 {
+                            let p = Product { m: co, n: nc, k: tiles, lhs_rs: tiles, rhs_rs: tiles, out_rs: c, rhs_transposed: true, accumulate: true, threaded: false };
+                            matmul_f32_strided(p, &z[j * co * tiles..][..co * tiles], &v[j * nc * tiles..][..nc * tiles], &mut dur[j * co * c + c0..]);
+                        }
+                    }
+                }
+            }
+        });
+    }
+    // ∂g = Gᵀ ∂U G, along each (ξ, o) row of ∂U (contiguous in c); Gᵀ's rows are
+    // (1, ½, ½, 0), (0, ½, −½, 0), (0, ½, ½, 1).
+    let gt = [[1.0f32, 0.5, 0.5, 0.0], [0.0, 0.5, -0.5, 0.0], [0.0, 0.5, 0.5, 1.0]];
+    let mut dw = vec![0.0f32; co * c * 9];
+    let mut t = vec![0.0f32; 12 * c];
+    let mut e = vec![0.0f32; c];
+    for (o, dwo) in dw.chunks_exact_mut(c * 9).enumerate() {
+        // t[a][j] = Σ_i Gᵀ[a][i] ∂U[4i + j][o].
+        t.fill(0.0);
+        for (a, ga) in gt.iter().enumerate() {
+            for j in 0..4 {
+                let tj = &mut t[(4 * a + j) * c..][..c];
+                for (i, &gi) in ga.iter().enumerate().filter(|(_, g)| **g != 0.0) {
+                    tj.iter_mut().zip(&du[((4 * i + j) * co + o) * c..][..c]).for_each(|(d, v)| *d += gi * v);
+                }
+            }
+        }
+        // ∂g[a][b] = Σ_j t[a][j] Gᵀ[b][j].
+        for a in 0..3 {
+            for (bb, gb) in gt.iter().enumerate() {
+                e.fill(0.0);
+                for (j, &gj) in gb.iter().enumerate().filter(|(_, g)| **g != 0.0) {
+                    e.iter_mut().zip(&t[(4 * a + j) * c..][..c]).for_each(|(d, v)| *d += gj * v);
+                }
+                for (ch, v) in e.iter().enumerate() {
+                    dwo[ch * 9 + 3 * a + bb] = *v;
+                }
+            }
+        }
+    }
+    dw
+}
+
+/// Row `r` of `A ∂Y Aᵀ` (ξ = 4r + j) for every tile of the band and output channel, `[j][o][t]`;
+/// zero where a tile's output lies past the edge. `A`'s rows are (1, 0), (1, 1), (1, −1), (0, −1).
+fn transform_output_grad(gy: &[f32], g: &Geom, b: &Band, co: usize, r: usize) -> Vec<f32> {
+    let n = b.tiles;
+    let [a0, a1] = [[1.0f32, 0.0], [1.0, 1.0], [1.0, -1.0], [0.0, -1.0]][r];
+    let mut z = vec![0.0f32; 4 * co * n];
+    // p[l][t] = a0·∂Y[0][l] + a1·∂Y[1][l] of tile t.
+    let mut p = [vec![0.0f32; n], vec![0.0f32; n]];
+    for o in 0..co {
+        p.iter_mut().for_each(|q| q.fill(0.0));
+        for i in 0..b.rows {
+            for (k, a) in [(0, a0), (1, a1)] {
+                let oy = 2 * (b.ty0 + i) + k;
+                if a == 0.0 || oy >= g.oh {
+                    continue;
+                }
+                let src = &gy[(o * g.oh + oy) * g.ow..][..g.ow];
+                let at = i * b.stride;
+                for (tx, pair) in src.chunks(2).enumerate() {
+                    p[0][at + tx] += a * pair[0];
+                    if let Some(v) = pair.get(1) {
+                        p[1][at + tx] += a * v;
+                    }
+                }
+            }
+        }
+        // Then along the row: z_j = A[j][0]·p0 + A[j][1]·p1.
+        for (j, [c0, c1]) in [[1.0f32, 0.0], [1.0, 1.0], [1.0, -1.0], [0.0, -1.0]].into_iter().enumerate() {
+            for (d, (u, v)) in z[(j * co + o) * n..][..n].iter_mut().zip(p[0].iter().zip(&p[1])) {
+                *d = c0 * u + c1 * v;
+            }
+        }
+    }
+    z
+}
+
 #[inline(always)]
 fn relu_if(v: f32, on: bool) -> f32 {
     if on {
@@ -521,6 +636,57 @@ mod tests {
                     .map(|(a, b)| (a - if relu { b.max(0.0) } else { *b }).abs())
                     .fold(0.0f32, f32::max);
                 assert!(worst < 1e-4 * (c as f32), "{dims:?} co {co} pad {pad:?} relu {relu} {sizes:?}: off by {worst}");
+            }
+        }
+    }
+
+    /// `∂w[o][c][i][j] = Σ gy[b][o][r][col] · x[b][c][r + i − pt][col + j − pl]`, in f64.
+    fn naive_weight_grad(x: &[f32], [n, c, h, w]: [usize; 4], gy: &[f32], co: usize, pad: [(usize, usize); 2]) -> Vec<f32> {
+        let g = Geom::new([n, c, h, w], pad);
+        let mut dw = vec![0.0f32; co * c * 9];
+        for o in 0..co {
+            for ch in 0..c {
+                for i in 0..3 {
+                    for j in 0..3 {
+                        let mut s = 0.0f64;
+                        for b in 0..n {
+                            for r in 0..g.oh {
+                                for col in 0..g.ow {
+                                    let (y, xx) = ((r + i) as isize - pad[0].0 as isize, (col + j) as isize - pad[1].0 as isize);
+                                    if y >= 0 && xx >= 0 && (y as usize) < h && (xx as usize) < w {
+                                        s += (gy[((b * co + o) * g.oh + r) * g.ow + col] * x[((b * c + ch) * h + y as usize) * w + xx as usize]) as f64;
+                                    }
+                                }
+                            }
+                        }
+                        dw[((o * c + ch) * 3 + i) * 3 + j] = s as f32;
+                    }
+                }
+            }
+        }
+        dw
+    }
+
+    #[test]
+    fn weight_gradient_matches_the_direct_sum() {
+        for (dims, co, pad) in [
+            ([2, 5, 7, 9], 3, [(1, 1), (1, 1)]),
+            ([1, 4, 10, 6], 2, [(0, 0), (0, 0)]),
+            ([1, 3, 9, 8], 5, [(2, 0), (0, 2)]),
+            ([3, 20, 13, 12], 17, [(1, 1), (1, 1)]),
+            ([1, 2, 3, 3], 1, [(1, 1), (1, 1)]),
+        ] {
+            let [n, c, h, w] = dims;
+            let g = Geom::new(dims, pad);
+            let x = values(n * c * h * w, 13);
+            let gy = values(n * co * g.oh * g.ow, 17);
+            let want = naive_weight_grad(&x, dims, &gy, co, pad);
+            // The shipped chunk, and a tiny one: a block per tile row, a chunk per channel.
+            for chunk in [SIZES.chunk_floats, 16] {
+                let got = weight_grad_sized(&x, dims, &gy, co, pad, chunk);
+                let worst = got.iter().zip(&want).map(|(a, b)| (a - b).abs()).fold(0.0f32, f32::max);
+                let terms = (n * g.oh * g.ow) as f32;
+                assert!(worst < 1e-5 * terms, "{dims:?} co {co} pad {pad:?} chunk {chunk}: off by {worst}");
             }
         }
     }

@@ -162,15 +162,17 @@ fn input_grad_adjoint(
         }
     }
     let d = device();
-    let (gy, wt, zero) = (tensor(gy.to_vec(), gy_dims, &d), tensor(wt, [ci, co, kh, kw], &d), tensor(vec![0.0f32; ci], [ci], &d));
-    let [_, _, h, w] = gy_dims;
-    let out_px = (h + adjoint_pad[0].0 + adjoint_pad[0].1 + 1).saturating_sub(kh) * (w + adjoint_pad[1].0 + adjoint_pad[1].1 + 1).saturating_sub(kw);
-    let dx = if kh == kw && super::winograd::takes(co, ci, kh, 1, dil, out_px) {
-        super::winograd::conv2d(gy, &super::winograd::Weights::new(wt, zero), adjoint_pad, false)
+    let (wt, zero) = (tensor(wt, [ci, co, kh, kw], &d), tensor(vec![0.0f32; ci], [ci], &d));
+    let [n, _, h, w] = gy_dims;
+    let (oh, ow) = ((h + adjoint_pad[0].0 + adjoint_pad[0].1 + 1).saturating_sub(kh), (w + adjoint_pad[1].0 + adjoint_pad[1].1 + 1).saturating_sub(kw));
+    if kh == kw && super::winograd::takes(co, ci, kh, 1, dil, oh * ow) {
+        // On slices: no copy of ∂y into a tensor and out again.
+        let mut dx = vec![0.0f32; n * ci * oh * ow];
+        super::winograd::conv2d_into(gy, gy_dims, &super::winograd::Weights::new(wt, zero), adjoint_pad, false, &mut dx, ci * oh * ow);
+        dx
     } else {
-        super::direct::conv2d_direct(gy, wt, zero, adjoint_pad, dil, false)
-    };
-    to_vec(dx)
+        to_vec(super::direct::conv2d_direct(tensor(gy.to_vec(), gy_dims, &d), wt, zero, adjoint_pad, dil, false))
+    }
 }
 
 /// `∂b[o] = Σ gy[·, o, ·, ·]`.
@@ -408,14 +410,14 @@ pub fn conv_transpose2d_backward(
     ConvGrads { x: g.x, w: dw, b: db }
 }
 
-/// `gy · [y > 0]`: the gradient through a ReLU whose output was `y`.
-pub fn relu_mask(mut gy: Vec<f32>, y: &[f32]) -> Vec<f32> {
-    gy.iter_mut().zip(y).for_each(|(g, v)| {
-        if *v <= 0.0 {
-            *g = 0.0
-        }
+/// `gy · [y > 0]`: the gradient through a ReLU whose output was `y`, in one parallel pass.
+pub fn relu_masked(gy: &[f32], y: &[f32]) -> Vec<f32> {
+    let mut out = vec![0.0f32; gy.len()];
+    out.par_chunks_mut(1 << 16).zip(gy.par_chunks(1 << 16).zip(y.par_chunks(1 << 16))).for_each(|(o, (g, y))| {
+        // A select rather than a conditional store, so that it vectorises.
+        o.iter_mut().zip(g.iter().zip(y)).for_each(|(o, (g, v))| *o = if *v <= 0.0 { 0.0 } else { *g });
     });
-    gy
+    out
 }
 
 /// The values of a tensor as a `Vec` (no copy when contiguous and unshared).

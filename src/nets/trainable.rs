@@ -19,7 +19,7 @@ use burn::backend::{Autodiff, Flex};
 use burn::nn::BatchNorm;
 use burn::tensor::{Device, Tensor, TensorData};
 
-use super::host_train::{self as hb, to_vec};
+use super::host_train as hb;
 use super::kernels::Kernels;
 use super::ops::{self, ConvTSpec};
 
@@ -61,11 +61,28 @@ fn dims4(p: &FlexTensor) -> [usize; 4] {
 }
 
 /// `∂y` of an op's output, through the ReLU that ended the op when it kept that output.
-fn output_grad<S>(ops: &Ops<S, 3>, grads: &mut Gradients, relu_output: Option<&FlexTensor>) -> Vec<f32> {
-    let gy = to_vec(plain::<4>(&grads.consume::<Flex>(&ops.node)));
+enum OutputGrad {
+    /// The gradient as it came, read in place where it is contiguous.
+    Given(FlexTensor),
+    Masked(Vec<f32>),
+}
+
+impl OutputGrad {
+    fn values(&self) -> Cow<'_, [f32]> {
+        match self {
+            Self::Given(t) => view(t),
+            Self::Masked(v) => Cow::Borrowed(v),
+        }
+    }
+}
+
+/// Reads `∂y` without copying it (a copy out of a tensor is serial: two of them cost an HGG-CNN
+/// step ~0.2 s of one core).
+fn output_grad<S>(ops: &Ops<S, 3>, grads: &mut Gradients, relu_output: Option<&FlexTensor>) -> OutputGrad {
+    let gy = grads.consume::<Flex>(&ops.node);
     match relu_output {
-        Some(y) => hb::relu_mask(gy, &view(y)),
-        None => gy,
+        Some(y) => OutputGrad::Masked(hb::relu_masked(&view(&gy), &view(y))),
+        None => OutputGrad::Given(gy),
     }
 }
 
@@ -103,6 +120,7 @@ impl Backward<Flex, 3> for ConvOp {
 
     fn backward(self, ops: Ops<ConvState, 3>, grads: &mut Gradients, _: &mut Checkpointer) {
         let gy = output_grad(&ops, grads, ops.state.y.as_ref());
+        let gy = gy.values();
         let s = &ops.state;
         let (dims, wd) = (dims4(&s.x), dims4(&s.w));
         let g = hb::conv2d_backward(&view(&s.x), dims, &view(&s.w), [wd[2], wd[3]], s.stride, s.pad, s.dil, &gy, wd[0], ops.parents[0].is_some());
@@ -159,6 +177,7 @@ impl Backward<Flex, 3> for ConvTOp {
 
     fn backward(self, ops: Ops<ConvTState, 3>, grads: &mut Gradients, _: &mut Checkpointer) {
         let gy = output_grad(&ops, grads, ops.state.y.as_ref());
+        let gy = gy.values();
         let s = &ops.state;
         let (dims, wd) = (dims4(&s.x), dims4(&s.w));
         let spec = [s.spec.stride, s.spec.padding, s.spec.output_padding];
@@ -200,6 +219,7 @@ impl Backward<Flex, 3> for BatchNormOp {
 
     fn backward(self, ops: Ops<BatchNormState, 3>, grads: &mut Gradients, _: &mut Checkpointer) {
         let gy = output_grad(&ops, grads, ops.state.y.as_ref());
+        let gy = gy.values();
         let s = &ops.state;
         let dims = dims4(&s.x);
         let (dx, dgamma, dbeta) = hb::batch_norm_train_backward(&view(&s.x), dims, &view(&s.gamma), &s.stats, &gy);

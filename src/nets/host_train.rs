@@ -175,13 +175,15 @@ fn input_grad_adjoint(
     }
 }
 
-/// `∂b[o] = Σ gy[·, o, ·, ·]`.
+/// `∂b[o] = Σ gy[·, o, ·, ·]`: each plane summed on the pool (in lanes, which vectorise), the
+/// planes added in image order, so the sum does not depend on the number of threads.
 fn bias_grad(gy: &[f32], co: usize, plane: usize) -> Vec<f32> {
-    let mut db = vec![0.0f32; co];
-    for (bo, p) in gy.chunks_exact(plane).enumerate() {
-        db[bo % co] += p.iter().sum::<f32>();
+    let sums: Vec<f64> = gy.par_chunks_exact(plane.max(1)).map(|p| lane_sum(p, |v| v)).collect();
+    let mut db = vec![0.0f64; co];
+    for (bo, s) in sums.into_iter().enumerate() {
+        db[bo % co] += s;
     }
-    db
+    db.into_iter().map(|v| v as f32).collect()
 }
 
 /// Stride 1 with no more output than input channels: the columns `G` of `∂y` for the adjoint

@@ -83,7 +83,7 @@ fn conv2d_direct_on(isa: Isa, x: Tensor<4>, w: Tensor<4>, b: Tensor<1>, pad: [(u
             }
             let image = &xp[img * image_len..][..image_len];
             let wb = &wr[blk * taps * O..][..taps * O];
-            dispatch(isa, Block { g: &g, image, wb, bias: b, relu, ow, out: dst });
+            run_block(isa, Block { g: &g, image, wb, bias: b, relu, ow, out: dst });
         });
     super::host::tensor(out, [n, co, oh, ow], &device)
 }
@@ -185,17 +185,33 @@ struct Block<'a> {
     out: &'a mut [f32],
 }
 
-impl WithSimd for Block<'_> {
+/// [`Block`] with its strip width `T` and kernel width `KW` (0: known at run time) fixed, as
+/// its own SIMD operation: each variant is compiled into a function of its own. Inlined into one
+/// function together, the variants left register allocation at the mercy of the build: one build
+/// kept an accumulator of the run-time-width loop on the stack, a store and reload per FMA, and
+/// GR-ConvNet's 9×9 layers ran 2.4× slower, GG-CNN2's 11×11 one 2.2×.
+struct Kernel<'a, const T: usize, const KW: usize>(Block<'a>);
+
+impl<const T: usize, const KW: usize> WithSimd for Kernel<'_, T, KW> {
     type Output = ();
 
     #[inline(always)]
     fn with_simd<S: Simd>(self, s: S) {
-        match (self.g.t, self.g.kw) {
-            (1, _) => self.run::<S, 1, 0>(s),
-            (_, 3) => self.run::<S, 2, 3>(s),
-            (_, 5) => self.run::<S, 2, 5>(s),
-            _ => self.run::<S, 2, 0>(s),
-        }
+        self.0.run::<S, T, KW>(s)
+    }
+}
+
+/// Runs one block on `isa`, on the variant of its strip and kernel widths; widths without a
+/// variant of their own (an unrolled tap loop) take the run-time-width one.
+fn run_block(isa: Isa, b: Block<'_>) {
+    match (b.g.t, b.g.kw) {
+        (1, _) => dispatch(isa, Kernel::<1, 0>(b)),
+        (_, 3) => dispatch(isa, Kernel::<2, 3>(b)),
+        (_, 5) => dispatch(isa, Kernel::<2, 5>(b)),
+        (_, 7) => dispatch(isa, Kernel::<2, 7>(b)),
+        (_, 9) => dispatch(isa, Kernel::<2, 9>(b)),
+        (_, 11) => dispatch(isa, Kernel::<2, 11>(b)),
+        _ => dispatch(isa, Kernel::<2, 0>(b)),
     }
 }
 
@@ -254,9 +270,12 @@ fn strip_block<S: Simd, const T: usize, const KW: usize>(s: S, g: &Geom, image: 
             let row = &image[(ic * g.hp + y + ky * g.dil) * g.wp + x0..][..reach];
             let wk = &wb[(ic * g.kh + ky) * kw * O..][..kw * O];
             for (kx, wv) in wk.chunks_exact(O).enumerate() {
-                let at = kx * g.dil;
+                // One bounds check per tap: the window's length is a constant, so the loads'
+                // checks fold away (with a run-time kernel width they did not, and the extra
+                // live values pushed an accumulator onto the stack).
+                let win = &row[kx * g.dil..][..T * l];
                 for t in 0..T {
-                    xs[t] = load::<S>(&row[at + t * l..]);
+                    xs[t] = load::<S>(&win[t * l..]);
                 }
                 for o in 0..O {
                     let wo = s.splat_f32s(wv[o]);

@@ -189,7 +189,7 @@ struct Block<'a> {
 /// its own SIMD operation: each variant is compiled into a function of its own. Inlined into one
 /// function together, the variants left register allocation at the mercy of the build: one build
 /// kept an accumulator of the run-time-width loop on the stack, a store and reload per FMA, and
-/// GR-ConvNet's 9×9 layers ran 2.4× slower, GG-CNN2's 11×11 one 2.2×.
+/// GR-ConvNet's 9×9 layers ran 2.4× slower, GG-CNN2's 11×11 one 2.3×.
 struct Kernel<'a, const T: usize, const KW: usize>(Block<'a>);
 
 impl<const T: usize, const KW: usize> WithSimd for Kernel<'_, T, KW> {

@@ -604,21 +604,24 @@ mod tests {
         out
     }
 
+    /// (input dims, output channels, padding): odd and even sides, asymmetric padding, no
+    /// padding, several images, many rows of tiles, a single tile.
+    const SHAPES: &[([usize; 4], usize, [(usize, usize); 2])] = &[
+        ([2, 5, 7, 9], 3, [(1, 1), (1, 1)]),
+        ([1, 4, 10, 6], 2, [(0, 0), (0, 0)]),
+        ([1, 3, 9, 8], 5, [(2, 0), (0, 2)]),
+        ([1, 20, 40, 37], 17, [(1, 1), (1, 1)]),
+        ([3, 20, 13, 12], 17, [(1, 1), (1, 1)]),
+        ([3, 2, 3, 3], 1, [(1, 1), (1, 1)]),
+    ];
+
     fn values(len: usize, seed: u32) -> Vec<f32> {
         (0..len).map(|i| (((i as u32).wrapping_mul(2654435761).wrapping_add(seed) >> 9) % 2001) as f32 / 1000.0 - 1.0).collect()
     }
 
     #[test]
     fn matches_the_direct_sum_on_odd_sizes_and_uneven_padding() {
-        // Odd and even sides, asymmetric padding, no padding, several images, small blocks
-        // (many rows of tiles) and one block.
-        for (dims, co, pad) in [
-            ([2, 5, 7, 9], 3, [(1, 1), (1, 1)]),
-            ([1, 4, 10, 6], 2, [(0, 0), (0, 0)]),
-            ([1, 3, 9, 8], 5, [(2, 0), (0, 2)]),
-            ([1, 20, 40, 37], 17, [(1, 1), (1, 1)]),
-            ([3, 2, 3, 3], 1, [(1, 1), (1, 1)]),
-        ] {
+        for &(dims, co, pad) in SHAPES {
             let [n, c, h, w] = dims;
             let x = values(n * c * h * w, 7);
             let wt = values(co * c * 9, 11);
@@ -669,13 +672,7 @@ mod tests {
 
     #[test]
     fn weight_gradient_matches_the_direct_sum() {
-        for (dims, co, pad) in [
-            ([2, 5, 7, 9], 3, [(1, 1), (1, 1)]),
-            ([1, 4, 10, 6], 2, [(0, 0), (0, 0)]),
-            ([1, 3, 9, 8], 5, [(2, 0), (0, 2)]),
-            ([3, 20, 13, 12], 17, [(1, 1), (1, 1)]),
-            ([1, 2, 3, 3], 1, [(1, 1), (1, 1)]),
-        ] {
+        for &(dims, co, pad) in SHAPES {
             let [n, c, h, w] = dims;
             let g = Geom::new(dims, pad);
             let x = values(n * c * h * w, 13);

@@ -185,3 +185,50 @@ fn reproduce_001_runs_end_to_end_and_renders_the_encoder_decoder_table() {
     assert_eq!(missing.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&missing.stderr).contains("weights/ggcnn2.bpk"), "{missing:?}");
 }
+
+#[test]
+fn reproduce_labels_trains_on_both_labellings_of_the_same_images_and_renders_the_study() {
+    let root = std::env::temp_dir().join(format!("graspsim-reproduce-labels-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&root);
+    let (out, data) = (root.join("out"), root.join("data"));
+    let status = Command::new("scripts/reproduce-labels.sh")
+        .arg(&out)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .env("SIM", env!("CARGO_BIN_EXE_sim"))
+        .envs([("COUNT", "4"), ("UNSEEN", "4"), ("EPOCHS", "1"), ("STEPS", "1"), ("BATCH", "2"), ("CROP", "96"), ("JOBS", "1")])
+        .env("NETS", "ggcnn")
+        .env("DATA", &data)
+        .env("WEIGHTS", root.join("weights"))
+        .status()
+        .unwrap();
+    assert!(status.success(), "scripts/reproduce-labels.sh failed: {status}");
+    for set in ["single-seen", "single-unseen"] {
+        // The two labellings are of the same images, to the bit; only the verified index says
+        // what its checker did.
+        let (oracle, verified) = (data.join("oracle").join(set), data.join("verified").join(set));
+        for view in 0..4 {
+            let seed = if set == "single-seen" { 1_000_000 } else { 2_000_000 };
+            let name = format!("s{seed:08}v{view}d.tiff");
+            assert_eq!(std::fs::read(oracle.join(&name)).unwrap(), std::fs::read(verified.join(&name)).unwrap(), "{set}/{name}");
+        }
+        let index = |dir: &Path| -> serde_json::Value { serde_json::from_str(&std::fs::read_to_string(dir.join("index.json")).unwrap()).unwrap() };
+        assert!(index(&oracle)["verify"].is_null(), "{set}");
+        assert!(index(&verified)["verify"]["candidates"].as_u64().unwrap() > 0, "{set}");
+    }
+    for f in ["eval-object-ggcnn-oracle-on-oracle.json", "eval-object-ggcnn-oracle-on-verified.json", "eval-object-ggcnn-verified-on-oracle.json", "eval-object-ggcnn-verified-on-verified.json", "train-state-ggcnn-verified.json", "study.json"] {
+        assert!(out.join(f).exists(), "no {f}");
+    }
+    let table = graspsim::benchmark::tables::block(&[out.clone()]).unwrap();
+    for says in [
+        "issue 19's label study",
+        "| net | trained on | object-wise, `oracle` labels | 95 % CI | object-wise, `verified` labels | 95 % CI |",
+        "| `ggcnn` | `verified` | ",
+        "| `hggcnn-s` | `oracle` | not run | — | not run | — |",
+        "Training `ggcnn` on `oracle` labels: 1 epochs, 1 steps",
+    ] {
+        assert!(table.contains(says), "the table lacks {says:?}:\n{table}");
+    }
+    std::fs::write(out.join("study.json"), r#"{"title": "x", "recipe": "y", "nets": [], "labels": []}"#).unwrap();
+    let e = graspsim::benchmark::tables::block(&[out.clone()]).err().unwrap();
+    assert!(e.contains("study.json") && e.contains("nets"), "{e}");
+}

@@ -75,20 +75,29 @@ impl Published {
     }
 }
 
+/// What `sim eval --json` writes, as far as the tables read it.
 #[derive(Deserialize)]
-struct Eval {
-    overall: Score,
+pub(super) struct Eval {
+    pub overall: Score,
     #[serde(default)]
-    per_kind: std::collections::BTreeMap<String, Score>,
+    pub per_kind: std::collections::BTreeMap<String, Score>,
 }
 
 #[derive(Deserialize)]
-struct Score {
-    images: usize,
-    correct: usize,
+pub(super) struct Score {
+    pub images: usize,
+    pub correct: usize,
 }
 
-fn read<T: serde::de::DeserializeOwned>(path: &Path) -> Result<T, String> {
+impl Score {
+    /// `k/n (p %)` and its Wilson 95 % interval.
+    pub fn shown(&self) -> (String, String) {
+        let r = Rate::new(self.correct, self.images);
+        (format!("{}/{} ({:.1} %)", r.k, r.n, 100.0 * r.rate), format!("[{:.3}, {:.3}]", r.lo, r.hi))
+    }
+}
+
+pub(super) fn read<T: serde::de::DeserializeOwned>(path: &Path) -> Result<T, String> {
     let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
     serde_json::from_str(&text).map_err(|e| format!("{}: {e}", path.display()))
 }
@@ -138,6 +147,22 @@ fn per_kind_table(dir: &Path, paper: &Paper) -> Result<String, String> {
     Ok(o)
 }
 
+/// `Training WHOSE: E epochs, S steps, T s (R samples/s); weights of epoch B (validation V %).`,
+/// from a checkpoint's `state.json`, on a line of its own after a blank one.
+pub(super) fn training_line(state: &Path, whose: &str) -> Result<String, String> {
+    let s: crate::training::checkpoint::State = read(state)?;
+    let seconds: f64 = s.history.iter().map(|e| e.seconds).sum();
+    let samples: f64 = s.history.iter().map(|e| e.samples_per_s * e.seconds).sum();
+    let best = s.best.map_or(String::new(), |(e, v)| format!("; weights of epoch {e} (validation {:.1} %)", 100.0 * v));
+    Ok(format!(
+        "\nTraining{whose}: {} epochs, {} steps, {:.0} s ({:.1} samples/s){best}.\n",
+        s.epochs_done,
+        s.steps,
+        seconds,
+        samples / seconds.max(1e-9)
+    ))
+}
+
 /// The block for a paper's results directory: its rectangle-metric numbers beside ours (with
 /// Wilson 95 % intervals), how long ours trained, then the closed-loop table of its results.
 pub fn table(dir: &Path, paper: &Paper) -> Result<String, String> {
@@ -162,9 +187,7 @@ pub fn table(dir: &Path, paper: &Paper) -> Result<String, String> {
     for p in &paper.rectangle {
         let path = dir.join(p.eval_file());
         let ours = if path.exists() {
-            let e: Eval = read(&path)?;
-            let r = Rate::new(e.overall.correct, e.overall.images);
-            (format!("{}/{} ({:.1} %)", r.k, r.n, 100.0 * r.rate), format!("[{:.3}, {:.3}]", r.lo, r.hi))
+            read::<Eval>(&path)?.overall.shown()
         } else {
             ("not run".into(), "—".into())
         };
@@ -183,23 +206,9 @@ pub fn table(dir: &Path, paper: &Paper) -> Result<String, String> {
     }
     for net in nets {
         let state = dir.join(net.map_or("train-state.json".into(), |n| format!("train-state-{n}.json")));
-        if !state.exists() {
-            continue;
+        if state.exists() {
+            o.push_str(&training_line(&state, &net.map_or(String::new(), |n| format!(" `{n}`")))?);
         }
-        let s: crate::training::checkpoint::State = read(&state)?;
-        let seconds: f64 = s.history.iter().map(|e| e.seconds).sum();
-        let samples: f64 = s.history.iter().map(|e| e.samples_per_s * e.seconds).sum();
-        let best = s.best.map_or(String::new(), |(e, v)| format!("; weights of epoch {e} (validation {:.1} %)", 100.0 * v));
-        let whose = net.map_or(String::new(), |n| format!(" `{n}`"));
-        writeln!(
-            o,
-            "\nTraining{whose}: {} epochs, {} steps, {:.0} s ({:.1} samples/s){best}.",
-            s.epochs_done,
-            s.steps,
-            seconds,
-            samples / seconds.max(1e-9)
-        )
-        .unwrap();
     }
     let mut groups = super::tables::groups(&super::tables::jsonl_in(dir)?)?;
     for c in &paper.compare {

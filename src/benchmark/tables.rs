@@ -2,7 +2,8 @@
 //! `<!-- table: PATH… -->` … `<!-- /table -->`, where the lines between the markers are
 //! exactly what `sim report --markdown-table PATH…` prints. `sim tables` rewrites them,
 //! `sim tables --check` (and tests/report_tables.rs) says which are stale. A directory that
-//! names a paper (`papers.rs`) renders as that paper's table.
+//! names a paper (`papers.rs`) renders as that paper's table, one that names the label study
+//! (`label_study.rs`) as its table.
 use std::fmt::Write;
 use std::path::{Path, PathBuf};
 
@@ -78,6 +79,9 @@ pub fn block(paths: &[PathBuf]) -> Result<String, String> {
     if let [dir] = paths {
         if let Some(paper) = super::papers::Paper::of(dir)? {
             return super::papers::table(dir, &paper);
+        }
+        if let Some(study) = super::label_study::LabelStudy::of(dir)? {
+            return super::label_study::table(dir, &study);
         }
         if let Some(m) = Manifest::read(dir)? {
             let suite = Suite::find(&m.suite).map_err(|e| format!("{}: {e}", dir.join(results::MANIFEST).display()))?;

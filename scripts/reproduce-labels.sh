@@ -1,0 +1,61 @@
+#!/usr/bin/env bash
+# Issue 19's label study: what physics-verified labels change. The single-tool training set and
+# the unseen tools' test set are made twice from the same scenes (the same seeds, so the same
+# images to the bit), once labelled by the analytic oracle (as the shipped weights were trained)
+# and once by physics-verified grasps (`sim dataset --verify`). Each net is trained on each
+# labelling under paper 000's recipe (scripts/reproduce-000.sh) and scored with the rectangle
+# metric, object-wise on the unseen tools, against both labellings.
+#
+# Usage: scripts/reproduce-labels.sh [OUT_DIR]   (default: results/labels/training), then `make tables`
+# Environment (defaults are the full run; the test suite runs a tiny one):
+#   DATA=data/labels     where the sets go: DATA/oracle/{single-seen,single-unseen}, DATA/verified/…
+#   WEIGHTS=data/weights the trained weights (labels-LABELS-NET.bpk; not committed)
+#   COUNT=2400 UNSEEN=400 images in the training and unseen sets (4 views per scene); checking
+#                        every candidate costs about 5 s per single-tool scene on one core
+#   EPOCHS=12 STEPS= CROP=192 BATCH=8   paper 000's recipe (STEPS empty: one pass per epoch)
+#   NETS="hggcnn-s ggcnn"
+#   JOBS=2
+# Training resumes from each net's checkpoint in WEIGHTS; delete WEIGHTS/labels-* to retrain.
+set -euo pipefail
+SIM=${SIM:-${CARGO_TARGET_DIR:-$HOME/.cache/graspsim-target}/release/sim}
+OUT=${1:-results/labels/training}
+DATA=${DATA:-data/labels}
+WEIGHTS=${WEIGHTS:-data/weights}
+COUNT=${COUNT:-2400}
+UNSEEN=${UNSEEN:-400}
+EPOCHS=${EPOCHS:-12}
+STEPS=${STEPS:-}
+CROP=${CROP:-192}
+BATCH=${BATCH:-8}
+NETS=${NETS:-hggcnn-s ggcnn}
+JOBS=${JOBS:-2}
+LABELS="oracle verified"
+mkdir -p "$OUT" "$WEIGHTS"
+
+gen() {
+  local labels=$1 set=$2; shift 2
+  local dir="$DATA/$labels/$set"
+  [ -f "$dir/index.json" ] && return
+  mkdir -p "$DATA/$labels"
+  "$SIM" dataset "$@" $([ "$labels" = verified ] && echo --verify) --sensor d435 --jobs "$JOBS" --out "$dir"
+}
+for labels in $LABELS; do
+  gen "$labels" single-seen   --scene single --count "$COUNT"  --views 4 --seed 1000000
+  gen "$labels" single-unseen --scene single --count "$UNSEEN" --views 4 --seed 2000000 --split unseen
+done
+
+for net in $NETS; do
+  for train in $LABELS; do
+    w="$WEIGHTS/labels-$train-$net.bpk"
+    "$SIM" train --net "$net" --data "$DATA/$train/single-seen" --batch "$BATCH" --seed 1 --max-val 100 \
+      --epochs "$EPOCHS" ${STEPS:+--steps-per-epoch "$STEPS"} --crop "$CROP" --out "$w" 2>&1 | tee -a "$OUT/train-$net-$train.log"
+    cp "$w.ckpt/state.json" "$OUT/train-state-$net-$train.json"
+    for test in $LABELS; do
+      "$SIM" eval --net "$net" --weights "$w" --data "$DATA/$test/single-unseen" --split object --json \
+        > "$OUT/eval-object-$net-$train-on-$test.json"
+    done
+  done
+done
+
+cp benchmarks/studies/labels.json "$OUT/study.json"
+"$SIM" report --markdown-table "$OUT"

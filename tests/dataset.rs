@@ -64,6 +64,22 @@ fn generated_dataset_round_trips() {
 }
 
 #[test]
+fn the_arm_check_starts_from_the_settled_scene_whatever_the_views() {
+    // Each extra view moves the arm and commands its servos to hold the camera pose; the check
+    // must start from the settled scene's pose and commands again. Seed 1000270's best label
+    // succeeds from there, and stalled ("unreachable") when the servos still held the last view.
+    let check = |views: usize| {
+        let out = tmp(&format!("check-views-{views}"));
+        let spec = GenSpec { scene: "single".into(), count: views, seed: 1_000_270, split: Split::Seen, objects: None, rgb: false, views, check_every: 1, sensor: graspsim::sensor::SensorSpec::resolve("d435").unwrap(), randomise: false, verify: None, layout: graspsim::dataset::loader::Layout::Cornell };
+        let index = generate(&spec, &out, &|_| {}).unwrap();
+        assert_eq!(index.check.checked, 1);
+        index.images.iter().find(|e| e.checked).and_then(|e| e.check.clone()).unwrap()
+    };
+    assert_eq!(check(1), "success");
+    assert_eq!(check(4), "success");
+}
+
+#[test]
 fn unseen_datasets_cannot_train() {
     let out = tmp("unseen");
     let spec = GenSpec { scene: "single".into(), count: 2, seed: 5, split: Split::Unseen, objects: None, rgb: false, views: 2, check_every: 0, sensor: graspsim::sensor::SensorSpec::resolve("d435").unwrap(), randomise: false, verify: None, layout: graspsim::dataset::loader::Layout::Cornell };

@@ -191,8 +191,10 @@ fn scene_views(spec: &GenSpec, k: usize) -> Result<(Vec<View>, VerifyStats), Sce
             kind: crate::tools::find(&o.kind).map(|t| t.kind.to_string()).unwrap_or_default(),
         })
         .collect();
-    let home_q = world.data.qpos().to_vec();
-    let home_v = world.data.qvel().to_vec();
+    // The settled state the trials start from. Placing the camera for a view moves the arm and
+    // commands its servos (and the gripper's drive) to hold the new pose, so the commands are
+    // part of what the arm check must start from again.
+    let settled = (world.data.qpos().to_vec(), world.data.qvel().to_vec(), world.data.ctrl().to_vec(), world.data.qacc_warmstart().to_vec());
     let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 0x5eed_da7a);
     let mut views = Vec::new();
     let mut verified = None;
@@ -247,8 +249,10 @@ fn scene_views(spec: &GenSpec, k: usize) -> Result<(Vec<View>, VerifyStats), Sce
         });
     }
     // Back to the settled state the trials start from.
-    world.data.qpos_mut().copy_from_slice(&home_q);
-    world.data.qvel_mut().copy_from_slice(&home_v);
+    world.data.qpos_mut().copy_from_slice(&settled.0);
+    world.data.qvel_mut().copy_from_slice(&settled.1);
+    world.data.ctrl_mut().copy_from_slice(&settled.2);
+    world.data.qacc_warmstart_mut().copy_from_slice(&settled.3);
     world.data.forward().map_err(sim_err)?;
     if spec.check_every > 0 && k % spec.check_every == 0 {
         let home = views.iter_mut().find(|v| v.entry.view == 0);

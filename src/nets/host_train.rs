@@ -1,7 +1,8 @@
 //! Host-memory kernels for training on the CPU: the backward of the convolutions, and batch
 //! normalisation with batch statistics, forward and backward.
 //!
-//! The convolutions' gradients come from column matrices (`host::Geom`) and the backend's GEMM.
+//! The convolutions' gradients come from column matrices (`host::Geom`) and the GEMM (`os::gemm`, on
+//! slices: the gradients and inputs read in place, no copy into tensors and out).
 //! For `y = conv(x, w) + b`, stride 1 with no more output than input channels (most layers),
 //! the columns `G` of `∂y` for the adjoint conv give both `∂x = W̃ · G` and `∂W̃ = G · xᵀ`;
 //! otherwise the columns `C` of `x` give `∂w = ∂y · Cᵀ` and `∂x = col2im(wᵀ · ∂y)`. Where the adjoint
@@ -12,10 +13,11 @@
 //! Images run in parallel on the thread pool; within an image, bands of rows bound the column
 //! matrix (`BAND_FLOATS`) while keeping the GEMMs' inner dimension long.
 
-use burn::tensor::{Device, Tensor, TensorData};
+use burn::tensor::{Device, Tensor};
 use rayon::prelude::*;
 
-use super::host::{slice, tensor, values, Geom};
+use super::host::{tensor, values, Geom};
+use crate::os::gemm::{matmul_f32_strided, Product};
 
 /// Columns per band, at most (32 MiB): HGG-CNN's 25×25 layers take one band per image, GG-CNN2's
 /// 300×300 ones two or three, and every band's GEMM still runs over thousands of pixels.
@@ -26,22 +28,6 @@ const DW_BAND_FLOATS: usize = 1 << 18;
 
 fn device() -> Device {
     Device::flex()
-}
-
-/// A row-major `[rows, cols]` matrix on the CPU backend (no copy).
-fn mat(v: Vec<f32>, rows: usize, cols: usize) -> Tensor<2> {
-    tensor(v, [rows, cols], &device())
-}
-
-/// `a · b`, row-major (the GEMM reads transposed views in place).
-fn mul(a: &Tensor<2>, b: &Tensor<2>) -> TensorData {
-    values(a.clone().matmul(b.clone()))
-}
-
-/// `acc += a · b`.
-fn add_mul(acc: &mut [f32], a: &Tensor<2>, b: &Tensor<2>) {
-    let p = mul(a, b);
-    acc.iter_mut().zip(slice(&p)).for_each(|(s, v)| *s += *v);
 }
 
 impl Geom {
@@ -66,16 +52,6 @@ impl Geom {
         let floats = if need_x { BAND_FLOATS } else { DW_BAND_FLOATS };
         (floats / (self.rows() * self.ow.max(1))).clamp(1, self.oh.max(1))
     }
-}
-
-/// Rows `r0..r1` of every channel of one image's `g [co, oh, ow]`, as `[co, (r1 − r0)·ow]`.
-fn rows_of(g: &[f32], co: usize, oh: usize, ow: usize, r0: usize, r1: usize) -> Vec<f32> {
-    let len = (r1 - r0) * ow;
-    let mut out = Vec::with_capacity(co * len);
-    for o in 0..co {
-        out.extend_from_slice(&g[(o * oh + r0) * ow..][..len]);
-    }
-    out
 }
 
 /// Gradients of one convolution.
@@ -210,7 +186,7 @@ fn conv2d_backward_adjoint(
     let kr = taps * co;
     // Row (flipped tap t', o) of G meets w[o, ·, tap taps−1−t'].
     let flipped = |t: usize| taps - 1 - t;
-    let wa: Option<Tensor<2>> = need_x.then(|| {
+    let wa: Option<Vec<f32>> = need_x.then(|| {
         let mut v = vec![0.0f32; ci * kr];
         for c in 0..ci {
             for t in 0..taps {
@@ -219,7 +195,7 @@ fn conv2d_backward_adjoint(
                 }
             }
         }
-        tensor(v, [ci, kr], &device())
+        v
     });
     let (img, out) = (ci * h * wd, co * oh * ow);
     let band = ga.band(need_x);
@@ -232,16 +208,15 @@ fn conv2d_backward_adjoint(
             let len = (r1 - r0) * wd;
             let mut cols = vec![0.0f32; ga.rows() * len];
             ga.fill_cols(gb, r0, r1, &mut cols);
-            cols.truncate(kr * len);
-            let cols = mat(cols, kr, len);
-            if let (Some(dx), Some(wa)) = (dx.as_deref_mut(), wa.as_ref()) {
-                let part = mul(wa, &cols);
-                for (c, src) in slice(&part).chunks_exact(len).enumerate() {
-                    dx[c * h * wd + r0 * wd..][..len].copy_from_slice(src);
-                }
+            let cols = &cols[..kr * len];
+            if let (Some(dx), Some(wa)) = (dx.as_deref_mut(), wa.as_deref()) {
+                // Straight into ∂x's rows r0..r1, channel `c`'s at `c·h·w + r0·w`.
+                let p = Product { m: ci, n: len, k: kr, lhs_rs: kr, rhs_rs: len, out_rs: h * wd, rhs_transposed: false, accumulate: false, threaded: false };
+                matmul_f32_strided(p, wa, cols, &mut dx[r0 * wd..]);
             }
-            let xband = mat(rows_of(xb, ci, h, wd, r0, r1), ci, len);
-            add_mul(&mut dwa, &cols, &xband.transpose());
+            // ∂W̃ += G · xᵀ, x's rows r0..r1 read in place and transposed.
+            let p = Product { m: kr, n: ci, k: len, lhs_rs: len, rhs_rs: h * wd, out_rs: ci, rhs_transposed: true, accumulate: true, threaded: false };
+            matmul_f32_strided(p, cols, &xb[r0 * wd..], &mut dwa);
         }
         dwa
     });
@@ -269,36 +244,43 @@ fn conv2d_backward_columns(
 ) -> (Vec<f32>, Option<Vec<f32>>) {
     let [n, ci, h, wd] = dims;
     let (rows, taps) = (g.rows(), g.k[0] * g.k[1]);
-    let (img, out) = (ci * h * wd, co * g.oh * g.ow);
-    // wm without its bias column, [co, taps·ci] in (tap, channel) order.
-    let wm: Option<Tensor<2>> = need_x.then(|| {
+    let plane = g.oh * g.ow;
+    let (img, out) = (ci * h * wd, co * plane);
+    // wmᵀ without its bias row, [taps·ci, co] in (tap, channel) order.
+    let wmt: Option<Vec<f32>> = need_x.then(|| {
         let mut v = vec![0.0f32; co * taps * ci];
         for o in 0..co {
             for c in 0..ci {
                 for t in 0..taps {
-                    v[o * taps * ci + t * ci + c] = w[(o * ci + c) * taps + t];
+                    v[(t * ci + c) * co + o] = w[(o * ci + c) * taps + t];
                 }
             }
         }
-        tensor(v, [co, taps * ci], &device())
+        v
     });
     let band = g.band(need_x);
     let (dwm, dx) = per_image(n, img, co * (rows - 1), need_x, |b, mut dx| {
         let xb = &x[b * img..][..img];
         let gb = &gy[b * out..][..out];
         let mut dwm = vec![0.0f32; co * (rows - 1)];
+        // Overwritten by every band's product, so allocated once.
+        let mut dcols = if need_x { vec![0.0f32; (rows - 1) * band.min(g.oh) * g.ow] } else { Vec::new() };
         for r0 in (0..g.oh).step_by(band) {
             let r1 = (r0 + band).min(g.oh);
             let len = (r1 - r0) * g.ow;
             let mut cols = vec![0.0f32; rows * len];
             g.fill_cols(xb, r0, r1, &mut cols);
-            cols.truncate((rows - 1) * len);
-            let gband = mat(rows_of(gb, co, g.oh, g.ow, r0, r1), co, len);
-            if let (Some(dx), Some(wm)) = (dx.as_deref_mut(), wm.as_ref()) {
-                let dcols = mul(&wm.clone().transpose(), &gband);
-                g.scatter_cols(slice(&dcols), r0, r1, dx);
+            // ∂y's rows r0..r1, `[co, len]` read in place: channel `o`'s at `o·plane + r0·ow`.
+            let gband = &gb[r0 * g.ow..];
+            if let (Some(dx), Some(wmt)) = (dx.as_deref_mut(), wmt.as_deref()) {
+                let dcols = &mut dcols[..(rows - 1) * len];
+                let p = Product { m: (rows - 1), n: len, k: co, lhs_rs: co, rhs_rs: plane, out_rs: len, rhs_transposed: false, accumulate: false, threaded: false };
+                matmul_f32_strided(p, wmt, gband, dcols);
+                g.scatter_cols(dcols, r0, r1, dx);
             }
-            add_mul(&mut dwm, &gband, &mat(cols, rows - 1, len).transpose());
+            // ∂W̃ += ∂y_band · colsᵀ (the columns without their row of ones, read transposed).
+            let p = Product { m: co, n: rows - 1, k: len, lhs_rs: plane, rhs_rs: len, out_rs: rows - 1, rhs_transposed: true, accumulate: true, threaded: false };
+            matmul_f32_strided(p, gband, &cols[..(rows - 1) * len], &mut dwm);
         }
         dwm
     });

@@ -3,17 +3,20 @@
 # the unseen tools' test set are made twice from the same scenes (the same seeds, so the same
 # images to the bit), once labelled by the analytic oracle (as the shipped weights were trained)
 # and once by physics-verified grasps (`sim dataset --verify`). Each net is trained on each
-# labelling under paper 000's recipe (scripts/reproduce-000.sh) and scored with the rectangle
-# metric, object-wise on the unseen tools, against both labellings.
+# labelling under paper 000's recipe (scripts/reproduce-000.sh), scored with the rectangle
+# metric, object-wise on the unseen tools, against both labellings, and run in closed loop on
+# the benchmark's unseen test seeds.
 #
 # Usage: scripts/reproduce-labels.sh [OUT_DIR]   (default: results/labels/training), then `make tables`
 # Environment (defaults are the full run; the test suite runs a tiny one):
 #   DATA=data/labels     where the sets go: DATA/oracle/{single-seen,single-unseen}, DATA/verified/…
-#   WEIGHTS=data/weights the trained weights (labels-LABELS-NET.bpk; not committed)
+#   WEIGHTS=data/weights the trained weights, WEIGHTS/labels-LABELS/NET.bpk (not committed)
 #   COUNT=2400 UNSEEN=400 images in the training and unseen sets (4 views per scene); checking
 #                        every candidate costs about 5 s per single-tool scene on one core
 #   EPOCHS=12 STEPS= CROP=192 BATCH=8   paper 000's recipe (STEPS empty: one pass per epoch)
 #   NETS="hggcnn-s ggcnn"
+#   TRIALS=200           closed-loop single unseen tools per net and labelling (benchmark seeds 510000…)
+#   PILES=0              closed-loop clutter-6 unseen piles per net and labelling (seeds 530000…)
 #   JOBS=2
 # Training resumes from each net's checkpoint in WEIGHTS; delete WEIGHTS/labels-* to retrain.
 set -euo pipefail
@@ -28,9 +31,11 @@ STEPS=${STEPS:-}
 CROP=${CROP:-192}
 BATCH=${BATCH:-8}
 NETS=${NETS:-hggcnn-s ggcnn}
+TRIALS=${TRIALS:-200}
+PILES=${PILES:-0}
 JOBS=${JOBS:-2}
 LABELS="oracle verified"
-mkdir -p "$OUT" "$WEIGHTS"
+mkdir -p "$OUT"
 
 gen() {
   local labels=$1 set=$2; shift 2
@@ -44,9 +49,22 @@ for labels in $LABELS; do
   gen "$labels" single-unseen --scene single --count "$UNSEEN" --views 4 --seed 2000000 --split unseen
 done
 
+# Closed loop with one net's weights trained on one labelling, each scenario its own results file.
+trials() {
+  local net=$1 train=$2
+  run() {
+    "$SIM" batch --grasp "$net" --weights-dir "$WEIGHTS/labels-$train" --jobs "$JOBS" --quiet \
+      --out "$OUT/$1-$net-$train.jsonl" "${@:2}"
+  }
+  [ "$TRIALS" -gt 0 ] && run single-unseen --scene single --split unseen --seed 510000 --trials "$TRIALS"
+  [ "$PILES" -gt 0 ] && run clutter-6-unseen --scene clutter --split unseen --objects 6 --seed 530000 --trials "$PILES"
+  return 0
+}
+
 for net in $NETS; do
   for train in $LABELS; do
-    w="$WEIGHTS/labels-$train-$net.bpk"
+    w="$WEIGHTS/labels-$train/$net.bpk"
+    mkdir -p "$WEIGHTS/labels-$train"
     "$SIM" train --net "$net" --data "$DATA/$train/single-seen" --batch "$BATCH" --seed 1 --max-val 100 \
       --epochs "$EPOCHS" ${STEPS:+--steps-per-epoch "$STEPS"} --crop "$CROP" --out "$w" 2>&1 | tee -a "$OUT/train-$net-$train.log"
     cp "$w.ckpt/state.json" "$OUT/train-state-$net-$train.json"
@@ -54,6 +72,7 @@ for net in $NETS; do
       "$SIM" eval --net "$net" --weights "$w" --data "$DATA/$test/single-unseen" --split object --json \
         > "$OUT/eval-object-$net-$train-on-$test.json"
     done
+    trials "$net" "$train"
   done
 done
 

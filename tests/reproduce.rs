@@ -196,7 +196,7 @@ fn reproduce_labels_trains_on_both_labellings_of_the_same_images_and_renders_the
         .current_dir(env!("CARGO_MANIFEST_DIR"))
         .env("SIM", env!("CARGO_BIN_EXE_sim"))
         .envs([("COUNT", "4"), ("UNSEEN", "4"), ("EPOCHS", "1"), ("STEPS", "1"), ("BATCH", "2"), ("CROP", "96"), ("JOBS", "1")])
-        .env("NETS", "ggcnn")
+        .envs([("NETS", "ggcnn"), ("TRIALS", "1")])
         .env("DATA", &data)
         .env("WEIGHTS", root.join("weights"))
         .status()
@@ -215,7 +215,7 @@ fn reproduce_labels_trains_on_both_labellings_of_the_same_images_and_renders_the
         assert!(index(&oracle)["verify"].is_null(), "{set}");
         assert!(index(&verified)["verify"]["candidates"].as_u64().unwrap() > 0, "{set}");
     }
-    for f in ["eval-object-ggcnn-oracle-on-oracle.json", "eval-object-ggcnn-oracle-on-verified.json", "eval-object-ggcnn-verified-on-oracle.json", "eval-object-ggcnn-verified-on-verified.json", "train-state-ggcnn-verified.json", "study.json"] {
+    for f in ["eval-object-ggcnn-oracle-on-oracle.json", "eval-object-ggcnn-oracle-on-verified.json", "eval-object-ggcnn-verified-on-oracle.json", "eval-object-ggcnn-verified-on-verified.json", "train-state-ggcnn-verified.json", "single-unseen-ggcnn-oracle.jsonl", "single-unseen-ggcnn-verified.jsonl", "study.json"] {
         assert!(out.join(f).exists(), "no {f}");
     }
     let table = graspsim::benchmark::tables::block(&[out.clone()]).unwrap();
@@ -225,6 +225,8 @@ fn reproduce_labels_trains_on_both_labellings_of_the_same_images_and_renders_the
         "| `ggcnn` | `verified` | ",
         "| `hggcnn-s` | `oracle` | not run | — | not run | — |",
         "Training `ggcnn` on `oracle` labels: 1 epochs, 1 steps",
+        "Closed loop (each row group a results file of this directory, by its name)",
+        "single-unseen-ggcnn-verified",
     ] {
         assert!(table.contains(says), "the table lacks {says:?}:\n{table}");
     }

@@ -7,7 +7,7 @@
 # metric, object-wise on the unseen tools, against both labellings, and run in closed loop on
 # the benchmark's unseen test seeds.
 #
-# Usage: scripts/reproduce-labels.sh [OUT_DIR]   (default: results/labels/training), then `make tables`
+# Usage: scripts/reproduce-labels.sh [OUT_DIR]   (default: results/labels/training-v2), then `make tables`
 # Environment (defaults are the full run; the test suite runs a tiny one):
 #   DATA=data/labels     where the sets go: DATA/oracle/{single-seen,single-unseen}, DATA/verified/…
 #   WEIGHTS=data/weights the trained weights, WEIGHTS/labels-LABELS/NET.bpk (not committed)
@@ -21,7 +21,7 @@
 # Training resumes from each net's checkpoint in WEIGHTS; delete WEIGHTS/labels-* to retrain.
 set -euo pipefail
 SIM=${SIM:-${CARGO_TARGET_DIR:-$HOME/.cache/graspsim-target}/release/sim}
-OUT=${1:-results/labels/training}
+OUT=${1:-results/labels/training-v2}
 DATA=${DATA:-data/labels}
 WEIGHTS=${WEIGHTS:-data/weights}
 COUNT=${COUNT:-2400}

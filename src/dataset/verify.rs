@@ -14,16 +14,18 @@ pub struct ViewLabel {
     pub quality: f64,
 }
 
-/// The verified grasps `frame` sees: the grasp's centre projects into the image onto its own
+/// The verified grasps `frame` sees: the label's centre projects into the image onto its own
 /// tool (within a pixel; elsewhere it is hidden by another tool or out of view). The rectangle
-/// spans the grasp's opening across the closing direction, its breadth half its length.
+/// is the verified candidate (`VerifiedGrasp::label`: the chord's midpoint, chord plus margin
+/// long) across the closing direction, its breadth half its length.
 pub fn project(verified: &[VerifiedGrasp], frame: &Frame, labels: &[i32]) -> Vec<ViewLabel> {
     let (w, h) = (frame.width() as i64, frame.height() as i64);
     let mut out = Vec::new();
     for v in verified {
         let g = &v.grasp;
-        let p = nalgebra::Point3::new(g.position[0], g.position[1], g.position[2]);
-        let d = nalgebra::Vector3::new(g.yaw.cos(), g.yaw.sin(), 0.0) * (0.5 * g.opening);
+        let c = v.label.centre;
+        let p = nalgebra::Point3::new(c[0], c[1], c[2]);
+        let d = nalgebra::Vector3::new(g.yaw.cos(), g.yaw.sin(), 0.0) * (0.5 * v.label.opening);
         let (Some((u, r)), Some(a), Some(b)) = (frame.project(&p), frame.project(&(p + d)), frame.project(&(p - d))) else { continue };
         let (ui, ri) = (u.round() as i64, r.round() as i64);
         let seen = (-1..=1).any(|dr| {

@@ -42,6 +42,33 @@ pub struct VerifiedGrasp {
     pub grasp: WorldGrasp,
     pub target: usize,
     pub quality: f64,
+    /// The candidate that was placed and held, as a dataset labels it.
+    pub label: Label,
+}
+
+/// A verified candidate as a label: the chord's midpoint on the tool's surface and its length
+/// plus the oracle's margin, as an oracle label of the same grasp would be. The placed grasp's
+/// centre and opening are the pad fit's, which also spans whatever else lay within the
+/// candidate's reach (a second blade, a ring): they say more about the placement than about
+/// the tool the image shows, and the pad fit finds them again from the label.
+#[derive(Debug, Clone, Copy)]
+pub struct Label {
+    pub centre: [f64; 3],
+    /// Metres.
+    pub opening: f64,
+}
+
+impl Label {
+    /// `cand` where `exact` reads depth under it; the placed grasp where it reads none.
+    fn of(exact: &Frame, cand: &GraspCandidate, placed: &WorldGrasp) -> Label {
+        match exact.deproject(cand.col, cand.row) {
+            Some(p) => {
+                let z = exact.depth_at(cand.col, cand.row) as f64;
+                Label { centre: [p.x, p.y, p.z], opening: cand.width_px as f64 * z / exact.intrinsics.fx }
+            }
+            None => Label { centre: placed.position, opening: placed.opening },
+        }
+    }
 }
 
 /// What verifying cost and gave, summed over scenes.
@@ -89,10 +116,10 @@ pub fn verify_scene(world: &World, exact: &Frame, labels: &[i32], cfg: &VerifyCo
         .collect();
     let mut out = Vec::new();
     let unstable = verdicts.iter().filter(|q| q.is_none()).count();
-    for ((_, wg, t), q) in placed.iter().zip(verdicts) {
+    for ((i, wg, t), q) in placed.iter().zip(verdicts) {
         let q = q.unwrap_or(0.0);
         if q >= cfg.min_quality {
-            out.push(VerifiedGrasp { grasp: *wg, target: *t, quality: q });
+            out.push(VerifiedGrasp { grasp: *wg, target: *t, quality: q, label: Label::of(exact, &cands[*i].0, wg) });
         }
     }
     // Best first: most often held, then nearest the centre of mass.
@@ -185,10 +212,11 @@ pub fn first_held(world: &World, exact: &Frame, labels: &[i32], cfg: &VerifyConf
                 },
             )
             .collect();
-        for ((_, wg, t), q) in round.iter().zip(verdicts) {
+        for ((i, wg, t), q) in round.iter().zip(verdicts) {
             search.checked += 1;
             if q >= cfg.min_quality {
-                return Ok((Some(VerifiedGrasp { grasp: *wg, target: *t, quality: q }), search));
+                let label = Label::of(exact, &cands[*i].0, wg);
+                return Ok((Some(VerifiedGrasp { grasp: *wg, target: *t, quality: q, label }), search));
             }
         }
     }

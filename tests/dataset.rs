@@ -142,20 +142,21 @@ fn targets_fill_the_central_third() {
 }
 
 #[test]
-fn overlapping_targets_keep_the_first_rectangle() {
+fn overlapping_targets_take_the_last_rectangle() {
     let (h, w) = (60, 80);
     let n = h * w;
-    // Labels come best first: the better (horizontal, 30 px) one must survive a worse (vertical,
-    // 60 px) one over the same centre, and the worse one still fills what the better leaves.
-    let best = rect(30.0, 40.0, 0.0, 30.0, 12.0);
-    let worse = rect(30.0, 40.0, 90.0, 60.0, 12.0);
-    let t = targets(&[best, worse], h, w);
-    assert_eq!(px_of(&t, n, w, 3, 30, 40), 30.0 / 150.0, "the worse label overwrote the width");
-    assert_eq!(px_of(&t, n, w, 1, 30, 40), 1.0, "the worse label overwrote the angle");
-    // (row 22, col 40): inside the vertical one's central third, outside the horizontal one.
-    assert_eq!(px_of(&t, n, w, 0, 22, 40), 1.0);
-    assert_eq!(px_of(&t, n, w, 3, 22, 40), 60.0 / 150.0);
-    assert!((px_of(&t, n, w, 1, 22, 40) + 1.0).abs() < 1e-6);
+    // The rule the shipped weights were trained under (a first-wins rule was tried in session 28
+    // and scored lower: README, the label study): a later rectangle sets the pixels it shares
+    // with an earlier one, and the earlier one keeps the rest.
+    let first = rect(30.0, 40.0, 0.0, 30.0, 12.0);
+    let last = rect(30.0, 40.0, 90.0, 60.0, 4.0);
+    let t = targets(&[first, last], h, w);
+    assert_eq!(px_of(&t, n, w, 3, 30, 40), 60.0 / 150.0);
+    assert!((px_of(&t, n, w, 1, 30, 40) + 1.0).abs() < 1e-6, "cos 2φ of the vertical one");
+    // (row 30, col 36): inside the horizontal one's central third, outside the vertical one's breadth.
+    assert_eq!(px_of(&t, n, w, 0, 30, 36), 1.0);
+    assert_eq!(px_of(&t, n, w, 3, 30, 36), 30.0 / 150.0);
+    assert_eq!(px_of(&t, n, w, 1, 30, 36), 1.0);
 }
 
 fn px_of(t: &[f32], n: usize, w: usize, m: usize, row: usize, col: usize) -> f32 {

@@ -1,8 +1,6 @@
 //! GG-CNN's training targets from grasp rectangles: quality 1 in the central third of each
 //! rectangle (along the closing axis), its angle as cos 2φ and sin 2φ, its length in pixels
-//! clipped to 150 and divided by 150. Where rectangles overlap, the first one covering a pixel
-//! gives its angle and width: datasets list their labels best first (the oracle's by quality,
-//! verified ones by how often they held), so a worse neighbour never overwrites a better label.
+//! clipped to 150 and divided by 150. Later rectangles overwrite earlier ones where they overlap.
 use super::rect::GraspRect;
 use crate::grasp::maps::WIDTH_SCALE;
 
@@ -22,8 +20,8 @@ pub fn targets(rects: &[GraspRect], h: usize, w: usize) -> Vec<f32> {
         let c1 = ((core.col + reach).ceil().max(0.0) as usize).min(w.saturating_sub(1));
         for r in r0..=r1 {
             for c in c0..=c1 {
-                let i = r * w + c;
-                if t[i] == 0.0 && core.contains(r as f32, c as f32) {
+                if core.contains(r as f32, c as f32) {
+                    let i = r * w + c;
                     t[i] = 1.0;
                     angle[i] = rect.angle;
                     t[3 * n + i] = width;

@@ -5,7 +5,7 @@
 //! checked ones.
 use graspsim::dataset::generate::{generate, GenSpec};
 use graspsim::dataset::loader::{Dataset, Layout};
-use graspsim::dataset::verify::{place, VerifyConfig};
+use graspsim::dataset::verify::{place, project, verify_scene, VerifyConfig};
 use graspsim::grasp::maps::GraspCandidate;
 use graspsim::grasp::placement::{DepthNoise, DepthView};
 use graspsim::robot::arm::Arm;
@@ -88,4 +88,31 @@ fn verified_labels_hold_when_replayed_and_read_back_in_jacquard_format() {
     }
     assert!(replayed >= 2, "{replayed} labels replayed");
     std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn a_verified_rectangle_placed_again_is_the_grasp_that_was_verified() {
+    // A rectangle is the candidate that held (its chord's midpoint and length), so the pad fit run
+    // from it finds the verified grasp again, to the micrometre (here exactly). Centred on the
+    // placed grasp and as long as its opening, as labels were until session 28, they were placed
+    // up to 0.5 mm off on this scene, and 12 of 100 in piles not at all (README, label precision).
+    let seed = 7_100_000;
+    let ideal = SensorSpec::resolve("ideal").unwrap();
+    let src = SceneSource { scene: "single".into(), seed, split: Some(Split::Seen), ..Default::default() };
+    let mut world = World::open(&src).unwrap();
+    let mut camera = WristSensing::new(&world, &ideal, 300, seed).unwrap();
+    let capture = camera.capture(&mut world, true, true).unwrap();
+    let labels = capture.labels.as_deref().unwrap();
+    let (grasps, _) = verify_scene(&world, &capture.exact, labels, &VerifyConfig::default(), seed).unwrap();
+    let seen = project(&grasps, &capture.exact, labels);
+    assert!(seen.len() >= 3, "{} labels seen", seen.len());
+    let noise = DepthNoise::of(&ideal);
+    for (k, l) in seen.iter().enumerate() {
+        let again = place(&DepthView::exact(&capture.exact), &l.rect.pixel_grasp(300), &noise).unwrap_or_else(|| panic!("label {k}: no placement"));
+        let (a, b) = (again.position, l.grasp.position);
+        let d = ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).sqrt();
+        assert!(d < 1e-6, "label {k}: placed {d} m from the verified grasp");
+        assert!((again.opening - l.grasp.opening).abs() < 1e-6, "label {k}: opening {} against {}", again.opening, l.grasp.opening);
+        assert!((again.yaw - l.grasp.yaw).sin().abs() < 0.02, "label {k}: yaw {} against {}", again.yaw, l.grasp.yaw);
+    }
 }

@@ -59,8 +59,10 @@ pub struct Label {
 }
 
 impl Label {
-    /// `cand` where `exact` reads depth under it; the placed grasp where it reads none.
-    fn of(exact: &Frame, cand: &GraspCandidate, placed: &WorldGrasp) -> Label {
+    /// The candidate `placed` came from (`placed.pixel`) where `exact` reads depth under it;
+    /// the placed grasp where it reads none.
+    fn of(exact: &Frame, placed: &WorldGrasp) -> Label {
+        let cand = &placed.pixel;
         match exact.deproject(cand.col, cand.row) {
             Some(p) => {
                 let z = exact.depth_at(cand.col, cand.row) as f64;
@@ -116,10 +118,10 @@ pub fn verify_scene(world: &World, exact: &Frame, labels: &[i32], cfg: &VerifyCo
         .collect();
     let mut out = Vec::new();
     let unstable = verdicts.iter().filter(|q| q.is_none()).count();
-    for ((i, wg, t), q) in placed.iter().zip(verdicts) {
+    for ((_, wg, t), q) in placed.iter().zip(verdicts) {
         let q = q.unwrap_or(0.0);
         if q >= cfg.min_quality {
-            out.push(VerifiedGrasp { grasp: *wg, target: *t, quality: q, label: Label::of(exact, &cands[*i].0, wg) });
+            out.push(VerifiedGrasp { grasp: *wg, target: *t, quality: q, label: Label::of(exact, wg) });
         }
     }
     // Best first: most often held, then nearest the centre of mass.
@@ -212,10 +214,10 @@ pub fn first_held(world: &World, exact: &Frame, labels: &[i32], cfg: &VerifyConf
                 },
             )
             .collect();
-        for ((i, wg, t), q) in round.iter().zip(verdicts) {
+        for ((_, wg, t), q) in round.iter().zip(verdicts) {
             search.checked += 1;
             if q >= cfg.min_quality {
-                let label = Label::of(exact, &cands[*i].0, wg);
+                let label = Label::of(exact, wg);
                 return Ok((Some(VerifiedGrasp { grasp: *wg, target: *t, quality: q, label }), search));
             }
         }

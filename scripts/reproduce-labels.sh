@@ -14,6 +14,7 @@
 #   COUNT=2400 UNSEEN=400 images in the training and unseen sets (4 views per scene); checking
 #                        every candidate costs about 5 s per single-tool scene on one core
 #   EPOCHS=12 STEPS= CROP=192 BATCH=8   paper 000's recipe (STEPS empty: one pass per epoch)
+#   SCHEDULE=constant    the learning rate's schedule (`sim train --lr-schedule`; cosine anneals it)
 #   NETS="hggcnn-s ggcnn"
 #   TRIALS=200           closed-loop single unseen tools per net and labelling (benchmark seeds 510000…)
 #   PILES=0              closed-loop clutter-6 unseen piles per net and labelling (seeds 530000…)
@@ -30,6 +31,7 @@ EPOCHS=${EPOCHS:-12}
 STEPS=${STEPS:-}
 CROP=${CROP:-192}
 BATCH=${BATCH:-8}
+SCHEDULE=${SCHEDULE:-constant}
 NETS=${NETS:-hggcnn-s ggcnn}
 TRIALS=${TRIALS:-200}
 PILES=${PILES:-0}
@@ -66,7 +68,7 @@ for net in $NETS; do
     w="$WEIGHTS/labels-$train/$net.bpk"
     mkdir -p "$WEIGHTS/labels-$train"
     "$SIM" train --net "$net" --data "$DATA/$train/single-seen" --batch "$BATCH" --seed 1 --max-val 100 \
-      --epochs "$EPOCHS" ${STEPS:+--steps-per-epoch "$STEPS"} --crop "$CROP" --out "$w" 2>&1 | tee -a "$OUT/train-$net-$train.log"
+      --epochs "$EPOCHS" --lr-schedule "$SCHEDULE" ${STEPS:+--steps-per-epoch "$STEPS"} --crop "$CROP" --out "$w" 2>&1 | tee -a "$OUT/train-$net-$train.log"
     cp "$w.ckpt/state.json" "$OUT/train-state-$net-$train.json"
     for test in $LABELS; do
       "$SIM" eval --net "$net" --weights "$w" --data "$DATA/$test/single-unseen" --split object --json \

@@ -33,6 +33,7 @@ fn spec(data: PathBuf, out: PathBuf, epochs: usize) -> TrainSpec {
         batch: 4,
         seed: 3,
         lr: 3e-3,
+        schedule: graspsim::training::schedule::LrSchedule::Constant,
         crop: 96,
         split: SplitKind::Image,
         backend: Backend::Cpu,
@@ -89,6 +90,18 @@ fn training_lowers_the_loss_and_resumes_exactly() {
     ft.lr = 3e-4;
     let tuned = train(&ft, &mut Quiet).unwrap();
     assert!(tuned.state.history[0].loss < 0.9 * losses[1], "fine-tuning {:?} vs fresh {losses:?}", tuned.state.history[0].loss);
+
+    // A cosine schedule logs falling rates from the base rate down towards zero, and its
+    // checkpoint does not resume under another length (its rates depend on it).
+    let mut cos = spec(data.clone(), root.join("cos.bpk"), 3);
+    cos.schedule = graspsim::training::schedule::LrSchedule::Cosine;
+    let annealed = train(&cos, &mut Quiet).unwrap();
+    let rates: Vec<f64> = annealed.state.history.iter().map(|e| e.lr).collect();
+    assert!(rates[0] < 3e-3 && rates[0] > 0.9 * 3e-3 && rates[1] < rates[0] && rates[2] < 0.3 * rates[0], "rates {rates:?}");
+    assert_ne!(output(&root.join("cos.bpk")), output(&full), "the schedule changed nothing");
+    cos.epochs = 4;
+    let e = train(&cos, &mut Quiet).err().expect("refuses another length under a schedule").to_string();
+    assert!(e.contains(".ckpt") && e.contains("--fresh"), "{e}");
 
     // A checkpoint of a different run is refused.
     let mut other = spec(data, part, 4);

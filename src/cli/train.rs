@@ -8,6 +8,7 @@ use crate::dataset::split::SplitKind;
 use crate::training::checkpoint::EpochLog;
 use crate::training::objective::Penalties;
 use crate::training::run::Progress;
+use crate::training::schedule::LrSchedule;
 use crate::training::{train, TrainSpec};
 
 #[derive(Args, Debug)]
@@ -31,6 +32,10 @@ pub struct TrainArgs {
     /// Adam's learning rate [default: 1e-3; the regressor 1e-5].
     #[arg(long)]
     pub lr: Option<f64>,
+    /// How the learning rate moves over the run: constant, or cosine-annealed from --lr to zero
+    /// over all the run's steps (its rates then depend on --epochs, so a resume must keep both).
+    #[arg(long, value_enum, default_value_t = LrSchedule::Constant)]
+    pub lr_schedule: LrSchedule,
     /// Side of the random training crops; the nets still run on 300×300 [default: 192; the
     /// regressor trains on whole images, 300].
     #[arg(long)]
@@ -119,6 +124,7 @@ pub fn run(a: &TrainArgs) -> CliResult {
         batch: a.batch,
         seed: a.seed,
         lr: a.lr.unwrap_or(defaults.lr),
+        schedule: a.lr_schedule,
         crop: a.crop.unwrap_or(defaults.crop),
         split: a.split,
         backend: a.backend.parse().map_err(|e: crate::nets::NetError| e.to_string())?,

@@ -5,6 +5,7 @@ pub mod checkpoint;
 pub mod eval;
 pub mod objective;
 pub mod run;
+pub mod schedule;
 
 use std::path::{Path, PathBuf};
 

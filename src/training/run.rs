@@ -15,6 +15,7 @@ use super::batch::{make_batch, sample_seed};
 use super::checkpoint::{Checkpoint, EpochLog, State};
 use super::eval::evaluate;
 use super::objective::{objective, Penalties};
+use super::schedule::LrSchedule;
 use super::TrainError;
 use crate::dataset::augment::AugmentConfig;
 use crate::dataset::loader::Dataset;
@@ -32,6 +33,8 @@ pub struct TrainSpec {
     pub batch: usize,
     pub seed: u64,
     pub lr: f64,
+    /// How the learning rate moves over the run's steps, from `lr`.
+    pub schedule: LrSchedule,
     /// Side of the random training crops (the nets still run at 300×300).
     pub crop: usize,
     pub split: SplitKind,
@@ -98,6 +101,11 @@ impl TrainSpec {
         // Left out at their defaults, so checkpoints made before these options still resume.
         if self.input != Input::Depth {
             f["input"] = serde_json::json!(self.input);
+        }
+        // A schedule's rates depend on where the run is, so a resume must keep it; the constant
+        // rate is left out, as above, and may still be lowered on a resume.
+        if self.schedule != LrSchedule::Constant {
+            f["schedule"] = serde_json::json!({ "kind": self.schedule, "epochs": self.epochs });
         }
         if let Some(p) = &self.init {
             f["init"] = serde_json::json!(p.display().to_string());
@@ -176,6 +184,8 @@ pub fn train(spec: &TrainSpec, progress: &mut dyn Progress) -> Result<Outcome, T
         if let Some(s) = spec.steps_per_epoch {
             steps = steps.min(s);
         }
+        let total_steps = steps * spec.epochs;
+        let epoch_lr = spec.schedule.rate(spec.lr, epoch * steps, total_steps);
         progress.epoch_start(epoch, spec.epochs, steps);
         let mut sum = 0.0;
         let mut data_s = 0.0;
@@ -183,6 +193,7 @@ pub fn train(spec: &TrainSpec, progress: &mut dyn Progress) -> Result<Outcome, T
             let part = &order[step * spec.batch..(step + 1) * spec.batch];
             let samples: Vec<_> = part.iter().map(|&(k, i)| &sets[k].samples[i]).collect();
             let seeds: Vec<u64> = (0..part.len()).map(|j| sample_seed(spec.seed, epoch, step * spec.batch + j)).collect();
+            trainer.lr = spec.schedule.rate(spec.lr, epoch * steps + step, total_steps);
             let t_data = Instant::now();
             let batch = make_batch(&samples, &seeds, spec.input, &aug, &ad);
             data_s += t_data.elapsed().as_secs_f64();
@@ -200,7 +211,7 @@ pub fn train(spec: &TrainSpec, progress: &mut dyn Progress) -> Result<Outcome, T
         let val_accuracy = (!val_ids.is_empty()).then(|| validate(&net, &device, &sets, &val_ids));
         let log = EpochLog {
             epoch: epoch + 1,
-            lr: spec.lr,
+            lr: epoch_lr,
             loss: sum / steps.max(1) as f64,
             val_accuracy,
             seconds: t0.elapsed().as_secs_f64(),

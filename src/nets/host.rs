@@ -14,6 +14,8 @@ use std::sync::Arc;
 use burn::tensor::{Device, Tensor, TensorData};
 use rayon::prelude::*;
 
+use crate::os::gemm::Product;
+
 /// Whether tensors on `device` take the host kernels in the forward pass under way.
 pub fn enabled(device: &Device) -> bool {
     super::kernels::Kernels::active() == super::kernels::Kernels::Fast && !device.is_autodiff() && *device == Device::flex()
@@ -24,8 +26,44 @@ pub(super) fn values<const D: usize>(t: Tensor<D>) -> TensorData {
     t.into_data()
 }
 
+/// A tensor's values to read, in place where the tensor is contiguous, even while it is shared:
+/// a training op keeps its input for the backward pass, so [`values`] would copy it.
+pub(super) enum Read {
+    InPlace(burn::backend::flex::FlexTensor),
+    Copied(TensorData),
+}
+
+impl Read {
+    pub fn of<const D: usize>(t: Tensor<D>) -> Read {
+        let p = t.try_into_primitive::<burn::backend::Flex>().expect("the host kernels run on Flex tensors");
+        if p.as_slice::<f32>().is_some() {
+            Read::InPlace(p)
+        } else {
+            Read::Copied(p.into_data())
+        }
+    }
+
+    pub fn slice(&self) -> &[f32] {
+        match self {
+            Read::InPlace(p) => p.as_slice::<f32>().expect("checked contiguous f32 in `of`"),
+            Read::Copied(d) => slice(d),
+        }
+    }
+}
+
 pub(super) fn slice(d: &TensorData) -> &[f32] {
     d.as_slice::<f32>().expect("the nets compute in f32")
+}
+
+/// A zeroed buffer of `len` floats, zeroed on the thread pool when it is large. Freed memory
+/// stays mapped while training (`os::allocator::keep_freed_memory`), so a large `vec![0.0; len]`
+/// is a memset on the calling thread, which the other threads wait on: 6.5 % of a GG-CNN
+/// training step's CPU time on the main thread, against 2 % on the other.
+pub(super) fn zeroed(len: usize) -> Vec<f32> {
+    if len < 1 << 18 {
+        return vec![0.0f32; len];
+    }
+    (0..len).into_par_iter().map(|_| 0.0f32).collect()
 }
 
 pub(super) fn tensor<const D: usize>(v: Vec<f32>, shape: [usize; D], device: &Device) -> Tensor<D> {
@@ -163,14 +201,33 @@ pub fn conv2d_columns(
         Bands::Cached => (BAND_FLOATS / (rows * g.ow)).clamp(1, g.oh),
     };
     let wm = wm.values();
-    let data = values(x);
-    let x = slice(&data);
+    let data = Read::of(x);
+    let x = data.slice();
     // Bands are independent: they run on the thread pool, and are copied into place in order.
     // With several bands each GEMM runs on one thread (threads inside threads only contend:
     // measured 3–10 % slower at 2 threads); a lone band lets the GEMM thread itself.
     let jobs: Vec<(usize, usize)> =
         (0..n).flat_map(|b| (0..g.oh).step_by(band).map(move |r0| (b, r0))).collect();
     let threaded = jobs.len() == 1;
+    let img = co * g.oh * g.ow;
+    if n > 1 && n >= rayon::current_num_threads() {
+        // Enough images to keep every thread busy: each image's bands run in turn, their GEMMs
+        // writing straight into the image's output rows (the same products as below, so the
+        // same values, without a band's copy).
+        let mut out = zeroed(n * img);
+        out.par_chunks_mut(img).enumerate().for_each(|(b, ob)| {
+            let xb = &x[b * g.c * g.h * g.w..][..g.c * g.h * g.w];
+            for r0 in (0..g.oh).step_by(band) {
+                let r1 = (r0 + band).min(g.oh);
+                let len = (r1 - r0) * g.ow;
+                let mut cols = vec![0.0f32; rows * len];
+                g.fill_cols(xb, r0, r1, &mut cols);
+                let p = Product { m: co, n: len, k: rows, lhs_rs: rows, rhs_rs: len, out_rs: g.oh * g.ow, rhs_transposed: false, accumulate: false, threaded: false };
+                crate::os::gemm::matmul_f32_strided(p, wm, &cols, &mut ob[r0 * g.ow..]);
+            }
+        });
+        return tensor(out, [n, co, g.oh, g.ow], &device);
+    }
     let bands: Vec<Vec<f32>> = jobs
         .par_iter()
         .map(|&(b, r0)| {
@@ -183,7 +240,7 @@ pub fn conv2d_columns(
             y
         })
         .collect();
-    let mut out = vec![0.0f32; n * co * g.oh * g.ow];
+    let mut out = zeroed(n * img);
     for (&(b, r0), y) in jobs.iter().zip(&bands) {
         let len = ((r0 + band).min(g.oh) - r0) * g.ow;
         for (o, src) in y.chunks_exact(len).enumerate() {
@@ -193,25 +250,36 @@ pub fn conv2d_columns(
     tensor(out, [n, co, g.oh, g.ow], &device)
 }
 
-/// Shifted-window sum: `y [n, kh·kw·co, h, w]` holds one GEMM output per tap (tap-major);
-/// returns `out[o, r, c] = bias[o] + Σ_taps y[tap·co + o, r + i − pt, c + j − pl]`, reading
-/// zeros outside `h`×`w`, for `r < oh`, `c < ow`.
-pub fn shift_sum(y: Tensor<4>, k: [usize; 2], co: usize, pad: (usize, usize), out_size: [usize; 2], bias: Tensor<1>) -> Tensor<4> {
-    let device = y.device();
-    let [n, t, h, w] = y.dims();
+/// Convolution as one GEMM per tap followed by a shifted-window sum: `y = wt · x` with
+/// `wt [kh·kw·co, c]` (tap-major), then
+/// `out[o, r, c] = bias[o] + Σ_taps y[tap·co + o, r + i − pt, c + j − pl]`, reading zeros outside
+/// `h`×`w`, for `r < oh`, `c < ow`. Images run on the thread pool, each with its own GEMM output
+/// (a lone image threads its GEMM instead), so no batch-sized GEMM output is allocated, zeroed and
+/// copied on the calling thread.
+pub fn shift_conv(x: Tensor<4>, wt: Tensor<2>, k: [usize; 2], pad: (usize, usize), out_size: [usize; 2], bias: Tensor<1>) -> Tensor<4> {
+    let device = x.device();
+    let [n, c, h, w] = x.dims();
+    let [t, _] = wt.dims();
+    let co = bias.dims()[0];
     debug_assert_eq!(t, k[0] * k[1] * co);
     let [oh, ow] = out_size;
-    let bias = values(bias);
-    let data = values(y);
-    let y = slice(&data);
-    let mut out = vec![0.0f32; n * co * oh * ow];
-    for (b, ob) in out.chunks_exact_mut(co * oh * ow).enumerate() {
-        shift_sum_image(&y[b * t * h * w..][..t * h * w], [h, w], k, pad, ow, slice(&bias), ob);
+    let (bias, wt, data) = (values(bias), values(wt), Read::of(x));
+    let (bias, wt, x) = (slice(&bias), slice(&wt), data.slice());
+    let image = |b: usize, ob: &mut [f32], threaded: bool| {
+        let mut y = vec![0.0f32; t * h * w];
+        crate::os::gemm::matmul_f32(t, h * w, c, wt, &x[b * c * h * w..][..c * h * w], &mut y, threaded);
+        shift_sum_image(&y, [h, w], k, pad, ow, bias, ob);
+    };
+    let mut out = zeroed(n * co * oh * ow);
+    if n == 1 {
+        image(0, &mut out, true);
+    } else {
+        out.par_chunks_exact_mut(co * oh * ow).enumerate().for_each(|(b, ob)| image(b, ob, false));
     }
     tensor(out, [n, co, oh, ow], &device)
 }
 
-/// [`shift_sum`] of one image's GEMM output `y [kh·kw·co, h, w]` into `out [co, oh, ow]`
+/// The shifted-window sum of [`shift_conv`] for one image's GEMM output `y [kh·kw·co, h, w]` into `out [co, oh, ow]`
 /// (`co` = `bias.len()`, `oh` from `out`'s length).
 fn shift_sum_image(
     y: &[f32],
@@ -261,7 +329,7 @@ pub fn pixel_shuffle(z: Tensor<4>, s: usize, p: usize, out_size: [usize; 2], rel
     let [oh, ow] = out_size;
     let data = values(z);
     let z = slice(&data);
-    let mut out = vec![0.0f32; n * co * oh * ow];
+    let mut out = zeroed(n * co * oh * ow);
     out.par_chunks_exact_mut(oh * ow).enumerate().for_each(|(bo, plane)| {
         let (b, o) = (bo / co, bo % co);
         for rh in 0..s {
@@ -386,7 +454,7 @@ pub fn resize_align_corners(x: Tensor<4>, [oh, ow]: [usize; 2]) -> Tensor<4> {
     let (rows, cols) = (taps(h, oh), taps(w, ow));
     let data = values(x);
     let x = slice(&data);
-    let mut out = vec![0.0f32; n * c * oh * ow];
+    let mut out = zeroed(n * c * oh * ow);
     out.par_chunks_mut(oh * ow).zip(x.par_chunks(h * w)).for_each(|(dst, plane)| {
         // Along the rows first (h × ow), then between rows.
         let mut wide = vec![0.0f32; h * ow];
@@ -528,7 +596,7 @@ impl DenseBuffer {
     }
 
     /// Appends a stride-1 "same" conv's output, given as its per-tap GEMM output
-    /// `y [n, kh·kw·co, h, w]` (see [`shift_sum`]) and bias.
+    /// `y [n, kh·kw·co, h, w]` (see [`shift_conv`]) and bias.
     pub fn append_shifted(&mut self, y: Tensor<4>, k: [usize; 2], co: usize, bias: Tensor<1>) {
         let [h, w] = self.hw;
         let t = k[0] * k[1] * co;

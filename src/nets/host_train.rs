@@ -16,7 +16,7 @@
 use burn::tensor::{Device, Tensor};
 use rayon::prelude::*;
 
-use super::host::{tensor, values, Geom};
+use super::host::{tensor, values, zeroed, Geom};
 use crate::os::gemm::{matmul_f32_strided, Product};
 
 /// Columns per band, at most (32 MiB): HGG-CNN's 25×25 layers take one band per image, GG-CNN2's
@@ -143,7 +143,7 @@ fn input_grad_adjoint(
     let (oh, ow) = ((h + adjoint_pad[0].0 + adjoint_pad[0].1 + 1).saturating_sub(kh), (w + adjoint_pad[1].0 + adjoint_pad[1].1 + 1).saturating_sub(kw));
     if kh == kw && super::winograd::takes(co, ci, kh, 1, dil, oh * ow) {
         // On slices: no copy of ∂y into a tensor and out again.
-        let mut dx = vec![0.0f32; n * ci * oh * ow];
+        let mut dx = zeroed(n * ci * oh * ow);
         super::winograd::conv2d_into(gy, gy_dims, &super::winograd::Weights::new(wt, zero), adjoint_pad, false, &mut dx, ci * oh * ow);
         dx
     } else {
@@ -306,7 +306,7 @@ fn per_image(
     need_x: bool,
     job: impl Fn(usize, Option<&mut [f32]>) -> Vec<f32> + Sync,
 ) -> (Vec<f32>, Option<Vec<f32>>) {
-    let mut dx = need_x.then(|| vec![0.0f32; n * img]);
+    let mut dx = need_x.then(|| zeroed(n * img));
     let parts: Vec<Vec<f32>> = match dx.as_mut() {
         Some(dx) => dx.par_chunks_mut(img).enumerate().map(|(b, d)| job(b, Some(d))).collect(),
         None => (0..n).into_par_iter().map(|b| job(b, None)).collect(),
@@ -358,7 +358,7 @@ pub fn conv_transpose2d_backward(
     let pads = [(t - 1, qh.saturating_sub(h)), (t - 1, qw.saturating_sub(wd))];
     let cz = co * s * s;
     // ∂z: the adjoint of the pixel shuffle and its crop.
-    let mut gz = vec![0.0f32; n * cz * zh * zw];
+    let mut gz = zeroed(n * cz * zh * zw);
     gz.par_chunks_exact_mut(zh * zw).enumerate().for_each(|(bz, plane)| {
         let (b, c) = (bz / cz, bz % cz);
         let (o, rh, rw) = (c / (s * s), c / s % s, c % s);
@@ -396,7 +396,7 @@ pub fn conv_transpose2d_backward(
 
 /// `gy · [y > 0]`: the gradient through a ReLU whose output was `y`, in one parallel pass.
 pub fn relu_masked(gy: &[f32], y: &[f32]) -> Vec<f32> {
-    let mut out = vec![0.0f32; gy.len()];
+    let mut out = zeroed(gy.len());
     out.par_chunks_mut(1 << 16).zip(gy.par_chunks(1 << 16).zip(y.par_chunks(1 << 16))).for_each(|(o, (g, y))| {
         // A select rather than a conditional store, so that it vectorises.
         o.iter_mut().zip(g.iter().zip(y)).for_each(|(o, (g, v))| *o = if *v <= 0.0 { 0.0 } else { *g });
@@ -436,7 +436,7 @@ pub fn batch_norm_train(x: &[f32], dims: [usize; 4], gamma: &[f32], beta: &[f32]
     let mean: Vec<f32> = stats.iter().map(|s| s.0).collect();
     let var: Vec<f32> = stats.iter().map(|s| s.1).collect();
     let inv_std: Vec<f32> = var.iter().map(|&v| (1.0 / (v as f64 + eps).sqrt()) as f32).collect();
-    let mut y = vec![0.0f32; x.len()];
+    let mut y = zeroed(x.len());
     y.par_chunks_mut(plane).zip(x.par_chunks(plane)).enumerate().for_each(|(bc, (yp, xp))| {
         let ch = bc % c;
         let (scale, shift) = (inv_std[ch] * gamma[ch], beta[ch] - mean[ch] * inv_std[ch] * gamma[ch]);
@@ -499,7 +499,7 @@ pub fn batch_norm_train_backward(
         .collect();
     let dbeta: Vec<f32> = sums.iter().map(|s| s.0 as f32).collect();
     let dgamma: Vec<f32> = sums.iter().map(|s| s.1 as f32).collect();
-    let mut dx = vec![0.0f32; x.len()];
+    let mut dx = zeroed(x.len());
     dx.par_chunks_mut(plane).enumerate().for_each(|(bc, dp)| {
         let ch = bc % c;
         let (m, s, gm) = (stats.mean[ch], stats.inv_std[ch], gamma[ch]);

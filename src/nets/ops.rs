@@ -342,8 +342,7 @@ pub fn conv2d_shift_valid(
     let wt = w.permute([2, 3, 0, 1]).reshape([1, kh * kw * co, c]);
     if host::enabled(&x.device()) {
         // No padded copy: the shifted sum reads zeros outside the image.
-        let y = wt.matmul(x.reshape([n, c, h * wd])).reshape([n, kh * kw * co, h, wd]);
-        return host::shift_sum(y, [kh, kw], co, (pad[0].0, pad[1].0), [oh, ow], b);
+        return host::shift_conv(x, wt.reshape([kh * kw * co, c]), [kh, kw], (pad[0].0, pad[1].0), [oh, ow], b);
     }
     let x = if pad == [(0, 0), (0, 0)] { x } else { x.pad([pad[0], pad[1]], PadMode::Constant(0.0)) };
     let (hp, wp) = (h + pad[0].0 + pad[0].1, wd + pad[1].0 + pad[1].1);

@@ -102,7 +102,7 @@ impl Progress for Bars {
         }
         self.last_val = log.val_accuracy;
         eprintln!(
-            "epoch {}/{}: loss {:.4}, val IoU accuracy {}, {:.0} s ({:.1} s making batches), {:.1} samples/s",
+            "epoch {}/{}: loss {:.4}, val IoU accuracy {}, {:.0} s ({:.1} s waiting for batches), {:.1} samples/s",
             log.epoch,
             self.epochs,
             log.loss,

@@ -17,7 +17,8 @@ pub struct EpochLog {
     pub val_accuracy: Option<f64>,
     pub seconds: f64,
     pub samples_per_s: f64,
-    /// Of `seconds`, the time spent making batches (loading, augmenting, pre-processing).
+    /// Of `seconds`, the time the steps waited for their batches (made on their own thread while
+    /// the previous step runs: loading, augmenting, pre-processing).
     #[serde(default)]
     pub data_seconds: f64,
 }

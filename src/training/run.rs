@@ -189,24 +189,40 @@ pub fn train(spec: &TrainSpec, progress: &mut dyn Progress) -> Result<Outcome, T
         progress.epoch_start(epoch, spec.epochs, steps);
         let mut sum = 0.0;
         let mut data_s = 0.0;
-        for step in 0..steps {
-            let part = &order[step * spec.batch..(step + 1) * spec.batch];
-            let samples: Vec<_> = part.iter().map(|&(k, i)| &sets[k].samples[i]).collect();
-            let seeds: Vec<u64> = (0..part.len()).map(|j| sample_seed(spec.seed, epoch, step * spec.batch + j)).collect();
-            trainer.lr = spec.schedule.rate(spec.lr, epoch * steps + step, total_steps);
-            let t_data = Instant::now();
-            let batch = make_batch(&samples, &seeds, spec.input, &aug, &ad);
-            data_s += t_data.elapsed().as_secs_f64();
-            let (model, value) = trainer.step_on(net.model, |m| objective(m, batch, &spec.penalties));
-            net.model = model;
-            let value = value as f64;
-            if !value.is_finite() {
-                return Err(TrainError::Invalid(format!("loss became {value} at epoch {} step {step}; try a lower --lr", epoch + 1)));
+        // The next batch is made on its own thread while the current step runs (its draws are
+        // seeded by position, so the batches are the same); `data_s` is the time a step waited.
+        let model = net.model;
+        net.model = std::thread::scope(|scope| -> Result<AnyNet, TrainError> {
+            let mut model = model;
+            let (tx, rx) = std::sync::mpsc::sync_channel(1);
+            let (order, sets, aug, ad) = (&order, &sets, &aug, &ad);
+            scope.spawn(move || {
+                for step in 0..steps {
+                    let part = &order[step * spec.batch..(step + 1) * spec.batch];
+                    let samples: Vec<_> = part.iter().map(|&(k, i)| &sets[k].samples[i]).collect();
+                    let seeds: Vec<u64> = (0..part.len()).map(|j| sample_seed(spec.seed, epoch, step * spec.batch + j)).collect();
+                    if tx.send(make_batch(&samples, &seeds, spec.input, aug, ad)).is_err() {
+                        return; // the loop below stopped early
+                    }
+                }
+            });
+            for step in 0..steps {
+                trainer.lr = spec.schedule.rate(spec.lr, epoch * steps + step, total_steps);
+                let t_data = Instant::now();
+                let batch = rx.recv().expect("the batch thread makes one batch per step");
+                data_s += t_data.elapsed().as_secs_f64();
+                let (stepped, value) = trainer.step_on(model, |m| objective(m, batch, &spec.penalties));
+                model = stepped;
+                let value = value as f64;
+                if !value.is_finite() {
+                    return Err(TrainError::Invalid(format!("loss became {value} at epoch {} step {step}; try a lower --lr", epoch + 1)));
+                }
+                sum += value;
+                state.steps += 1;
+                progress.step(step + 1, sum / (step + 1) as f64);
             }
-            sum += value;
-            state.steps += 1;
-            progress.step(step + 1, sum / (step + 1) as f64);
-        }
+            Ok(model)
+        })?;
         let train_s = t0.elapsed().as_secs_f64();
         let val_accuracy = (!val_ids.is_empty()).then(|| validate(&net, &device, &sets, &val_ids));
         let log = EpochLog {

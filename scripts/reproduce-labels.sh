@@ -13,6 +13,9 @@
 #   WEIGHTS=data/weights the trained weights, WEIGHTS/labels-LABELS/NET.bpk (not committed)
 #   COUNT=2400 UNSEEN=400 images in the training and unseen sets (4 views per scene); checking
 #                        every candidate costs about 5 s per single-tool scene on one core
+#   SETS=1               training sets of COUNT images each; set k > 1 is DATA/LABELS/single-seen-k,
+#                        scene seeds from 1000000 + 100000·(k−1)
+#   LABELS="oracle verified"  the labellings to train on and score against
 #   EPOCHS=12 STEPS= CROP=192 BATCH=8   paper 000's recipe (STEPS empty: one pass per epoch)
 #   SCHEDULE=constant    the learning rate's schedule (`sim train --lr-schedule`; cosine anneals it)
 #   NETS="hggcnn-s ggcnn"
@@ -32,11 +35,12 @@ STEPS=${STEPS:-}
 CROP=${CROP:-192}
 BATCH=${BATCH:-8}
 SCHEDULE=${SCHEDULE:-constant}
+SETS=${SETS:-1}
 NETS=${NETS:-hggcnn-s ggcnn}
 TRIALS=${TRIALS:-200}
 PILES=${PILES:-0}
 JOBS=${JOBS:-2}
-LABELS="oracle verified"
+LABELS=${LABELS:-oracle verified}
 mkdir -p "$OUT"
 
 gen() {
@@ -46,8 +50,11 @@ gen() {
   mkdir -p "$DATA/$labels"
   "$SIM" dataset "$@" $([ "$labels" = verified ] && echo --verify) --sensor d435 --jobs "$JOBS" --out "$dir"
 }
+seen() { [ "$1" = 1 ] && echo single-seen || echo "single-seen-$1"; }
 for labels in $LABELS; do
-  gen "$labels" single-seen   --scene single --count "$COUNT"  --views 4 --seed 1000000
+  for k in $(seq 1 "$SETS"); do
+    gen "$labels" "$(seen "$k")" --scene single --count "$COUNT" --views 4 --seed $((1000000 + 100000 * (k - 1)))
+  done
   gen "$labels" single-unseen --scene single --count "$UNSEEN" --views 4 --seed 2000000 --split unseen
 done
 
@@ -67,10 +74,12 @@ for net in $NETS; do
   for train in $LABELS; do
     w="$WEIGHTS/labels-$train/$net.bpk"
     mkdir -p "$WEIGHTS/labels-$train"
-    "$SIM" train --net "$net" --data "$DATA/$train/single-seen" --batch "$BATCH" --seed 1 --max-val 100 \
+    sets=(); for k in $(seq 1 "$SETS"); do sets+=(--data "$DATA/$train/$(seen "$k")"); done
+    "$SIM" train --net "$net" "${sets[@]}" --batch "$BATCH" --seed 1 --max-val 100 \
       --epochs "$EPOCHS" --lr-schedule "$SCHEDULE" ${STEPS:+--steps-per-epoch "$STEPS"} --crop "$CROP" --out "$w" 2>&1 | tee -a "$OUT/train-$net-$train.log"
     cp "$w.ckpt/state.json" "$OUT/train-state-$net-$train.json"
-    for test in $LABELS; do
+    for test in oracle verified; do
+      [ -f "$DATA/$test/single-unseen/index.json" ] || continue
       "$SIM" eval --net "$net" --weights "$w" --data "$DATA/$test/single-unseen" --split object --json \
         > "$OUT/eval-object-$net-$train-on-$test.json"
     done

@@ -196,7 +196,7 @@ fn reproduce_labels_trains_on_both_labellings_of_the_same_images_and_renders_the
         .current_dir(env!("CARGO_MANIFEST_DIR"))
         .env("SIM", env!("CARGO_BIN_EXE_sim"))
         .envs([("COUNT", "4"), ("UNSEEN", "4"), ("EPOCHS", "1"), ("STEPS", "1"), ("BATCH", "2"), ("CROP", "96"), ("JOBS", "1")])
-        .envs([("NETS", "ggcnn"), ("TRIALS", "1")])
+        .envs([("NETS", "ggcnn"), ("TRIALS", "1"), ("SETS", "2")])
         .env("DATA", &data)
         .env("WEIGHTS", root.join("weights"))
         .status()
@@ -215,6 +215,12 @@ fn reproduce_labels_trains_on_both_labellings_of_the_same_images_and_renders_the
         assert!(index(&oracle)["verify"].is_null(), "{set}");
         assert!(index(&verified)["verify"]["candidates"].as_u64().unwrap() > 0, "{set}");
     }
+    // A second training set, from its own scene seeds, for both labellings, and both sets trained on.
+    for labels in ["oracle", "verified"] {
+        assert!(data.join(labels).join("single-seen-2").join("s01100000v0d.tiff").exists(), "{labels}: no second set");
+    }
+    let log = std::fs::read_to_string(out.join("train-ggcnn-verified.log")).unwrap();
+    assert!(log.contains("trained ggcnn on 8 images"), "{log}");
     for f in ["eval-object-ggcnn-oracle-on-oracle.json", "eval-object-ggcnn-oracle-on-verified.json", "eval-object-ggcnn-verified-on-oracle.json", "eval-object-ggcnn-verified-on-verified.json", "train-state-ggcnn-verified.json", "single-unseen-ggcnn-oracle.jsonl", "single-unseen-ggcnn-verified.jsonl", "study.json"] {
         assert!(out.join(f).exists(), "no {f}");
     }

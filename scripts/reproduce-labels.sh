@@ -87,5 +87,10 @@ for net in $NETS; do
   done
 done
 
-cp benchmarks/studies/labels.json "$OUT/study.json"
+# The study's description, with this run's nets and whatever it changed from the default recipe.
+sched=""; [ "$SCHEDULE" != constant ] && sched=", a $SCHEDULE learning-rate schedule"
+sets_text=""; [ "$SETS" -gt 1 ] && sets_text=", $SETS sets of $COUNT images, each from its own scenes"
+nets_json=$(printf '"%s", ' $NETS); nets_json=${nets_json%, }
+sed -e "s/, 12 epochs,/, $EPOCHS epochs$sched,/" -e "s/seen single-tool set (d435 depth)/seen single-tool set (d435 depth$sets_text)/" \
+  -e "s/\"nets\": \[[^]]*\]/\"nets\": [$nets_json]/" benchmarks/studies/labels.json > "$OUT/study.json"
 "$SIM" report --markdown-table "$OUT"

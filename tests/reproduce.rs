@@ -28,6 +28,7 @@ fn reproduce_002_runs_end_to_end_and_renders_the_papers_table() {
     for says in ["paper 002", "| image-wise | 88.7 % |", "| object-wise | 87.2 % | ", "/4 (", "Training: 1 epochs, 2 steps", "| single-unseen | regressor |", "| `results/standard/single-unseen` | hggcnn-s |"] {
         assert!(table.contains(says), "the table lacks {says:?}:\n{table}");
     }
+    assert!(!table.contains("`hggcnn-s`"), "a net this run did not train is in its table:\n{table}");
     // A paper file with a field the format does not have is an error naming the file.
     std::fs::write(out.join("paper.json"), r#"{"paper": "002", "titel": "x"}"#).unwrap();
     let e = graspsim::benchmark::tables::block(&[out.clone()]).err().unwrap();
@@ -69,6 +70,7 @@ fn reproduce_003_runs_end_to_end_and_renders_the_papers_table() {
     ] {
         assert!(table.contains(says), "the table lacks {says:?}:\n{table}");
     }
+    assert!(!table.contains("`hggcnn-s`"), "a net this run did not train is in its table:\n{table}");
     // One grid per file and source, each with the one trial in object E0's cell (whatever it
     // found to aim at).
     let e_rows: Vec<&str> = table.lines().filter(|l| l.starts_with("| E | ")).collect();
@@ -110,6 +112,7 @@ fn reproduce_000_runs_end_to_end_and_renders_the_ablation_table() {
     ] {
         assert!(table.contains(says), "the table lacks {says:?}:\n{table}");
     }
+    assert!(!table.contains("`hggcnn-s`"), "a net this run did not train is in its table:\n{table}");
     assert!(Path::new(env!("CARGO_MANIFEST_DIR")).join("benchmarks/papers/000.json").exists());
 }
 
@@ -170,6 +173,7 @@ fn reproduce_001_runs_end_to_end_and_renders_the_encoder_decoder_table() {
     ] {
         assert!(table.contains(says), "the table lacks {says:?}:\n{table}");
     }
+    assert!(!table.contains("`hggcnn-s`"), "a net this run did not train is in its table:\n{table}");
     assert!(!table.contains("by tool type"), "paper 001's table has no per-type breakdown:\n{table}");
 
     // A second run finds every variant's results and trains nothing again.
@@ -229,13 +233,14 @@ fn reproduce_labels_trains_on_both_labellings_of_the_same_images_and_renders_the
         "issue 19's label study",
         "| net | trained on | object-wise, `oracle` labels | 95 % CI | object-wise, `verified` labels | 95 % CI |",
         "| `ggcnn` | `verified` | ",
-        "| `hggcnn-s` | `oracle` | not run | — | not run | — |",
+        "seen single-tool set (d435 depth, 2 sets of 4 images, each from its own scenes)",
         "Training `ggcnn` on `oracle` labels: 1 epochs, 1 steps",
         "Closed loop (each row group a results file of this directory, by its name)",
         "single-unseen-ggcnn-verified",
     ] {
         assert!(table.contains(says), "the table lacks {says:?}:\n{table}");
     }
+    assert!(!table.contains("`hggcnn-s`"), "a net this run did not train is in its table:\n{table}");
     std::fs::write(out.join("study.json"), r#"{"title": "x", "recipe": "y", "nets": [], "labels": []}"#).unwrap();
     let e = graspsim::benchmark::tables::block(&[out.clone()]).err().unwrap();
     assert!(e.contains("study.json") && e.contains("nets"), "{e}");

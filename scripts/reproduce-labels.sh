@@ -18,6 +18,7 @@
 #   LABELS="oracle verified"  the labellings to train on and score against
 #   EPOCHS=12 STEPS= CROP=192 BATCH=8   paper 000's recipe (STEPS empty: one pass per epoch)
 #   SCHEDULE=constant    the learning rate's schedule (`sim train --lr-schedule`; cosine anneals it)
+#   SEED=1               the training seed (initialisation, batch order, augmentation)
 #   NETS="hggcnn-s ggcnn"
 #   TRIALS=200           closed-loop single unseen tools per net and labelling (benchmark seeds 510000…)
 #   PILES=0              closed-loop clutter-6 unseen piles per net and labelling (seeds 530000…)
@@ -36,6 +37,7 @@ CROP=${CROP:-192}
 BATCH=${BATCH:-8}
 SCHEDULE=${SCHEDULE:-constant}
 SETS=${SETS:-1}
+SEED=${SEED:-1}
 NETS=${NETS:-hggcnn-s ggcnn}
 TRIALS=${TRIALS:-200}
 PILES=${PILES:-0}
@@ -75,7 +77,7 @@ for net in $NETS; do
     w="$WEIGHTS/labels-$train/$net.bpk"
     mkdir -p "$WEIGHTS/labels-$train"
     sets=(); for k in $(seq 1 "$SETS"); do sets+=(--data "$DATA/$train/$(seen "$k")"); done
-    "$SIM" train --net "$net" "${sets[@]}" --batch "$BATCH" --seed 1 --max-val 100 \
+    "$SIM" train --net "$net" "${sets[@]}" --batch "$BATCH" --seed "$SEED" --max-val 100 \
       --epochs "$EPOCHS" --lr-schedule "$SCHEDULE" ${STEPS:+--steps-per-epoch "$STEPS"} --crop "$CROP" --out "$w" 2>&1 | tee -a "$OUT/train-$net-$train.log"
     cp "$w.ckpt/state.json" "$OUT/train-state-$net-$train.json"
     for test in oracle verified; do
@@ -91,6 +93,6 @@ done
 sched=""; [ "$SCHEDULE" != constant ] && sched=", a $SCHEDULE learning-rate schedule"
 sets_text=""; [ "$SETS" -gt 1 ] && sets_text=", $SETS sets of $COUNT images, each from its own scenes"
 nets_json=$(printf '"%s", ' $NETS); nets_json=${nets_json%, }
-sed -e "s/, 12 epochs,/, $EPOCHS epochs$sched,/" -e "s/seen single-tool set (d435 depth)/seen single-tool set (d435 depth$sets_text)/" \
+sed -e "s/seed 1, 12 epochs,/seed $SEED, $EPOCHS epochs$sched,/" -e "s/seen single-tool set (d435 depth)/seen single-tool set (d435 depth$sets_text)/" \
   -e "s/\"nets\": \[[^]]*\]/\"nets\": [$nets_json]/" benchmarks/studies/labels.json > "$OUT/study.json"
 "$SIM" report --markdown-table "$OUT"

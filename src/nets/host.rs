@@ -203,40 +203,41 @@ pub fn conv2d_columns(
     let wm = wm.values();
     let data = Read::of(x);
     let x = data.slice();
-    // Bands are independent: they run on the thread pool, and are copied into place in order.
-    // With several bands each GEMM runs on one thread (threads inside threads only contend:
-    // measured 3–10 % slower at 2 threads); a lone band lets the GEMM thread itself.
-    let jobs: Vec<(usize, usize)> =
-        (0..n).flat_map(|b| (0..g.oh).step_by(band).map(move |r0| (b, r0))).collect();
-    let threaded = jobs.len() == 1;
     let img = co * g.oh * g.ow;
+    // The product of image `b`'s output rows `r0..` (one band) written into `out [co, len]` whose
+    // rows lie `out_rs` apart.
+    let band_into = |b: usize, r0: usize, out: &mut [f32], out_rs: usize, threaded: bool| {
+        let r1 = (r0 + band).min(g.oh);
+        let len = (r1 - r0) * g.ow;
+        let mut cols = vec![0.0f32; rows * len];
+        g.fill_cols(&x[b * g.c * g.h * g.w..][..g.c * g.h * g.w], r0, r1, &mut cols);
+        let p = Product { m: co, n: len, k: rows, lhs_rs: rows, rhs_rs: len, out_rs, rhs_transposed: false, accumulate: false, threaded };
+        crate::os::gemm::matmul_f32_strided(p, wm, &cols, out);
+    };
     if n > 1 && n >= rayon::current_num_threads() {
         // Enough images to keep every thread busy: each image's bands run in turn, their GEMMs
         // writing straight into the image's output rows (the same products as below, so the
         // same values, without a band's copy).
         let mut out = zeroed(n * img);
         out.par_chunks_mut(img).enumerate().for_each(|(b, ob)| {
-            let xb = &x[b * g.c * g.h * g.w..][..g.c * g.h * g.w];
             for r0 in (0..g.oh).step_by(band) {
-                let r1 = (r0 + band).min(g.oh);
-                let len = (r1 - r0) * g.ow;
-                let mut cols = vec![0.0f32; rows * len];
-                g.fill_cols(xb, r0, r1, &mut cols);
-                let p = Product { m: co, n: len, k: rows, lhs_rs: rows, rhs_rs: len, out_rs: g.oh * g.ow, rhs_transposed: false, accumulate: false, threaded: false };
-                crate::os::gemm::matmul_f32_strided(p, wm, &cols, &mut ob[r0 * g.ow..]);
+                band_into(b, r0, &mut ob[r0 * g.ow..], g.oh * g.ow, false);
             }
         });
         return tensor(out, [n, co, g.oh, g.ow], &device);
     }
+    // Otherwise the bands run on the thread pool and are copied into place in order. With
+    // several bands each GEMM runs on one thread (threads inside threads only contend: measured
+    // 3–10 % slower at 2 threads); a lone band lets the GEMM thread itself.
+    let jobs: Vec<(usize, usize)> =
+        (0..n).flat_map(|b| (0..g.oh).step_by(band).map(move |r0| (b, r0))).collect();
+    let threaded = jobs.len() == 1;
     let bands: Vec<Vec<f32>> = jobs
         .par_iter()
         .map(|&(b, r0)| {
-            let r1 = (r0 + band).min(g.oh);
-            let len = (r1 - r0) * g.ow;
-            let mut cols = vec![0.0f32; rows * len];
-            g.fill_cols(&x[b * g.c * g.h * g.w..][..g.c * g.h * g.w], r0, r1, &mut cols);
+            let len = ((r0 + band).min(g.oh) - r0) * g.ow;
             let mut y = vec![0.0f32; co * len];
-            crate::os::gemm::matmul_f32(co, len, rows, wm, &cols, &mut y, threaded);
+            band_into(b, r0, &mut y, len, threaded);
             y
         })
         .collect();

@@ -230,6 +230,7 @@ fn reproduce_labels_trains_on_both_labellings_of_the_same_images_and_renders_the
         "| net | trained on | object-wise, `oracle` labels | 95 % CI | object-wise, `verified` labels | 95 % CI |",
         "| `ggcnn` | `verified` | ",
         "seen single-tool set (d435 depth, 2 sets of 4 images, each from its own scenes)",
+        "seed 1, 1 epochs,",
         "Training `ggcnn` on `oracle` labels: 1 epochs, 1 steps",
         "Closed loop (each row group a results file of this directory, by its name)",
         "single-unseen-ggcnn-verified",

@@ -196,7 +196,7 @@ fn reproduce_labels_trains_on_both_labellings_of_the_same_images_and_renders_the
         .current_dir(env!("CARGO_MANIFEST_DIR"))
         .env("SIM", env!("CARGO_BIN_EXE_sim"))
         .envs([("COUNT", "4"), ("UNSEEN", "4"), ("EPOCHS", "1"), ("STEPS", "1"), ("BATCH", "2"), ("CROP", "96"), ("JOBS", "1")])
-        .envs([("NETS", "ggcnn"), ("TRIALS", "1"), ("SETS", "2")])
+        .envs([("NETS", "ggcnn"), ("TRIALS", "1"), ("SETS", "2"), ("EMA", "0.9")])
         .env("DATA", &data)
         .env("WEIGHTS", root.join("weights"))
         .status()
@@ -231,12 +231,15 @@ fn reproduce_labels_trains_on_both_labellings_of_the_same_images_and_renders_the
         "| `ggcnn` | `verified` | ",
         "seen single-tool set (d435 depth, 2 sets of 4 images, each from its own scenes)",
         "seed 1, 1 epochs,",
+        "the best-validating epoch of the weights' moving average (EMA, decay 0.9 per step)",
         "Training `ggcnn` on `oracle` labels: 1 epochs, 1 steps",
         "Closed loop (each row group a results file of this directory, by its name)",
         "single-unseen-ggcnn-verified",
     ] {
         assert!(table.contains(says), "the table lacks {says:?}:\n{table}");
     }
+    let state = std::fs::read_to_string(out.join("train-state-ggcnn-verified.json")).unwrap();
+    assert!(state.contains("\"ema\": 0.9"), "not trained with an average:\n{state}");
     assert!(!table.contains("`hggcnn-s`"), "a net this run did not train is in its table:\n{table}");
     std::fs::write(out.join("study.json"), r#"{"title": "x", "recipe": "y", "nets": [], "labels": []}"#).unwrap();
     let e = graspsim::benchmark::tables::block(&[out.clone()]).err().unwrap();

@@ -43,6 +43,7 @@ fn spec(data: PathBuf, out: PathBuf, epochs: usize) -> TrainSpec {
         max_val: 4,
         fresh: false,
         init: None,
+        ema: None,
     }
 }
 
@@ -102,6 +103,26 @@ fn training_lowers_the_loss_and_resumes_exactly() {
     cos.epochs = 4;
     let e = train(&cos, &mut Quiet).err().expect("refuses another length under a schedule").to_string();
     assert!(e.contains(".ckpt") && e.contains("--fresh"), "{e}");
+
+    // With an average of the weights (`--ema`), the same steps run (the same losses), the
+    // average is what validates and is written, the last step's weights validate beside it, and
+    // a resumed run averages on exactly where it stopped.
+    let mut ema = spec(data.clone(), root.join("ema.bpk"), 3);
+    ema.ema = Some(0.9);
+    let averaged = train(&ema, &mut Quiet).unwrap();
+    assert_eq!(averaged.state.history.iter().map(|e| e.loss).collect::<Vec<_>>(), losses, "averaging changed the steps");
+    assert!(averaged.state.history.iter().all(|e| e.val_live.is_some() && e.val_accuracy.is_some()));
+    assert_ne!(output(&root.join("ema.bpk")), output(&full), "the average is the last step's weights");
+    let mut ema_part = spec(data.clone(), root.join("ema-part.bpk"), 2);
+    ema_part.ema = Some(0.9);
+    train(&ema_part, &mut Quiet).unwrap();
+    ema_part.epochs = 3;
+    assert_eq!(train(&ema_part, &mut Quiet).unwrap().resumed_from, Some(2));
+    assert_eq!(output(&root.join("ema-part.bpk")), output(&root.join("ema.bpk")), "resumed average differs");
+    ema_part.ema = Some(1.0);
+    ema_part.fresh = true;
+    let e = train(&ema_part, &mut Quiet).err().expect("refuses a decay of 1").to_string();
+    assert!(e.contains("--ema 1"), "{e}");
 
     // A checkpoint of a different run is refused.
     let mut other = spec(data, part, 4);

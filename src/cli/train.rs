@@ -36,6 +36,11 @@ pub struct TrainArgs {
     /// over all the run's steps (its rates then depend on --epochs, so a resume must keep both).
     #[arg(long, value_enum, default_value_t = LrSchedule::Constant)]
     pub lr_schedule: LrSchedule,
+    /// Keep an exponential moving average of the weights, with this decay per step (e.g.
+    /// 0.999, about the last thousand steps), and validate and write it instead of the last
+    /// step's weights; the epoch log shows both.
+    #[arg(long)]
+    pub ema: Option<f64>,
     /// Side of the random training crops; the nets still run on 300×300 [default: 192; the
     /// regressor trains on whole images, 300].
     #[arg(long)]
@@ -102,11 +107,12 @@ impl Progress for Bars {
         }
         self.last_val = log.val_accuracy;
         eprintln!(
-            "epoch {}/{}: loss {:.4}, val IoU accuracy {}, {:.0} s ({:.1} s waiting for batches), {:.1} samples/s",
+            "epoch {}/{}: loss {:.4}, val IoU accuracy {}{}, {:.0} s ({:.1} s waiting for batches), {:.1} samples/s",
             log.epoch,
             self.epochs,
             log.loss,
             log.val_accuracy.map_or("-".into(), |v| format!("{:.1}%", 100.0 * v)),
+            log.val_live.map_or(String::new(), |v| format!(" (averaged; last step's weights {:.1}%)", 100.0 * v)),
             log.seconds,
             log.data_seconds,
             log.samples_per_s
@@ -134,6 +140,7 @@ pub fn run(a: &TrainArgs) -> CliResult {
         max_val: a.max_val,
         fresh: a.fresh,
         init: a.init.clone(),
+        ema: a.ema,
     };
     let t = std::time::Instant::now();
     let mut bars = Bars { pb: None, last_val: None, epoch: 0, epochs: a.epochs };

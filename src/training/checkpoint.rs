@@ -21,6 +21,9 @@ pub struct EpochLog {
     /// the previous step runs: loading, augmenting, pre-processing).
     #[serde(default)]
     pub data_seconds: f64,
+    /// With `--ema`, where `val_accuracy` is the averaged weights': the last step's weights'.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub val_live: Option<f64>,
 }
 
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
@@ -49,6 +52,10 @@ impl Checkpoint {
     /// The model of the epoch `state` names (older checkpoints: `model.bpk`).
     pub fn model_path(&self, state: &State) -> PathBuf {
         self.epoch_file("model", state.epochs_done)
+    }
+    /// The averaged weights of the epoch `state` names (`--ema`).
+    pub fn average_path(&self, state: &State) -> PathBuf {
+        self.epoch_file("ema", state.epochs_done)
     }
     fn optim_path(&self, state: &State) -> PathBuf {
         self.epoch_file("optim", state.epochs_done)
@@ -81,11 +88,16 @@ impl Checkpoint {
     /// Writes this epoch's model and optimiser under names of their own, then the state that
     /// names them (via a temporary file and a rename), then deletes the previous epoch's files.
     /// A kill at any moment leaves `state.json` naming a complete checkpoint, old or new.
-    pub fn save(&self, model: &crate::nets::Net, optim: &ModuleOptimizer, state: &State) -> Result<(), TrainError> {
+    /// `average` is the weights' moving average, where the run keeps one.
+    pub fn save(&self, model: &crate::nets::Net, average: Option<&crate::nets::AnyNet>, optim: &ModuleOptimizer, state: &State) -> Result<(), TrainError> {
         std::fs::create_dir_all(&self.dir).map_err(|e| TrainError::file(&self.dir, e))?;
         let previous = self.load_state().ok();
         let model_path = self.dir.join(format!("model.e{}.bpk", state.epochs_done));
         crate::nets::weights::save(model, &model_path)?;
+        if let Some(avg) = average {
+            let p = self.dir.join(format!("ema.e{}.bpk", state.epochs_done));
+            crate::nets::weights::save_tagged(avg, &model.name, &model.config, model.input, model.trained_on.as_deref(), &p)?;
+        }
         crate::faults::crash_point("checkpoint-model-written");
         let optim_path = self.dir.join(format!("optim.e{}.bpk", state.epochs_done));
         optim.to_record().save(&optim_path).map_err(|e| TrainError::file(&optim_path, format!("{e:?}")))?;
@@ -94,7 +106,7 @@ impl Checkpoint {
             .map_err(|e| TrainError::file(&tmp_state, e))?;
         std::fs::rename(&tmp_state, self.state_path()).map_err(|e| TrainError::file(&self.state_path(), e))?;
         if let Some(prev) = previous.filter(|p| p.epochs_done != state.epochs_done) {
-            for old in [self.model_path(&prev), self.optim_path(&prev)] {
+            for old in [self.model_path(&prev), self.optim_path(&prev), self.average_path(&prev)] {
                 let _ = std::fs::remove_file(old);
             }
         }

@@ -1,5 +1,6 @@
 //! Training the grasp nets on grasp datasets, checkpointed and resumable, and their evaluation
 //! with the rectangle metric.
+pub mod average;
 pub mod batch;
 pub mod checkpoint;
 pub mod eval;

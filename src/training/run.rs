@@ -15,6 +15,7 @@ use super::batch::{make_batch, sample_seed};
 use super::checkpoint::{Checkpoint, EpochLog, State};
 use super::eval::evaluate;
 use super::objective::{objective, Penalties};
+use super::average::WeightAverage;
 use super::schedule::LrSchedule;
 use super::TrainError;
 use crate::dataset::augment::AugmentConfig;
@@ -49,6 +50,9 @@ pub struct TrainSpec {
     pub fresh: bool,
     /// Start from these weights (fine-tuning) instead of a seeded initialisation.
     pub init: Option<PathBuf>,
+    /// Validate and keep an exponential moving average of the weights with this decay per step
+    /// instead of the weights of the last step.
+    pub ema: Option<f64>,
 }
 
 /// The learning rate and crop a net trains at unless told otherwise.
@@ -107,6 +111,9 @@ impl TrainSpec {
         if self.schedule != LrSchedule::Constant {
             f["schedule"] = serde_json::json!({ "kind": self.schedule, "epochs": self.epochs });
         }
+        if let Some(d) = self.ema {
+            f["ema"] = serde_json::json!(d);
+        }
         if let Some(p) = &self.init {
             f["init"] = serde_json::json!(p.display().to_string());
         }
@@ -117,6 +124,9 @@ impl TrainSpec {
 pub fn train(spec: &TrainSpec, progress: &mut dyn Progress) -> Result<Outcome, TrainError> {
     if spec.batch == 0 || spec.crop < 32 || spec.crop > crate::dataset::cornell::SIDE {
         return Err(TrainError::Invalid(format!("--batch must be ≥ 1 and --crop in 32..=300 (got {} and {})", spec.batch, spec.crop)));
+    }
+    if let Some(d) = spec.ema.filter(|d| !(*d > 0.0 && *d < 1.0)) {
+        return Err(TrainError::Invalid(format!("--ema {d}: the decay per step must lie strictly between 0 and 1 (e.g. 0.999)")));
     }
     if registry::config(&spec.net)? == registry::NetConfig::Regressor && spec.penalties.any_code_term() {
         return Err(TrainError::Invalid(format!("--contractive, --sparse and --vae act on a map decoder's bottleneck; {} has none", spec.net)));
@@ -158,6 +168,7 @@ pub fn train(spec: &TrainSpec, progress: &mut dyn Progress) -> Result<Outcome, T
     let ck = Checkpoint::for_output(&spec.out);
     let fingerprint = spec.fingerprint();
     let mut state = State { fingerprint: fingerprint.clone(), epochs_done: 0, steps: 0, history: Vec::new(), best: None };
+    let mut average = spec.ema.map(|d| WeightAverage::new(d, &net.model));
     let mut resumed_from = None;
     if ck.exists() && !spec.fresh {
         let saved = ck.load_state()?;
@@ -170,6 +181,10 @@ pub fn train(spec: &TrainSpec, progress: &mut dyn Progress) -> Result<Outcome, T
         net = weights::load(&spec.net, &ck.model_path(&saved), &ad)?;
         net.trained_on = Some(trained_on(&sets));
         optim = ck.load_optimizer(optim, &saved)?;
+        if let Some(d) = spec.ema {
+            let p = ck.average_path(&saved);
+            average = Some(WeightAverage::resume(d, &weights::load(&spec.net, &p, &device)?.model, saved.steps));
+        }
         resumed_from = Some(saved.epochs_done);
         state = saved;
     }
@@ -192,6 +207,7 @@ pub fn train(spec: &TrainSpec, progress: &mut dyn Progress) -> Result<Outcome, T
         // The next batch is made on its own thread while the current step runs (its draws are
         // seeded by position, so the batches are the same); `data_s` is the time a step waited.
         let model = net.model;
+        let average_ref = &mut average;
         net.model = std::thread::scope(|scope| -> Result<AnyNet, TrainError> {
             let mut model = model;
             let (tx, rx) = std::sync::mpsc::sync_channel(1);
@@ -213,6 +229,9 @@ pub fn train(spec: &TrainSpec, progress: &mut dyn Progress) -> Result<Outcome, T
                 data_s += t_data.elapsed().as_secs_f64();
                 let (stepped, value) = trainer.step_on(model, |m| objective(m, batch, &spec.penalties));
                 model = stepped;
+                if let Some(a) = average_ref.as_mut() {
+                    a.update(&model);
+                }
                 let value = value as f64;
                 if !value.is_finite() {
                     return Err(TrainError::Invalid(format!("loss became {value} at epoch {} step {step}; try a lower --lr", epoch + 1)));
@@ -224,7 +243,11 @@ pub fn train(spec: &TrainSpec, progress: &mut dyn Progress) -> Result<Outcome, T
             Ok(model)
         })?;
         let train_s = t0.elapsed().as_secs_f64();
-        let val_accuracy = (!val_ids.is_empty()).then(|| validate(&net, &device, &sets, &val_ids));
+        // What validates and is kept: the averaged weights where there are any.
+        let averaged = average.as_ref().map(|a| a.apply(&net.model));
+        let kept = averaged.clone().unwrap_or_else(|| net.model.valid());
+        let val_accuracy = (!val_ids.is_empty()).then(|| validate(&kept, net.input, &device, &sets, &val_ids));
+        let val_live = (averaged.is_some() && !val_ids.is_empty()).then(|| validate(&net.model.valid(), net.input, &device, &sets, &val_ids));
         let log = EpochLog {
             epoch: epoch + 1,
             lr: epoch_lr,
@@ -233,6 +256,7 @@ pub fn train(spec: &TrainSpec, progress: &mut dyn Progress) -> Result<Outcome, T
             seconds: t0.elapsed().as_secs_f64(),
             samples_per_s: (steps * spec.batch) as f64 / train_s.max(1e-9),
             data_seconds: data_s,
+            val_live,
         };
         progress.epoch_end(&log);
         state.history.push(log);
@@ -241,18 +265,23 @@ pub fn train(spec: &TrainSpec, progress: &mut dyn Progress) -> Result<Outcome, T
         if let Some(v) = val_accuracy {
             if state.best.map_or(true, |(_, b)| v > b) {
                 state.best = Some((epoch + 1, v));
-                weights::save(&net, &spec.out)?;
+                save_as(&net, &kept, &spec.out)?;
             }
         }
-        ck.save(&net, &trainer.optim, &state)?;
+        ck.save(&net, averaged.as_ref(), &trainer.optim, &state)?;
     }
     if state.best.is_none() {
-        weights::save(&net, &spec.out)?;
+        let kept = average.as_ref().map_or_else(|| net.model.valid(), |a| a.apply(&net.model));
+        save_as(&net, &kept, &spec.out)?;
     }
     Ok(Outcome { resumed_from, state, train_images: train_ids.len(), val_images: val_ids.len() })
 }
 
-/// Rectangle-metric accuracy of the current weights on the validation images.
+/// Writes `model` (the net's weights or their average) tagged as `net`.
+fn save_as(net: &Net, model: &AnyNet, path: &std::path::Path) -> Result<(), TrainError> {
+    Ok(weights::save_tagged(model, &net.name, &net.config, net.input, net.trained_on.as_deref(), path)?)
+}
+
 /// The sensors the datasets' images came from, as weight files record them: graspsim datasets
 /// name theirs in their index; others (Cornell, Jacquard) are `external`.
 fn trained_on(sets: &[Dataset]) -> String {
@@ -262,12 +291,12 @@ fn trained_on(sets: &[Dataset]) -> String {
     names.join(",")
 }
 
-fn validate(net: &Net, device: &burn::tensor::Device, sets: &[Dataset], ids: &[(usize, usize)]) -> f64 {
-    let model = net.model.valid();
+/// Rectangle-metric accuracy of `model` (without autodiff) on the validation images.
+fn validate(model: &AnyNet, input: Input, device: &burn::tensor::Device, sets: &[Dataset], ids: &[(usize, usize)]) -> f64 {
     let (mut n, mut ok) = (0usize, 0usize);
     for (k, d) in sets.iter().enumerate() {
         let idx: Vec<usize> = ids.iter().filter(|x| x.0 == k).map(|x| x.1).collect();
-        let r = evaluate(&model, net.input, device, d, &idx, &|_| {});
+        let r = evaluate(model, input, device, d, &idx, &|_| {});
         n += r.overall.images;
         ok += r.overall.correct;
     }

@@ -58,7 +58,10 @@ pub fn run(a: &EvalArgs) -> CliResult {
     println!("{:<16} {:>7} {:>8.2}%", "overall", report.overall.images, 100.0 * report.overall.accuracy);
     use crate::training::eval::MissCause;
     let count = |c: MissCause| report.misses.iter().filter(|m| m.verdict.miss_cause() == Some(c)).count();
-    let (none, angle, overlap) = (count(MissCause::NoGrasp), count(MissCause::WrongAngle), count(MissCause::NoOverlap));
-    println!("misses: {none} without a grasp, {angle} overlapping a rectangle at the wrong angle, {overlap} overlapping none (--json lists them)");
+    let (none, width, angle, overlap) =
+        (count(MissCause::NoGrasp), count(MissCause::WrongWidth), count(MissCause::WrongAngle), count(MissCause::NoOverlap));
+    println!(
+        "misses: {none} without a grasp, {width} right but for the opening, {angle} overlapping a rectangle at the wrong angle, {overlap} overlapping none (--json lists them)"
+    );
     Ok(())
 }

@@ -56,6 +56,9 @@ pub struct Verdict {
     /// Best IoU with any ground-truth rectangle, and best among those within 30°.
     pub best_iou: f32,
     pub best_iou_in_angle: f32,
+    /// Wrong only in its opening: with the length (and GG-CNN's breadth, half of it) of a
+    /// ground-truth rectangle it would match that rectangle.
+    pub width_only: bool,
 }
 
 /// Why a prediction missed.
@@ -64,6 +67,8 @@ pub struct Verdict {
 pub enum MissCause {
     /// No quality peak above the threshold.
     NoGrasp,
+    /// Its place and angle match a ground-truth rectangle, its opening does not.
+    WrongWidth,
     /// It overlaps a ground-truth rectangle enough, but at more than 30°.
     WrongAngle,
     /// It overlaps no ground-truth rectangle enough.
@@ -76,6 +81,7 @@ impl Verdict {
         match self {
             v if v.correct => None,
             v if v.predicted.is_none() => Some(MissCause::NoGrasp),
+            v if v.width_only => Some(MissCause::WrongWidth),
             v if v.best_iou > IOU_THRESHOLD => Some(MissCause::WrongAngle),
             _ => Some(MissCause::NoOverlap),
         }
@@ -95,10 +101,11 @@ pub struct Miss {
 pub fn judge(raw: &[f32], truth: &[GraspRect]) -> Verdict {
     let maps = postprocess(raw, SIDE);
     let Some(g) = find_grasps(&maps, &eval_peaks()).into_iter().next() else {
-        return Verdict { correct: false, predicted: None, nearest: None, nearest_px: f32::NAN, nearest_deg: f32::NAN, best_iou: 0.0, best_iou_in_angle: 0.0 };
+        return Verdict { correct: false, predicted: None, nearest: None, nearest_px: f32::NAN, nearest_deg: f32::NAN, best_iou: 0.0, best_iou_in_angle: 0.0, width_only: false };
     };
     let pred = GraspRect::from_candidate(&g);
     let correct = truth.iter().any(|t| pred.matches(t));
+    let width_only = !correct && truth.iter().any(|t| GraspRect { length: t.length, breadth: t.length / 2.0, ..pred }.matches(t));
     let dist = |t: &GraspRect| ((t.row - pred.row).powi(2) + (t.col - pred.col).powi(2)).sqrt();
     let nearest = (0..truth.len()).min_by(|&a, &b| dist(&truth[a]).total_cmp(&dist(&truth[b])));
     let (mut best_iou, mut best_iou_in_angle) = (0.0f32, 0.0f32);
@@ -111,7 +118,7 @@ pub fn judge(raw: &[f32], truth: &[GraspRect]) -> Verdict {
     }
     let (nearest_px, nearest_deg) =
         nearest.map_or((f32::NAN, f32::NAN), |i| (dist(&truth[i]), angle_diff(pred.angle, truth[i].angle).to_degrees()));
-    Verdict { correct, predicted: Some(pred), nearest, nearest_px, nearest_deg, best_iou, best_iou_in_angle }
+    Verdict { correct, predicted: Some(pred), nearest, nearest_px, nearest_deg, best_iou, best_iou_in_angle, width_only }
 }
 
 /// Scores `net` (in inference mode, taking `input`) on the images `indices` of `data` that have
@@ -149,4 +156,38 @@ pub fn evaluate(net: &AnyNet, input: Input, device: &Device, data: &Dataset, ind
         progress((done * BATCH + chunk.len()).min(usable.len()));
     }
     report
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{judge, MissCause};
+    use crate::dataset::cornell::SIDE;
+    use crate::dataset::rect::GraspRect;
+
+    /// Raw net output `[4, SIDE, SIDE]` with one quality blob at (row, col), angle 0 and this
+    /// opening in pixels.
+    fn one_grasp(row: usize, col: usize, width_px: f32) -> Vec<f32> {
+        let n = SIDE * SIDE;
+        let mut y = vec![0.0f32; 4 * n];
+        for r in row - 3..=row + 3 {
+            for c in col - 3..=col + 3 {
+                y[r * SIDE + c] = 0.9;
+            }
+        }
+        y[n..2 * n].fill(1.0); // cos 2φ: angle 0
+        y[3 * n..].fill(width_px / crate::grasp::maps::WIDTH_SCALE);
+        y
+    }
+
+    #[test]
+    fn a_grasp_right_but_for_its_opening_is_a_width_miss() {
+        let truth = [GraspRect { row: 150.0, col: 150.0, angle: 0.0, length: 24.0, breadth: 12.0 }];
+        let right = judge(&one_grasp(150, 150, 24.0), &truth);
+        assert!(right.correct && !right.width_only && right.miss_cause().is_none(), "{right:?}");
+        let wide = judge(&one_grasp(150, 150, 50.0), &truth);
+        assert!(!wide.correct && wide.width_only, "{wide:?}");
+        assert_eq!(wide.miss_cause(), Some(MissCause::WrongWidth));
+        let elsewhere = judge(&one_grasp(150, 200, 24.0), &truth);
+        assert_eq!(elsewhere.miss_cause(), Some(MissCause::NoOverlap), "{elsewhere:?}");
+    }
 }

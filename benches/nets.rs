@@ -61,7 +61,7 @@ fn time_train(name: &str, d: &Device, runs: usize) -> f64 {
     let mut ts = Vec::new();
     for i in 0..runs + 1 {
         let s = Instant::now();
-        let (m, _) = tr.step_on(model, |m| objective(m, batch(), &Penalties::default()));
+        let (m, _) = tr.step_on(model, |m| objective(m, batch(), &Penalties::default(), 1.0));
         model = m;
         if i > 0 {
             ts.push(s.elapsed().as_secs_f64() * 1e3);

@@ -19,6 +19,7 @@
 #   EPOCHS=12 STEPS= CROP=192 BATCH=8   paper 000's recipe (STEPS empty: one pass per epoch)
 #   SCHEDULE=constant    the learning rate's schedule (`sim train --lr-schedule`; cosine anneals it)
 #   SEED=1               the training seed (initialisation, batch order, augmentation)
+#   WIDTH_WEIGHT=1       weight of the width map's MSE in the loss (`sim train --width-weight`)
 #   EMA=                 validate and keep a moving average of the weights with this decay per
 #                        step (`sim train --ema`, e.g. 0.999); empty: the last step's weights
 #   NETS="hggcnn-s ggcnn"
@@ -41,6 +42,7 @@ SCHEDULE=${SCHEDULE:-constant}
 SETS=${SETS:-1}
 SEED=${SEED:-1}
 EMA=${EMA:-}
+WIDTH_WEIGHT=${WIDTH_WEIGHT:-1}
 NETS=${NETS:-hggcnn-s ggcnn}
 TRIALS=${TRIALS:-200}
 PILES=${PILES:-0}
@@ -81,7 +83,7 @@ for net in $NETS; do
     mkdir -p "$WEIGHTS/labels-$train"
     sets=(); for k in $(seq 1 "$SETS"); do sets+=(--data "$DATA/$train/$(seen "$k")"); done
     "$SIM" train --net "$net" "${sets[@]}" --batch "$BATCH" --seed "$SEED" --max-val 100 \
-      --epochs "$EPOCHS" --lr-schedule "$SCHEDULE" ${EMA:+--ema "$EMA"} ${STEPS:+--steps-per-epoch "$STEPS"} --crop "$CROP" --out "$w" 2>&1 | tee -a "$OUT/train-$net-$train.log"
+      --epochs "$EPOCHS" --lr-schedule "$SCHEDULE" ${EMA:+--ema "$EMA"} --width-weight "$WIDTH_WEIGHT" ${STEPS:+--steps-per-epoch "$STEPS"} --crop "$CROP" --out "$w" 2>&1 | tee -a "$OUT/train-$net-$train.log"
     cp "$w.ckpt/state.json" "$OUT/train-state-$net-$train.json"
     for test in oracle verified; do
       [ -f "$DATA/$test/single-unseen/index.json" ] || continue
@@ -94,9 +96,10 @@ done
 
 # The study's description, with this run's nets and whatever it changed from the default recipe.
 sched=""; [ "$SCHEDULE" != constant ] && sched=", a $SCHEDULE learning-rate schedule"
+width_text=""; [ "$WIDTH_WEIGHT" != 1 ] && width_text=", the width map's error weighted $WIDTH_WEIGHT×"
 ema_text=""; [ -n "$EMA" ] && ema_text=" of the weights' moving average (EMA, decay $EMA per step)"
 sets_text=""; [ "$SETS" -gt 1 ] && sets_text=", $SETS sets of $COUNT images, each from its own scenes"
 nets_json=$(printf '"%s", ' $NETS); nets_json=${nets_json%, }
-sed -e "s/seed 1, 12 epochs,/seed $SEED, $EPOCHS epochs$sched,/" -e "s/the best-validating epoch/the best-validating epoch$ema_text/" -e "s/seen single-tool set (d435 depth)/seen single-tool set (d435 depth$sets_text)/" \
+sed -e "s/seed 1, 12 epochs,/seed $SEED, $EPOCHS epochs$sched$width_text,/" -e "s/the best-validating epoch/the best-validating epoch$ema_text/" -e "s/seen single-tool set (d435 depth)/seen single-tool set (d435 depth$sets_text)/" \
   -e "s/\"nets\": \[[^]]*\]/\"nets\": [$nets_json]/" benchmarks/studies/labels.json > "$OUT/study.json"
 "$SIM" report --markdown-table "$OUT"

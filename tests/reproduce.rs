@@ -196,7 +196,7 @@ fn reproduce_labels_trains_on_both_labellings_of_the_same_images_and_renders_the
         .current_dir(env!("CARGO_MANIFEST_DIR"))
         .env("SIM", env!("CARGO_BIN_EXE_sim"))
         .envs([("COUNT", "4"), ("UNSEEN", "4"), ("EPOCHS", "1"), ("STEPS", "1"), ("BATCH", "2"), ("CROP", "96"), ("JOBS", "1")])
-        .envs([("NETS", "ggcnn"), ("TRIALS", "1"), ("SETS", "2"), ("EMA", "0.9")])
+        .envs([("NETS", "ggcnn"), ("TRIALS", "1"), ("SETS", "2"), ("EMA", "0.9"), ("WIDTH_WEIGHT", "4")])
         .env("DATA", &data)
         .env("WEIGHTS", root.join("weights"))
         .status()
@@ -230,7 +230,7 @@ fn reproduce_labels_trains_on_both_labellings_of_the_same_images_and_renders_the
         "| net | trained on | object-wise, `oracle` labels | 95 % CI | object-wise, `verified` labels | 95 % CI |",
         "| `ggcnn` | `verified` | ",
         "seen single-tool set (d435 depth, 2 sets of 4 images, each from its own scenes)",
-        "seed 1, 1 epochs,",
+        "seed 1, 1 epochs, the width map's error weighted 4×,",
         "the best-validating epoch of the weights' moving average (EMA, decay 0.9 per step)",
         "Training `ggcnn` on `oracle` labels: 1 epochs, 1 steps",
         "Closed loop (each row group a results file of this directory, by its name)",

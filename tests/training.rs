@@ -44,6 +44,7 @@ fn spec(data: PathBuf, out: PathBuf, epochs: usize) -> TrainSpec {
         fresh: false,
         init: None,
         ema: None,
+        width_weight: 1.0,
     }
 }
 
@@ -123,6 +124,17 @@ fn training_lowers_the_loss_and_resumes_exactly() {
     ema_part.fresh = true;
     let e = train(&ema_part, &mut Quiet).err().expect("refuses a decay of 1").to_string();
     assert!(e.contains("--ema 1"), "{e}");
+
+    // Weighing the width map's error more changes what is learnt, and is part of the run's
+    // identity (its checkpoint names it).
+    let unweighted = root.join("w1.bpk");
+    train(&spec(data.clone(), unweighted.clone(), 1), &mut Quiet).unwrap();
+    let mut ww = spec(data.clone(), root.join("ww.bpk"), 1);
+    ww.width_weight = 5.0;
+    train(&ww, &mut Quiet).unwrap();
+    assert_ne!(output(&root.join("ww.bpk")), output(&unweighted), "the width weight changed nothing");
+    let saved = Checkpoint::for_output(&root.join("ww.bpk")).load_state().unwrap();
+    assert_eq!(saved.fingerprint["width_weight"], 5.0);
 
     // A checkpoint of a different run is refused.
     let mut other = spec(data, part, 4);

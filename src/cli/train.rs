@@ -36,6 +36,10 @@ pub struct TrainArgs {
     /// over all the run's steps (its rates then depend on --epochs, so a resume must keep both).
     #[arg(long, value_enum, default_value_t = LrSchedule::Constant)]
     pub lr_schedule: LrSchedule,
+    /// Weight of the width map's MSE in the loss; GG-CNN sums the four maps' MSEs unweighted
+    /// (1), although its width target (opening / 150) is about a fifth of the others' scale.
+    #[arg(long, default_value_t = 1.0)]
+    pub width_weight: f32,
     /// Keep an exponential moving average of the weights, with this decay per step (e.g.
     /// 0.999, about the last thousand steps), and validate and write it instead of the last
     /// step's weights; the epoch log shows both.
@@ -141,6 +145,7 @@ pub fn run(a: &TrainArgs) -> CliResult {
         fresh: a.fresh,
         init: a.init.clone(),
         ema: a.ema,
+        width_weight: a.width_weight,
     };
     let t = std::time::Instant::now();
     let mut bars = Bars { pb: None, last_val: None, epoch: 0, epochs: a.epochs };

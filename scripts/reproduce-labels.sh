@@ -4,8 +4,9 @@
 # images to the bit), once labelled by the analytic oracle (as the shipped weights were trained)
 # and once by physics-verified grasps (`sim dataset --verify`). Each net is trained on each
 # labelling under paper 000's recipe (scripts/reproduce-000.sh), scored with the rectangle
-# metric, object-wise on the unseen tools, against both labellings, and run in closed loop on
-# the benchmark's unseen test seeds.
+# metric, object-wise on the unseen tools, against both labellings (and, as a development score,
+# image-wise on the training set's held-out images), and run in closed loop on the benchmark's
+# unseen test seeds.
 #
 # Usage: scripts/reproduce-labels.sh [OUT_DIR]   (default: results/labels/training-v2), then `make tables`
 # Environment (defaults are the full run; the test suite runs a tiny one):
@@ -85,6 +86,9 @@ for net in $NETS; do
     "$SIM" train --net "$net" "${sets[@]}" --batch "$BATCH" --seed "$SEED" --max-val 100 \
       --epochs "$EPOCHS" --lr-schedule "$SCHEDULE" ${EMA:+--ema "$EMA"} --width-weight "$WIDTH_WEIGHT" ${STEPS:+--steps-per-epoch "$STEPS"} --crop "$CROP" --out "$w" 2>&1 | tee -a "$OUT/train-$net-$train.log"
     cp "$w.ckpt/state.json" "$OUT/train-state-$net-$train.json"
+    # Development score, for choosing settings without touching the test set: the training set's
+    # own held-out images (image-wise, seen tools).
+    "$SIM" eval --net "$net" --weights "$w" --data "$DATA/$train/single-seen" --split image --json > "$OUT/eval-dev-$net-$train.json"
     for test in oracle verified; do
       [ -f "$DATA/$test/single-unseen/index.json" ] || continue
       "$SIM" eval --net "$net" --weights "$w" --data "$DATA/$test/single-unseen" --split object --json \

@@ -195,7 +195,7 @@ fn reproduce_labels_trains_on_both_labellings_of_the_same_images_and_renders_the
         .arg(&out)
         .current_dir(env!("CARGO_MANIFEST_DIR"))
         .env("SIM", env!("CARGO_BIN_EXE_sim"))
-        .envs([("COUNT", "4"), ("UNSEEN", "4"), ("EPOCHS", "1"), ("STEPS", "1"), ("BATCH", "2"), ("CROP", "96"), ("JOBS", "1")])
+        .envs([("COUNT", "5"), ("UNSEEN", "4"), ("EPOCHS", "1"), ("STEPS", "1"), ("BATCH", "2"), ("CROP", "96"), ("JOBS", "1")])
         .envs([("NETS", "ggcnn"), ("TRIALS", "1"), ("SETS", "2"), ("EMA", "0.9"), ("WIDTH_WEIGHT", "4")])
         .env("DATA", &data)
         .env("WEIGHTS", root.join("weights"))
@@ -221,7 +221,7 @@ fn reproduce_labels_trains_on_both_labellings_of_the_same_images_and_renders_the
     }
     let log = std::fs::read_to_string(out.join("train-ggcnn-verified.log")).unwrap();
     assert!(log.contains("trained ggcnn on 8 images"), "{log}");
-    for f in ["eval-object-ggcnn-oracle-on-oracle.json", "eval-object-ggcnn-oracle-on-verified.json", "eval-object-ggcnn-verified-on-oracle.json", "eval-object-ggcnn-verified-on-verified.json", "train-state-ggcnn-verified.json", "single-unseen-ggcnn-oracle.jsonl", "single-unseen-ggcnn-verified.jsonl", "study.json"] {
+    for f in ["eval-dev-ggcnn-verified.json", "eval-object-ggcnn-oracle-on-oracle.json", "eval-object-ggcnn-oracle-on-verified.json", "eval-object-ggcnn-verified-on-oracle.json", "eval-object-ggcnn-verified-on-verified.json", "train-state-ggcnn-verified.json", "single-unseen-ggcnn-oracle.jsonl", "single-unseen-ggcnn-verified.jsonl", "study.json"] {
         assert!(out.join(f).exists(), "no {f}");
     }
     let table = graspsim::benchmark::tables::block(&[out.clone()]).unwrap();
@@ -229,7 +229,7 @@ fn reproduce_labels_trains_on_both_labellings_of_the_same_images_and_renders_the
         "issue 19's label study",
         "| net | trained on | object-wise, `oracle` labels | 95 % CI | object-wise, `verified` labels | 95 % CI |",
         "| `ggcnn` | `verified` | ",
-        "seen single-tool set (d435 depth, 2 sets of 4 images, each from its own scenes)",
+        "seen single-tool set (d435 depth, 2 sets of 5 images, each from its own scenes)",
         "seed 1, 1 epochs, the width map's error weighted 4×,",
         "the best-validating epoch of the weights' moving average (EMA, decay 0.9 per step)",
         "Training `ggcnn` on `oracle` labels: 1 epochs, 1 steps",
@@ -239,7 +239,7 @@ fn reproduce_labels_trains_on_both_labellings_of_the_same_images_and_renders_the
         assert!(table.contains(says), "the table lacks {says:?}:\n{table}");
     }
     let state = std::fs::read_to_string(out.join("train-state-ggcnn-verified.json")).unwrap();
-    assert!(state.contains("\"ema\": 0.9"), "not trained with an average:\n{state}");
+    assert!(state.contains("\"ema\": 0.9") && state.contains("val_live"), "not trained with an average:\n{state}");
     assert!(!table.contains("`hggcnn-s`"), "a net this run did not train is in its table:\n{table}");
     std::fs::write(out.join("study.json"), r#"{"title": "x", "recipe": "y", "nets": [], "labels": []}"#).unwrap();
     let e = graspsim::benchmark::tables::block(&[out.clone()]).err().unwrap();

@@ -241,6 +241,13 @@ fn reproduce_labels_trains_on_both_labellings_of_the_same_images_and_renders_the
     let state = std::fs::read_to_string(out.join("train-state-ggcnn-verified.json")).unwrap();
     assert!(state.contains("\"ema\": 0.9") && state.contains("val_live"), "not trained with an average:\n{state}");
     assert!(!table.contains("`hggcnn-s`"), "a net this run did not train is in its table:\n{table}");
+    // Several runs of the study: a row per run and net, with the settings its checkpoint recorded.
+    let runs = graspsim::benchmark::tables::block(&[out.clone(), out.clone()]).unwrap();
+    let row = "| out | `ggcnn` | `verified` | 1 | 4 | EMA 0.9 | 1, 1 | ";
+    assert_eq!(runs.matches(row).count(), 2, "no row {row:?} per run:\n{runs}");
+    assert!(runs.contains("| development, image-wise |") && runs.contains("right but for the opening"), "{runs}");
+    let e = graspsim::benchmark::tables::block(&[out.clone(), root.join("data")]).err().expect("a directory that is no run");
+    assert!(e.contains("label-study directories"), "{e}");
     std::fs::write(out.join("study.json"), r#"{"title": "x", "recipe": "y", "nets": [], "labels": []}"#).unwrap();
     let e = graspsim::benchmark::tables::block(&[out.clone()]).err().unwrap();
     assert!(e.contains("study.json") && e.contains("nets"), "{e}");

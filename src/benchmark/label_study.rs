@@ -4,7 +4,9 @@
 //! `scripts/reproduce-labels.sh` copies `benchmarks/studies/labels.json` as `study.json` into
 //! its results directory beside `eval-object-NET-TRAIN-on-TEST.json` (as `sim eval --json`
 //! writes them), `train-state-NET-TRAIN.json` and closed-loop results (`*.jsonl`); a
-//! `<!-- table: DIR -->` block renders them.
+//! `<!-- table: DIR -->` block renders them; a block naming several such directories
+//! (`<!-- table: DIR DIR… -->`, runs of the study under different settings or seeds) renders one
+//! row per run and net instead (`runs_table`).
 use std::fmt::Write;
 use std::path::Path;
 
@@ -83,4 +85,81 @@ pub fn table(dir: &Path, study: &LabelStudy) -> Result<String, String> {
         o.push_str(&super::tables::scenario_table(&groups));
     }
     Ok(o)
+}
+
+/// One row per (directory, net, training labels): the run's settings as its checkpoint
+/// recorded them (seed, width weight, weight average, schedule), the epoch it kept, its
+/// development score (`eval-dev-NET-TRAIN.json`: image-wise, the training set's held-out images)
+/// and its object-wise scores on each labelling of the test set, with how many of its misses on
+/// those were right but for the opening.
+pub fn runs_table(dirs: &[&Path], studies: &[LabelStudy]) -> Result<String, String> {
+    let first = &studies[0];
+    let mut labels: Vec<&Labels> = Vec::new();
+    for l in studies.iter().flat_map(|s| &s.labels) {
+        if !labels.iter().any(|k| k.name == l.name) {
+            labels.push(l);
+        }
+    }
+    let names: Vec<String> = dirs.iter().map(|d| format!("`{}`", d.display())).collect();
+    let mut o = format!(
+        "_Runs of {}, one row per results directory and net ({}). {} A run's settings are its checkpoint's. Regenerate with `make tables`._\n\n",
+        first.title,
+        names.join(", "),
+        first.recipe
+    );
+    o.push_str("| run | net | trained on | seed | width weight | weight average | epochs, kept | development, image-wise |");
+    for l in &labels {
+        write!(o, " object-wise, `{}` labels | 95 % CI | of its misses, right but for the opening |", l.name).unwrap();
+    }
+    writeln!(o, "\n|---|---|---|---|---|---|---|---|{}", "---|---|---|".repeat(labels.len())).unwrap();
+    for (dir, study) in dirs.iter().zip(studies) {
+        let run = dir.file_name().map_or_else(|| dir.display().to_string(), |n| n.to_string_lossy().into_owned());
+        for net in &study.nets {
+            for train in &study.labels {
+                let state = dir.join(format!("train-state-{net}-{}.json", train.name));
+                if !state.exists() {
+                    continue;
+                }
+                let s: crate::training::checkpoint::State = read(&state)?;
+                let f = &s.fingerprint;
+                let seed = f["seed"].as_u64().map_or("—".into(), |v| v.to_string());
+                let width = f["width_weight"].as_f64().unwrap_or(1.0);
+                let ema = f["ema"].as_f64().map_or("none".into(), |d| format!("EMA {d}"));
+                let schedule = f["schedule"]["kind"].as_str().map_or(String::new(), |k| format!(", {k}"));
+                let kept = s.best.map_or("last".into(), |(e, _)| e.to_string());
+                let dev_path = dir.join(format!("eval-dev-{net}-{}.json", train.name));
+                let dev = if dev_path.exists() { read::<Eval>(&dev_path)?.overall.shown().0 } else { "not run".into() };
+                write!(o, "| {run} | `{net}` | `{}` | {seed} | {width} | {ema} | {}{schedule}, {kept} | {dev} |", train.name, s.epochs_done).unwrap();
+                for test in &labels {
+                    let path = dir.join(format!("eval-object-{net}-{}-on-{}.json", train.name, test.name));
+                    if path.exists() {
+                        let e: Misses = read(&path)?;
+                        let (rate, ci) = read::<Eval>(&path)?.overall.shown();
+                        let width_only = if e.misses.iter().all(|m| m.width_only.is_some()) {
+                            format!("{} of {}", e.misses.iter().filter(|m| m.width_only == Some(true)).count(), e.misses.len())
+                        } else {
+                            "not recorded".into()
+                        };
+                        write!(o, " {rate} | {ci} | {width_only} |").unwrap();
+                    } else {
+                        o.push_str(" not run | — | — |");
+                    }
+                }
+                o.push('\n');
+            }
+        }
+    }
+    Ok(o)
+}
+
+/// The misses of a `sim eval --json` file, as far as the runs table reads them (files written
+/// before `width_only` existed lack it).
+#[derive(Deserialize)]
+struct Misses {
+    misses: Vec<MissFlags>,
+}
+
+#[derive(Deserialize)]
+struct MissFlags {
+    width_only: Option<bool>,
 }

@@ -100,6 +100,18 @@ pub fn block(paths: &[PathBuf]) -> Result<String, String> {
             return Ok(o);
         }
     }
+    if paths.len() > 1 {
+        let studies: Vec<Option<super::label_study::LabelStudy>> =
+            paths.iter().map(|p| super::label_study::LabelStudy::of(p)).collect::<Result<_, _>>()?;
+        if studies.iter().all(Option::is_some) {
+            let dirs: Vec<&Path> = paths.iter().map(PathBuf::as_path).collect();
+            return super::label_study::runs_table(&dirs, &studies.into_iter().flatten().collect::<Vec<_>>());
+        }
+        if studies.iter().any(Option::is_some) {
+            let names: Vec<String> = paths.iter().map(|p| p.display().to_string()).collect();
+            return Err(format!("{}: a table of several label-study runs takes only label-study directories", names.join(", ")));
+        }
+    }
     let mut files = Vec::new();
     for p in paths {
         if p.is_dir() {

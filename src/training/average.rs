@@ -47,7 +47,7 @@ impl WeightAverage {
     /// `model` (without autodiff) with its float parameters replaced by the average. Anything
     /// else it holds (BatchNorm's running statistics) stays `model`'s own.
     pub fn apply(&self, model: &AnyNet) -> AnyNet {
-        let mut mapper = Replace { values: self.values.iter(), };
+        let mut mapper = Replace { values: self.values.iter() };
         model.valid().map(&mut mapper)
     }
 }

@@ -11,11 +11,11 @@ use rand::seq::SliceRandom;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
+use super::average::WeightAverage;
 use super::batch::{make_batch, sample_seed};
 use super::checkpoint::{Checkpoint, EpochLog, State};
 use super::eval::evaluate;
 use super::objective::{objective, Penalties};
-use super::average::WeightAverage;
 use super::schedule::LrSchedule;
 use super::TrainError;
 use crate::dataset::augment::AugmentConfig;

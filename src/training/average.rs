@@ -1,7 +1,9 @@
 //! An exponential moving average of a net's weights over the training steps (`sim train --ema`).
 //! The validation accuracy of a net trained here swings by tens of points from one epoch to the
 //! next, so the epoch that happens to validate best is a noisy pick; the average of the recent
-//! steps' weights moves slowly and is what gets validated and kept.
+//! steps' weights moves slowly and is what gets validated and kept. Measured in the label study
+//! (README, session 30), it lagged a net still improving at a constant rate and scored lower than
+//! the best epoch's own weights, so it is an option, not the default.
 use burn::module::{Module, ModuleMapper, ModuleVisitor, Param};
 use burn::tensor::Tensor;
 

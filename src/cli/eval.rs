@@ -6,16 +6,22 @@ use clap::Args;
 use super::CliResult;
 use crate::dataset::loader::Dataset;
 use crate::dataset::split::{select, SplitKind};
-use crate::training::eval::evaluate;
+use crate::nets::views::Views;
+use crate::training::eval::evaluate_averaged;
 
 #[derive(Args, Debug)]
 pub struct EvalArgs {
     /// Net architecture of the weights (see `sim nets`).
     #[arg(long)]
     pub net: String,
-    /// Weights to score (a graspsim .bpk file).
-    #[arg(long)]
-    pub weights: PathBuf,
+    /// Weights to score (a graspsim .bpk file); repeat to score several runs' weights of the same
+    /// net together, their maps averaged (an ensemble).
+    #[arg(long, required = true)]
+    pub weights: Vec<PathBuf>,
+    /// Test-time augmentation: average each image's maps over its flips (4 views) or over all 8
+    /// symmetries of the square (dihedral), each view's maps brought back to the image's frame.
+    #[arg(long, value_enum, default_value_t = Views::One)]
+    pub views: Views,
     /// Dataset directory (Cornell or Jacquard layout).
     #[arg(long)]
     pub data: PathBuf,
@@ -34,17 +40,22 @@ pub struct EvalArgs {
 pub fn run(a: &EvalArgs) -> CliResult {
     let backend: crate::nets::Backend = a.backend.parse().map_err(|e: crate::nets::NetError| e.to_string())?;
     let device = backend.device()?;
-    let net = crate::nets::weights::load(&a.net, &a.weights, &device)?;
+    // Their weights are fixed here: what each net's layers derive from them is made once and
+    // kept, per net (`nets::frozen`).
+    let nets = a.weights.iter().map(|w| crate::nets::weights::load(&a.net, w, &device).map(|n| n.freeze())).collect::<Result<Vec<_>, _>>()?;
+    let input = nets[0].input;
+    if let Some((w, other)) = a.weights.iter().zip(&nets).find(|(_, n)| n.input != input) {
+        return Err(format!("{}: takes {:?} input, {} takes {:?}; an ensemble's weights must take the same", w.display(), other.input, a.weights[0].display(), input).into());
+    }
     let data = Dataset::load(&a.data)?;
-    data.check_colour(net.input)?;
+    data.check_colour(input)?;
     let test = select(&data, a.split, true)?;
     if test.is_empty() {
         return Err(format!("{}: no test images in the {:?} split", a.data.display(), a.split).into());
     }
     let pb = super::progress::bar(test.len(), "eval");
-    // Its weights are fixed here: what its layers derive from them is made once (`nets::frozen`).
-    let frozen = std::sync::Arc::new(crate::nets::frozen::Frozen::default());
-    let report = frozen.run(|| evaluate(&net.model, net.input, &device, &data, &test, &|n| pb.set_position(n as u64)));
+    let forward = |k: usize, x| nets[k].forward(x);
+    let report = evaluate_averaged(nets.len(), &forward, a.views, input, &device, &data, &test, &|n| pb.set_position(n as u64));
     pb.finish_and_clear();
     if a.json {
         println!("{}", serde_json::to_string(&report)?);

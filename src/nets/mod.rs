@@ -21,6 +21,7 @@ pub mod ops;
 mod pool;
 pub mod registry;
 pub mod regressor;
+pub mod views;
 pub mod winograd;
 
 pub use backend::Backend;

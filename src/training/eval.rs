@@ -12,6 +12,7 @@ use crate::grasp::maps::{find_grasps, PeakParams};
 use crate::nets::postprocess::postprocess;
 use crate::nets::input::{assemble, rgb_planes, Input};
 use crate::nets::registry::AnyNet;
+use crate::nets::views::{averaged_maps, Views};
 
 /// GG-CNN's evaluation takes the single best peak (min distance 20 px, threshold 0.2).
 pub fn eval_peaks() -> PeakParams {
@@ -35,6 +36,10 @@ impl Score {
 
 #[derive(Clone, Debug, Default, Serialize)]
 pub struct EvalReport {
+    /// The views of each image whose maps were averaged (`nets::views`).
+    pub views: Views,
+    /// How many nets' maps were averaged (1: a single net).
+    pub nets: usize,
     pub overall: Score,
     /// By the type of the tool the prediction was nearest to.
     pub per_kind: BTreeMap<String, Score>,
@@ -124,19 +129,38 @@ pub fn judge(raw: &[f32], truth: &[GraspRect]) -> Verdict {
 /// Scores `net` (in inference mode, taking `input`) on the images `indices` of `data` that have
 /// rectangles; the images must carry colour when `input` uses it (`Dataset::check_colour`).
 pub fn evaluate(net: &AnyNet, input: Input, device: &Device, data: &Dataset, indices: &[usize], progress: &dyn Fn(usize)) -> EvalReport {
-    let mut report = EvalReport::default();
+    evaluate_averaged(1, &|_, x| net.forward(x), Views::One, input, device, data, indices, progress)
+}
+
+/// As [`evaluate`], each image's maps averaged over `views` of it and over `nets` nets (of the
+/// same input; `forward(k, x)` runs the k-th), as `nets::views::averaged_maps` does.
+#[allow(clippy::too_many_arguments)]
+pub fn evaluate_averaged(
+    nets: usize,
+    forward: &dyn Fn(usize, Tensor<4>) -> Tensor<4>,
+    views: Views,
+    input: Input,
+    device: &Device,
+    data: &Dataset,
+    indices: &[usize],
+    progress: &dyn Fn(usize),
+) -> EvalReport {
+    let mut report = EvalReport { views, nets, ..Default::default() };
     let usable: Vec<usize> = indices.iter().copied().filter(|&i| !data.samples[i].rects.is_empty()).collect();
-    const BATCH: usize = 4;
+    // Four images per forward pass, or one image's views.
+    let images = (4 / views.count()).max(1);
     let n = SIDE * SIDE;
-    for (done, chunk) in usable.chunks(BATCH).enumerate() {
+    for (done, chunk) in usable.chunks(images).enumerate() {
         let mut x = Vec::with_capacity(chunk.len() * input.channels() * n);
         for &i in chunk {
             let s = &data.samples[i];
             let colour = if input.uses_rgb() { rgb_planes(s.rgb.as_deref().expect("colour checked at load"), SIDE) } else { Vec::new() };
             x.extend(assemble(input, &s.depth, &colour, SIDE));
         }
-        let x = Tensor::<4>::from_data(TensorData::new(x, [chunk.len(), input.channels(), SIDE, SIDE]), device);
-        let y: Vec<f32> = net.forward(x).into_data().try_into_vec::<f32>().expect("f32 output");
+        let y = averaged_maps(&x, chunk.len(), input.channels(), SIDE, views, nets, |net, batch, k| {
+            let x = Tensor::<4>::from_data(TensorData::new(batch, [k, input.channels(), SIDE, SIDE]), device);
+            forward(net, x).into_data().try_into_vec::<f32>().expect("f32 output")
+        });
         for (k, &i) in chunk.iter().enumerate() {
             let s = &data.samples[i];
             let verdict = judge(&y[k * 4 * n..(k + 1) * 4 * n], &s.rects);
@@ -153,7 +177,7 @@ pub fn evaluate(net: &AnyNet, input: Input, device: &Device, data: &Dataset, ind
                 report.misses.push(Miss { image: s.id.clone(), kind, verdict });
             }
         }
-        progress((done * BATCH + chunk.len()).min(usable.len()));
+        progress((done * images + chunk.len()).min(usable.len()));
     }
     report
 }

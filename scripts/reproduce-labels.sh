@@ -24,6 +24,9 @@
 #   EMA=                 validate and keep a moving average of the weights with this decay per
 #                        step (`sim train --ema`, e.g. 0.999); empty: the last step's weights
 #   NETS="hggcnn-s ggcnn"
+#   VIEWS="one dihedral" the test-time views each score is taken with (`sim eval --views`): one,
+#                        and each image's maps averaged over the square's 8 symmetries; a score
+#                        with views V other than one goes to eval-…-V.json
 #   TRIALS=200           closed-loop single unseen tools per net and labelling (benchmark seeds 510000…)
 #   PILES=0              closed-loop clutter-6 unseen piles per net and labelling (seeds 530000…)
 #   JOBS=2
@@ -48,6 +51,7 @@ NETS=${NETS:-hggcnn-s ggcnn}
 TRIALS=${TRIALS:-200}
 PILES=${PILES:-0}
 JOBS=${JOBS:-2}
+VIEWS=${VIEWS:-one dihedral}
 LABELS=${LABELS:-oracle verified}
 mkdir -p "$OUT"
 
@@ -86,13 +90,17 @@ for net in $NETS; do
     "$SIM" train --net "$net" "${sets[@]}" --batch "$BATCH" --seed "$SEED" --max-val 100 \
       --epochs "$EPOCHS" --lr-schedule "$SCHEDULE" ${EMA:+--ema "$EMA"} --width-weight "$WIDTH_WEIGHT" ${STEPS:+--steps-per-epoch "$STEPS"} --crop "$CROP" --out "$w" 2>&1 | tee -a "$OUT/train-$net-$train.log"
     cp "$w.ckpt/state.json" "$OUT/train-state-$net-$train.json"
-    # Development score, for choosing settings without touching the test set: the training set's
-    # own held-out images (image-wise, seen tools).
-    "$SIM" eval --net "$net" --weights "$w" --data "$DATA/$train/single-seen" --split image --json > "$OUT/eval-dev-$net-$train.json"
-    for test in oracle verified; do
-      [ -f "$DATA/$test/single-unseen/index.json" ] || continue
-      "$SIM" eval --net "$net" --weights "$w" --data "$DATA/$test/single-unseen" --split object --json \
-        > "$OUT/eval-object-$net-$train-on-$test.json"
+    for views in $VIEWS; do
+      tail=""; [ "$views" != one ] && tail="-$views"
+      # Development score, for choosing settings without touching the test set: the training
+      # set's own held-out images (image-wise, seen tools).
+      "$SIM" eval --net "$net" --weights "$w" --views "$views" --data "$DATA/$train/single-seen" --split image --json \
+        > "$OUT/eval-dev-$net-$train$tail.json"
+      for test in oracle verified; do
+        [ -f "$DATA/$test/single-unseen/index.json" ] || continue
+        "$SIM" eval --net "$net" --weights "$w" --views "$views" --data "$DATA/$test/single-unseen" --split object --json \
+          > "$OUT/eval-object-$net-$train-on-$test$tail.json"
+      done
     done
     trials "$net" "$train"
   done

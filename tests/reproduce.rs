@@ -244,7 +244,11 @@ fn reproduce_labels_trains_on_both_labellings_of_the_same_images_and_renders_the
     // Several runs of the study: a row per run and net, with the settings its checkpoint recorded.
     let runs = graspsim::benchmark::tables::block(&[out.clone(), out.clone()]).unwrap();
     let row = "| out | `ggcnn` | `verified` | 1 | 4 | EMA 0.9 | 1, 1 | ";
-    assert_eq!(runs.matches(row).count(), 2, "no row {row:?} per run:\n{runs}");
+    assert_eq!(runs.matches(&format!("{row}1 | ")).count(), 2, "no row {row:?} per run:\n{runs}");
+    assert_eq!(runs.matches(&format!("{row}8 (dihedral) | ")).count(), 2, "no row of the 8 views' scores per run:\n{runs}");
+    assert!(!runs.contains("4 (flips)"), "a row of views the run was not scored with:\n{runs}");
+    let tta: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("eval-object-ggcnn-verified-on-verified-dihedral.json")).unwrap()).unwrap();
+    assert_eq!((tta["views"].as_str(), tta["nets"].as_u64()), (Some("dihedral"), Some(1)), "{tta}");
     assert!(runs.contains("| development, image-wise |") && runs.contains("right but for the opening"), "{runs}");
     let e = graspsim::benchmark::tables::block(&[out.clone(), root.join("data")]).err().expect("a directory that is no run");
     assert!(e.contains("label-study directories"), "{e}");

@@ -91,7 +91,8 @@ pub fn table(dir: &Path, study: &LabelStudy) -> Result<String, String> {
 /// recorded them (seed, width weight, weight average, schedule), the epoch it kept, its
 /// development score (`eval-dev-NET-TRAIN.json`: image-wise, the training set's held-out images)
 /// and its object-wise scores on each labelling of the test set, with how many of its misses on
-/// those were right but for the opening.
+/// those were right but for the opening; a further row per run for each set of test-time views
+/// it was also scored with (`eval-…-dihedral.json`, `sim eval --views dihedral`).
 pub fn runs_table(dirs: &[&Path], studies: &[LabelStudy]) -> Result<String, String> {
     let first = &studies[0];
     let mut labels: Vec<&Labels> = Vec::new();
@@ -107,11 +108,11 @@ pub fn runs_table(dirs: &[&Path], studies: &[LabelStudy]) -> Result<String, Stri
         names.join(", "),
         first.recipe
     );
-    o.push_str("| run | net | trained on | seed | width weight | weight average | epochs, kept | development, image-wise |");
+    o.push_str("| run | net | trained on | seed | width weight | weight average | epochs, kept | test-time views | development, image-wise |");
     for l in &labels {
         write!(o, " object-wise, `{}` labels | 95 % CI | of its misses, right but for the opening |", l.name).unwrap();
     }
-    writeln!(o, "\n|---|---|---|---|---|---|---|---|{}", "---|---|---|".repeat(labels.len())).unwrap();
+    writeln!(o, "\n|---|---|---|---|---|---|---|---|---|{}", "---|---|---|".repeat(labels.len())).unwrap();
     for (dir, study) in dirs.iter().zip(studies) {
         let run = dir.file_name().map_or_else(|| dir.display().to_string(), |n| n.to_string_lossy().into_owned());
         for net in &study.nets {
@@ -127,12 +128,17 @@ pub fn runs_table(dirs: &[&Path], studies: &[LabelStudy]) -> Result<String, Stri
                 let ema = f["ema"].as_f64().map_or("none".into(), |d| format!("EMA {d}"));
                 let schedule = f["schedule"]["kind"].as_str().map_or(String::new(), |k| format!(", {k}"));
                 let kept = s.best.map_or("last".into(), |(e, _)| e.to_string());
-                let dev_path = dir.join(format!("eval-dev-{net}-{}.json", train.name));
-                let dev = if dev_path.exists() { read::<Eval>(&dev_path)?.overall.shown().0 } else { "not run".into() };
-                write!(o, "| {run} | `{net}` | `{}` | {seed} | {width} | {ema} | {}{schedule}, {kept} | {dev} |", train.name, s.epochs_done).unwrap();
-                for test in &labels {
-                    let path = dir.join(format!("eval-object-{net}-{}-on-{}.json", train.name, test.name));
-                    if path.exists() {
+                for (views, tail) in VIEWS {
+                    let dev_path = dir.join(format!("eval-dev-{net}-{}{tail}.json", train.name));
+                    let test_path = |test: &Labels| dir.join(format!("eval-object-{net}-{}-on-{}{tail}.json", train.name, test.name));
+                    if !tail.is_empty() && !dev_path.exists() && !labels.iter().any(|&t| test_path(t).exists()) {
+                        continue;
+                    }
+                    let dev = if dev_path.exists() { read::<Eval>(&dev_path)?.overall.shown().0 } else { "not run".into() };
+                    write!(o, "| {run} | `{net}` | `{}` | {seed} | {width} | {ema} | {}{schedule}, {kept} | {views} | {dev} |", train.name, s.epochs_done).unwrap();
+                    for test in &labels {
+                        let path = test_path(test);
+                        if path.exists() {
                         let e: Misses = read(&path)?;
                         let (rate, ci) = read::<Eval>(&path)?.overall.shown();
                         let width_only = if e.misses.iter().all(|m| m.width_only.is_some()) {
@@ -141,16 +147,21 @@ pub fn runs_table(dirs: &[&Path], studies: &[LabelStudy]) -> Result<String, Stri
                             "not recorded".into()
                         };
                         write!(o, " {rate} | {ci} | {width_only} |").unwrap();
-                    } else {
-                        o.push_str(" not run | — | — |");
+                        } else {
+                            o.push_str(" not run | — | — |");
+                        }
                     }
+                    o.push('\n');
                 }
-                o.push('\n');
             }
         }
     }
     Ok(o)
 }
+
+/// The test-time views a runs table shows (`sim eval --views`) and its files' name endings; a
+/// row for views other than one only where a score with them exists.
+const VIEWS: [(&str, &str); 3] = [("1", ""), ("4 (flips)", "-flips"), ("8 (dihedral)", "-dihedral")];
 
 /// The misses of a `sim eval --json` file, as far as the runs table reads them (files written
 /// before `width_only` existed lack it).

@@ -294,3 +294,20 @@ fn jacquard_layout_loads_resized_with_its_grasps() {
     let e = Dataset::load(&root).unwrap_err().to_string();
     assert!(e.contains("0_1a2b_grasps.txt:1") && e.contains("'abc'"), "{e}");
 }
+
+/// The d435's minimum range (0.195 m) lies above the lowest extra view (0.18 m): such a view
+/// was a blank image with labels. Scene 2,000,041's second view was drawn at that height.
+#[test]
+fn every_view_is_in_the_sensors_range() {
+    let out = tmp("in-range");
+    let sensor = graspsim::sensor::SensorSpec::resolve("d435").unwrap();
+    let lowest = sensor.min_range_m + graspsim::dataset::generate::RANGE_CLEARANCE;
+    let spec = GenSpec { scene: "single".into(), count: 2, seed: 2_000_041, split: Split::Unseen, objects: None, rgb: false, views: 2, check_every: 0, sensor, randomise: false, verify: None, layout: graspsim::dataset::loader::Layout::Cornell };
+    let index = generate(&spec, &out, &|_| {}).unwrap();
+    assert_eq!(index.images.len(), 2);
+    assert!((index.images[1].camera_height - lowest).abs() < 2e-3, "the low draw is raised to {lowest} m: {}", index.images[1].camera_height);
+    for s in &Dataset::load(&out).unwrap().samples {
+        let valid = s.depth.iter().filter(|&&z| z > 0.0).count();
+        assert!(valid > s.depth.len() / 2, "{}: {valid} of {} pixels have depth", s.id, s.depth.len());
+    }
+}

@@ -33,6 +33,8 @@ pub struct BatchConfig {
     pub move_object: bool,
     pub placement: crate::grasp::placement::Placement,
     pub hand_eye: crate::trial::hand_eye::HandEye,
+    /// The networks' test-time views.
+    pub views: crate::nets::views::Views,
     pub sensor: crate::sensor::cli::SensorArgs,
     pub height: crate::grasp::colour_seg::HeightSource,
     pub randomise: bool,
@@ -66,6 +68,7 @@ impl BatchConfig {
             move_object: false,
             placement: Default::default(),
             hand_eye: Default::default(),
+            views: Default::default(),
             sensor: Default::default(),
             height: Default::default(),
             randomise: false,
@@ -114,7 +117,7 @@ pub fn plan(cfg: &BatchConfig) -> Result<(Sweep, Vec<Weights>), String> {
     crate::scenes::layout(&cfg.scene, cfg.seed, &opts).map_err(|e| e.to_string())?;
     for (g, w) in cfg.grasp.iter().zip(&weights) {
         if let Weights::File(p) = w {
-            crate::trial::request::make_source(g, Some(p), "cpu")?;
+            crate::trial::request::make_source(g, Some(p), "cpu", cfg.views)?;
         }
     }
     let sweep = Sweep {
@@ -134,6 +137,7 @@ pub fn plan(cfg: &BatchConfig) -> Result<(Sweep, Vec<Weights>), String> {
         height: cfg.height,
         randomise: cfg.randomise,
         robot: cfg.robot.name().to_string(),
+        views: cfg.views,
     };
     Ok((sweep, weights))
 }
@@ -234,7 +238,7 @@ fn run_one(sweep: &Sweep, weights: &[Weights], t: &TrialId, cfg: &BatchConfig) -
     args.src.split = Some(sweep.split);
     args.src.objects = sweep.objects;
     args.weights = w.path().map(|p| p.to_path_buf());
-    args.options = TrialOptions { open_loop: sweep.open_loop, move_object: sweep.move_object, placement: sweep.placement, hand_eye: sweep.hand_eye };
+    args.options = TrialOptions { open_loop: sweep.open_loop, move_object: sweep.move_object, placement: sweep.placement, hand_eye: sweep.hand_eye, views: sweep.views };
     args.sensing.sensor = sweep.sensor_arg();
     args.height = sweep.height;
     args.src.randomise = sweep.randomise;
@@ -278,5 +282,6 @@ fn failed_result(sweep: &Sweep, net: &str, seed: u64) -> TrialResult {
         stopped: None,
         buffers: Default::default(),
         robot: (!sweep.is_ur5()).then(|| sweep.robot.clone()),
+        views: sweep.views,
     }
 }

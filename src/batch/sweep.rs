@@ -53,6 +53,9 @@ pub struct Sweep {
     /// The arm (`--robot`; absent: the UR5).
     #[serde(default = "ur5", skip_serializing_if = "is_ur5")]
     pub robot: String,
+    /// The networks' test-time views (`--views`; absent: one).
+    #[serde(default, skip_serializing_if = "crate::nets::views::Views::is_one")]
+    pub views: crate::nets::views::Views,
 }
 
 fn ur5() -> String {

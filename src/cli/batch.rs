@@ -105,6 +105,7 @@ impl BatchArgs {
             move_object: self.options.move_object,
             placement: self.options.placement,
             hand_eye: self.options.hand_eye,
+            views: self.options.views,
             sensor: self.conditions.sensing.clone(),
             height: self.conditions.height,
             randomise: self.conditions.randomise,

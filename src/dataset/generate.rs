@@ -46,6 +46,17 @@ pub const RECT_SPACING: f32 = 4.0;
 pub const MIN_QUALITY: f32 = 0.1;
 /// Camera heights above the table of the extra views, metres.
 pub const VIEW_HEIGHTS: (f64, f64) = (0.18, 0.46);
+/// How far above its minimum range the sensor must be held over the table: a tool's top (the
+/// tallest stands about 2 cm) must still be in range.
+pub const RANGE_CLEARANCE: f64 = 0.03;
+
+/// The height an extra view drawn at `drawn` is taken from: no lower than the sensor's minimum
+/// range plus [`RANGE_CLEARANCE`]. Below it a d435's image of the table is blank (its minimum
+/// range, 0.195 m, lies above the lowest view), yet the view was labelled. The draw is raised,
+/// not redrawn, so every view that was in range stays the same image.
+pub fn view_height(drawn: f64, sensor: &SensorSpec) -> f64 {
+    drawn.max(sensor.min_range_m + RANGE_CLEARANCE)
+}
 
 #[derive(Clone, Debug)]
 pub struct GenSpec {
@@ -65,6 +76,20 @@ pub struct GenSpec {
     pub verify: Option<VerifyConfig>,
     /// The layout the samples are written in (Cornell's or Jacquard's).
     pub layout: Layout,
+}
+
+#[cfg(test)]
+mod view_height_tests {
+    use super::{view_height, RANGE_CLEARANCE};
+    use crate::sensor::SensorSpec;
+
+    #[test]
+    fn views_below_the_sensors_range_are_raised_and_the_rest_kept() {
+        let d435 = SensorSpec::resolve("d435").unwrap();
+        assert_eq!(view_height(0.30, &d435), 0.30);
+        assert!((view_height(0.18, &d435) - (d435.min_range_m + RANGE_CLEARANCE)).abs() < 1e-12);
+        assert_eq!(view_height(0.18, &SensorSpec::resolve("ideal").unwrap()), 0.18);
+    }
 }
 
 /// One rendered, labelled view.
@@ -202,7 +227,7 @@ fn scene_views(spec: &GenSpec, k: usize) -> Result<(Vec<View>, VerifyStats), Sce
     let mut home_best: Option<(crate::grasp::world_grasp::WorldGrasp, usize)> = None;
     let mut stats = VerifyStats::default();
     for v in 0..spec.views {
-        if v > 0 && !place_camera(&mut world, &mut rng) {
+        if v > 0 && !place_camera(&mut world, &mut rng, &spec.sensor) {
             continue;
         }
         world.data.forward().map_err(sim_err)?;
@@ -286,7 +311,7 @@ fn best_label(s: &Sample) -> Option<GraspCandidate> {
 
 /// Moves the arm (kinematically) so the wrist camera looks down from a random height over a
 /// tool, at a random yaw. False when inverse kinematics finds no pose.
-fn place_camera(world: &mut World, rng: &mut ChaCha8Rng) -> bool {
+fn place_camera(world: &mut World, rng: &mut ChaCha8Rng, sensor: &SensorSpec) -> bool {
     let robot = world.robot.clone();
     world.data.kinematics();
     let cam = world.model.id(crate::mujoco::ObjKind::Camera, WRIST_CAMERA).expect("robot has a wrist camera");
@@ -297,7 +322,7 @@ fn place_camera(world: &mut World, rng: &mut ChaCha8Rng) -> bool {
             0 => Point3::new(crate::robot::WORK_CENTER[0], crate::robot::WORK_CENTER[1], 0.0),
             n => world.object_com(on_table[rng.gen_range(0..n)]),
         };
-        let h = rng.gen_range(VIEW_HEIGHTS.0..VIEW_HEIGHTS.1);
+        let h = view_height(rng.gen_range(VIEW_HEIGHTS.0..VIEW_HEIGHTS.1), sensor);
         let target = Point3::new(centre.x + rng.gen_range(-0.06..0.06), centre.y + rng.gen_range(-0.06..0.06), h - cam_above_tcp);
         let yaw = rng.gen_range(-std::f64::consts::PI..std::f64::consts::PI);
         let seed_q = robot.arm_q(&world.data);

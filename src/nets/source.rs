@@ -7,6 +7,7 @@ use burn::tensor::{Device, Tensor, TensorData};
 use super::postprocess::{find_grasps, postprocess, GraspCandidate, GraspMaps, PeakParams};
 use super::input::{assemble, rgb_planes};
 use super::registry::{self, Net, INPUT_SIZE};
+use super::views::{averaged_maps, Views};
 use super::{weights, Backend, NetError};
 use crate::grasp::source::GraspSource;
 use crate::robot::camera::Frame;
@@ -15,6 +16,8 @@ pub struct NetGraspSource {
     pub net: Net,
     pub device: Device,
     pub peaks: PeakParams,
+    /// Test-time views each frame's maps are averaged over (`nets::views`).
+    pub views: Views,
 }
 
 impl NetGraspSource {
@@ -28,7 +31,7 @@ impl NetGraspSource {
         };
         // A grasp source never trains its net.
         let net = net.freeze();
-        Ok(Self { net, device, peaks: PeakParams::default() })
+        Ok(Self { net, device, peaks: PeakParams::default(), views: Views::One })
     }
 
     /// Raw network output `[4, 300, 300]` (row-major) for a 300×300 depth image in metres.
@@ -51,9 +54,15 @@ impl NetGraspSource {
             None => return Err(NetError::NoColour { net: self.net.name.clone(), input }),
         };
         let x = assemble(input, depth, &colour, s);
-        let x = Tensor::<4>::from_data(TensorData::new(x, [1, input.channels(), s, s]), &self.device);
-        let y = self.net.forward(x);
-        y.into_data().try_into_vec::<f32>().map_err(|e| NetError::Readback(format!("{e:?}")))
+        let mut readback = Ok(());
+        let y = averaged_maps(&x, 1, input.channels(), s, self.views, 1, |_, batch, k| {
+            let x = Tensor::<4>::from_data(TensorData::new(batch, [k, input.channels(), s, s]), &self.device);
+            self.net.forward(x).into_data().try_into_vec::<f32>().unwrap_or_else(|e| {
+                readback = Err(NetError::Readback(format!("{e:?}")));
+                vec![0.0; k * 4 * s * s]
+            })
+        });
+        readback.map(|()| y)
     }
 
     pub fn predict(&mut self, depth: &[f32]) -> Result<GraspMaps, NetError> {

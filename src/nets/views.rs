@@ -6,10 +6,10 @@
 //! (`dataset::rect`: the closing axis is (−sin φ, cos φ) in (row, col)), a row or column flip
 //! mirrors φ to −φ, which negates sin 2φ, and a transposition mirrors it about the diagonal,
 //! φ to ±90° − φ, which negates cos 2φ. Quality and width do not change.
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// Which views of each image a prediction averages.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, clap::ValueEnum)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
 #[serde(rename_all = "lowercase")]
 pub enum Views {
     /// The image as it is.
@@ -43,8 +43,23 @@ impl Views {
             .collect()
     }
 
+    /// Its name on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            Views::One => "one",
+            Views::Flips => "flips",
+            Views::Dihedral => "dihedral",
+        }
+    }
+
     pub fn count(self) -> usize {
         self.views().len()
+    }
+
+    /// The image as it is (for `skip_serializing_if`: results without test-time views read as
+    /// before).
+    pub fn is_one(&self) -> bool {
+        *self == Views::One
     }
 }
 

@@ -64,6 +64,9 @@ pub struct Verdict {
     /// Wrong only in its opening: with the length (and GG-CNN's breadth, half of it) of a
     /// ground-truth rectangle it would match that rectangle.
     pub width_only: bool,
+    /// The highest (blurred) quality anywhere in the image, border included: below the
+    /// threshold when there was no grasp for that reason.
+    pub best_quality: f32,
 }
 
 /// Why a prediction missed.
@@ -105,8 +108,9 @@ pub struct Miss {
 /// Judges the best grasp of the raw output `[4, side, side]` against `truth`.
 pub fn judge(raw: &[f32], truth: &[GraspRect]) -> Verdict {
     let maps = postprocess(raw, SIDE);
+    let best_quality = maps.quality.iter().copied().fold(f32::NEG_INFINITY, f32::max);
     let Some(g) = find_grasps(&maps, &eval_peaks()).into_iter().next() else {
-        return Verdict { correct: false, predicted: None, nearest: None, nearest_px: f32::NAN, nearest_deg: f32::NAN, best_iou: 0.0, best_iou_in_angle: 0.0, width_only: false };
+        return Verdict { correct: false, predicted: None, nearest: None, nearest_px: f32::NAN, nearest_deg: f32::NAN, best_iou: 0.0, best_iou_in_angle: 0.0, width_only: false, best_quality };
     };
     let pred = GraspRect::from_candidate(&g);
     let correct = truth.iter().any(|t| pred.matches(t));
@@ -123,7 +127,7 @@ pub fn judge(raw: &[f32], truth: &[GraspRect]) -> Verdict {
     }
     let (nearest_px, nearest_deg) =
         nearest.map_or((f32::NAN, f32::NAN), |i| (dist(&truth[i]), angle_diff(pred.angle, truth[i].angle).to_degrees()));
-    Verdict { correct, predicted: Some(pred), nearest, nearest_px, nearest_deg, best_iou, best_iou_in_angle, width_only }
+    Verdict { correct, predicted: Some(pred), nearest, nearest_px, nearest_deg, best_iou, best_iou_in_angle, width_only, best_quality }
 }
 
 /// Scores `net` (in inference mode, taking `input`) on the images `indices` of `data` that have

@@ -126,4 +126,7 @@ pub struct TrialResult {
     /// The arm, when it is not the UR5.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub robot: Option<String>,
+    /// A network's test-time views (absent: one, the frame as it is).
+    #[serde(skip_serializing_if = "crate::nets::views::Views::is_one")]
+    pub views: crate::nets::views::Views,
 }

@@ -11,6 +11,7 @@ use crate::grasp::oracle::Oracle;
 use crate::grasp::placement::Placement;
 use super::hand_eye::HandEye;
 use crate::grasp::source::Source;
+use crate::nets::views::Views;
 
 /// How each attempt of a trial runs (shared by `sim run` and `sim batch`).
 #[derive(Args, Debug, Clone, Copy, Default)]
@@ -32,6 +33,10 @@ pub struct TrialOptions {
     /// the calibrated mounting and the depth's height).
     #[arg(long, value_enum, default_value_t = HandEye::SelfCorrect)]
     pub hand_eye: HandEye,
+    /// A network's test-time views: each frame's maps averaged over the frame's flips (4 views)
+    /// or all 8 symmetries of the square (dihedral), at that many forward passes per frame.
+    #[arg(long, value_enum, default_value_t = Views::One)]
+    pub views: Views,
 }
 
 #[derive(Args, Debug)]
@@ -85,7 +90,10 @@ pub struct RunArgs {
 }
 
 /// The grasp source `--grasp` names: the oracle or a network.
-pub fn make_source(name: &str, weights: Option<&std::path::Path>, backend: &str) -> Result<Source, String> {
+pub fn make_source(name: &str, weights: Option<&std::path::Path>, backend: &str, views: Views) -> Result<Source, String> {
+    if !views.is_one() && (name == "oracle" || name == crate::grasp::source::VERIFIED_ORACLE || crate::nets::onnx::file_of(name).is_some()) {
+        return Err(format!("--views {}: test-time views average a graspsim network's maps; --grasp {name} is not one", views.name()));
+    }
     if name == "oracle" {
         return Ok(Source::Oracle(Oracle));
     }
@@ -103,7 +111,8 @@ pub fn make_source(name: &str, weights: Option<&std::path::Path>, backend: &str)
         return Err(format!("unknown --grasp '{name}' (known: oracle, oracle-verified, {}, or onnx:FILE.onnx)", nets.join(", ")));
     }
     let backend: crate::nets::Backend = backend.parse().map_err(|e: crate::nets::NetError| e.to_string())?;
-    let source = crate::nets::NetGraspSource::new(name, weights, backend).map_err(|e| e.to_string())?;
+    let mut source = crate::nets::NetGraspSource::new(name, weights, backend).map_err(|e| e.to_string())?;
+    source.views = views;
     Ok(Source::Perception(Box::new(source)))
 }
 
@@ -112,7 +121,7 @@ pub fn trial(args: &RunArgs) -> Result<TrialResult, Box<dyn std::error::Error>> 
     if !(args.wall_limit > 0.0) {
         return Err(format!("--wall-limit {} must be a positive number of seconds", args.wall_limit).into());
     }
-    let mut source = make_source(&args.grasp, args.weights.as_deref(), &args.backend)?;
+    let mut source = make_source(&args.grasp, args.weights.as_deref(), &args.backend, args.options.views)?;
     if let Some(dir) = &args.frames {
         std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
     }
@@ -128,14 +137,15 @@ pub fn trial(args: &RunArgs) -> Result<TrialResult, Box<dyn std::error::Error>> 
         attempt: AttemptConfig { open_loop: args.options.open_loop, move_object: args.options.move_object.then_some(args.src.seed), frames_dir: args.frames.clone(), placement: args.options.placement, sensor, height: args.height, wall_limit_s: args.wall_limit, hand_eye: args.options.hand_eye, workspace: world.workspace(), ..Default::default() },
     };
     let robot = (!args.src.robot.is_ur5()).then(|| args.src.robot.name().to_string());
+    let views = args.options.views;
     let Some(path) = &args.video else {
-        return Ok(TrialResult { robot, ..run_trial(&mut world, &mut source, &spec)? });
+        return Ok(TrialResult { robot, views, ..run_trial(&mut world, &mut source, &spec)? });
     };
     if path.extension().is_none_or(|e| !e.eq_ignore_ascii_case("gif")) {
         return Err(format!("--video {}: videos are animated GIFs; name the file FILE.gif", path.display()).into());
     }
     let (result, recording) = record_trial(&mut world, &mut source, &spec, true)?;
-    let result = TrialResult { robot, ..result };
+    let result = TrialResult { robot, views, ..result };
     let failed = result.attempts.is_empty() || result.cleared < result.objects;
     if let Some(rec) = recording.filter(|_| failed || !args.video_only_failures) {
         match super::video::write_gif(&world.model, &rec, path) {

@@ -110,6 +110,8 @@ fn trial_loop(world: &mut World, source: &mut Source, spec: &TrialSpec, pictures
         caption(pictures, world, format!("cleared {cleared} of {on_table_at_start} in {} attempts", attempts.len()));
     }
     Ok(TrialResult {
+        // The source's views are the request's to record (`trial::request::trial`).
+        views: Default::default(),
         scene: spec.scene.into(),
         seed: spec.seed,
         grasp: source.name().into(),

@@ -234,6 +234,25 @@ fn summary_intervals_match_hand_computed_wilson_intervals() {
     assert_eq!(batch::wilson(0, 0, batch::summary::Z95), (0.0, 1.0));
 }
 
+/// A net's test-time views are a setting of the sweep: recorded in its lines and in each trial,
+/// and a sweep with other views is another experiment (its file refuses the first's lines).
+#[test]
+fn test_time_views_are_recorded_and_keep_sweeps_apart() {
+    let dir = tmp_dir("views");
+    let out = dir.join("v.jsonl");
+    let mut cfg = BatchConfig::new("single", 1, 3, &["ggcnn"], &out);
+    cfg.random_weights = true;
+    cfg.progress = false;
+    cfg.views = graspsim::nets::views::Views::Dihedral;
+    assert_eq!(batch::run_batch(&cfg).unwrap().ran, 1);
+    let line = &results(&out)[0];
+    assert_eq!((line["sweep"]["views"].as_str(), line["views"].as_str()), (Some("dihedral"), Some("dihedral")), "{line}");
+    assert!(line.get("error").is_none() && line["attempts"][0]["control_steps"].as_u64().unwrap() > 0, "{line}");
+    cfg.views = Default::default();
+    let err = batch::run_batch(&cfg).err().expect("a sweep without the views refuses the file");
+    assert!(err.to_string().contains("another sweep"), "{err}");
+}
+
 #[test]
 fn bad_input_is_a_one_line_error() {
     let dir = tmp_dir("bad");
@@ -265,6 +284,8 @@ fn bad_input_is_a_one_line_error() {
     // A net without weights and without --random-weights.
     let err = one_line_error(&with(&["--grasp", "ggcnn", "--weights-dir", "nowhere"]));
     assert!(err.contains("nowhere/ggcnn.bpk") && err.contains("--random-weights"), "{err}");
+    let err = one_line_error(&with(&["--grasp", "ggcnn,oracle", "--random-weights", "--views", "dihedral"]));
+    assert!(err.contains("--views dihedral") && err.contains("--grasp oracle"), "{err}");
     let err = one_line_error(&with(&["--grasp", "oracle", "--scene", "bar"]));
     assert!(err.contains("--scene 'bar'"), "{err}");
     assert!(!dir.join("n.jsonl").exists());

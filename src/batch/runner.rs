@@ -116,6 +116,7 @@ pub fn plan(cfg: &BatchConfig) -> Result<(Sweep, Vec<Weights>), String> {
     let opts = crate::scenes::SceneOptions { objects: cfg.objects, tool: None, split: Some(cfg.split), randomise: cfg.randomise };
     crate::scenes::layout(&cfg.scene, cfg.seed, &opts).map_err(|e| e.to_string())?;
     for (g, w) in cfg.grasp.iter().zip(&weights) {
+        crate::trial::request::check_views(g, cfg.views)?;
         if let Weights::File(p) = w {
             crate::trial::request::make_source(g, Some(p), "cpu", cfg.views)?;
         }

@@ -91,9 +91,7 @@ pub struct RunArgs {
 
 /// The grasp source `--grasp` names: the oracle or a network.
 pub fn make_source(name: &str, weights: Option<&std::path::Path>, backend: &str, views: Views) -> Result<Source, String> {
-    if !views.is_one() && (name == "oracle" || name == crate::grasp::source::VERIFIED_ORACLE || crate::nets::onnx::file_of(name).is_some()) {
-        return Err(format!("--views {}: test-time views average a graspsim network's maps; --grasp {name} is not one", views.name()));
-    }
+    check_views(name, views)?;
     if name == "oracle" {
         return Ok(Source::Oracle(Oracle));
     }
@@ -114,6 +112,15 @@ pub fn make_source(name: &str, weights: Option<&std::path::Path>, backend: &str,
     let mut source = crate::nets::NetGraspSource::new(name, weights, backend).map_err(|e| e.to_string())?;
     source.views = views;
     Ok(Source::Perception(Box::new(source)))
+}
+
+/// Test-time views other than one are for graspsim's networks: the oracles have no maps to
+/// average, and an ONNX net runs as it was exported.
+pub fn check_views(name: &str, views: Views) -> Result<(), String> {
+    if !views.is_one() && (name == "oracle" || name == crate::grasp::source::VERIFIED_ORACLE || crate::nets::onnx::file_of(name).is_some()) {
+        return Err(format!("--views {}: test-time views average a graspsim network's maps; --grasp {name} is not one", views.name()));
+    }
+    Ok(())
 }
 
 /// Run the trial `args` describe and return its result.

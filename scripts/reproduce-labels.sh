@@ -90,21 +90,14 @@ for net in $NETS; do
     "$SIM" train --net "$net" "${sets[@]}" --batch "$BATCH" --seed "$SEED" --max-val 100 \
       --epochs "$EPOCHS" --lr-schedule "$SCHEDULE" ${EMA:+--ema "$EMA"} --width-weight "$WIDTH_WEIGHT" ${STEPS:+--steps-per-epoch "$STEPS"} --crop "$CROP" --out "$w" 2>&1 | tee -a "$OUT/train-$net-$train.log"
     cp "$w.ckpt/state.json" "$OUT/train-state-$net-$train.json"
-    for views in $VIEWS; do
-      tail=""; [ "$views" != one ] && tail="-$views"
-      # Development score, for choosing settings without touching the test set: the training
-      # set's own held-out images (image-wise, seen tools).
-      "$SIM" eval --net "$net" --weights "$w" --views "$views" --data "$DATA/$train/single-seen" --split image --json \
-        > "$OUT/eval-dev-$net-$train$tail.json"
-      for test in oracle verified; do
-        [ -f "$DATA/$test/single-unseen/index.json" ] || continue
-        "$SIM" eval --net "$net" --weights "$w" --views "$views" --data "$DATA/$test/single-unseen" --split object --json \
-          > "$OUT/eval-object-$net-$train-on-$test$tail.json"
-      done
-    done
     trials "$net" "$train"
   done
 done
+
+# Scores: the development images (the training set's own held-out images, image-wise, seen tools:
+# for choosing settings without touching the test set) and the unseen tools' test set against
+# each labelling, with each set of test-time views.
+SIM="$SIM" DATA="$DATA" VIEWS="$VIEWS" DEV=all "$(dirname "$0")/rescore-labels.sh" "$OUT"
 
 # The study's description, with this run's nets and whatever it changed from the default recipe.
 sched=""; [ "$SCHEDULE" != constant ] && sched=", a $SCHEDULE learning-rate schedule"

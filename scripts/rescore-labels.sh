@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# Re-scores runs of issue 19's label study (scripts/reproduce-labels.sh) on the current test
-# sets, without training: each run's weights (where its training log says it wrote them) scored
+# Scores runs of issue 19's label study (scripts/reproduce-labels.sh, which calls this after
+# training) on the current test sets, without training: each run's weights (where its training log says it wrote them) scored
 # object-wise on DATA/LABELS/single-unseen for both labellings, and on the development images,
 # with each set of test-time views. For when the test sets are remade (session 31 remade them
 # without the blank views below the d435's minimum range).

@@ -61,7 +61,13 @@ pub fn run(a: &EvalArgs) -> CliResult {
         println!("{}", serde_json::to_string(&report)?);
         return Ok(());
     }
-    println!("{} on {} ({:?}-wise test split), IoU > 0.25 and angle within 30°:", a.net, a.data.display(), a.split);
+    let averaged = match (a.views.count(), nets.len()) {
+        (1, 1) => String::new(),
+        (v, 1) => format!(", maps averaged over {v} views"),
+        (1, n) => format!(", maps of {n} weights averaged"),
+        (v, n) => format!(", maps of {n} weights averaged over {v} views"),
+    };
+    println!("{} on {} ({:?}-wise test split{averaged}), IoU > 0.25 and angle within 30°:", a.net, a.data.display(), a.split);
     println!("{:<16} {:>7} {:>9}", "tool type", "images", "accuracy");
     for (kind, s) in &report.per_kind {
         println!("{:<16} {:>7} {:>8.2}%", kind, s.images, 100.0 * s.accuracy);

@@ -88,7 +88,7 @@ mod tests {
     use crate::nets::{registry, Input};
 
     fn first_weights(model: &crate::nets::AnyNet) -> Vec<f32> {
-        super::flat_params(model)[0].clone().into_data().to_vec::<f32>().unwrap()
+        super::flat_params(model)[0].clone().into_data().try_to_vec::<f32>().unwrap()
     }
 
     #[test]

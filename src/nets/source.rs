@@ -55,7 +55,7 @@ impl NetGraspSource {
         };
         let x = assemble(input, depth, &colour, s);
         let mut readback = Ok(());
-        let y = averaged_maps(&x, 1, input.channels(), s, self.views, 1, |_, batch, k| {
+        let y = averaged_maps(x, 1, input.channels(), s, self.views, 1, |_, batch, k| {
             let x = Tensor::<4>::from_data(TensorData::new(batch, [k, input.channels(), s, s]), &self.device);
             self.net.forward(x).into_data().try_into_vec::<f32>().unwrap_or_else(|e| {
                 readback = Err(NetError::Readback(format!("{e:?}")));

@@ -113,7 +113,7 @@ impl View {
 /// nets on every view of each image, each output brought back to the image's frame, averaged.
 /// `forward(net, batch, k)` runs net `net` on a batch of `k` images and returns its raw maps.
 pub fn averaged_maps(
-    x: &[f32],
+    x: Vec<f32>,
     n: usize,
     channels: usize,
     side: usize,
@@ -124,7 +124,8 @@ pub fn averaged_maps(
     let (plane, image) = (side * side, channels * side * side);
     let views = views.views();
     if views.len() == 1 && nets == 1 {
-        return forward(0, x.to_vec(), n);
+        // The control step's usual case: the images go to the net as they are, uncopied.
+        return forward(0, x, n);
     }
     let batch: Vec<f32> = x.chunks_exact(image).flat_map(|img| views.iter().flat_map(move |v| v.apply(img, side))).collect();
     let mut sum = vec![0.0f32; n * 4 * plane];
@@ -172,7 +173,7 @@ mod tests {
     }
 
     fn run(x: &[f32], side: usize, views: Views) -> Vec<f32> {
-        averaged_maps(x, 1, 1, side, views, 1, |_, batch, k| {
+        averaged_maps(x.to_vec(), 1, 1, side, views, 1, |_, batch, k| {
             batch.chunks_exact(side * side).take(k).flat_map(|img| gradient_net(img, side)).collect()
         })
     }
@@ -206,7 +207,7 @@ mod tests {
     fn several_nets_are_averaged() {
         let side = 3;
         let x = vec![0.0; side * side];
-        let y = averaged_maps(&x, 1, 1, side, Views::One, 2, |net, _, _| vec![net as f32 * 2.0; 4 * side * side]);
+        let y = averaged_maps(x, 1, 1, side, Views::One, 2, |net, _, _| vec![net as f32 * 2.0; 4 * side * side]);
         assert!(y.iter().all(|&v| (v - 1.0).abs() < 1e-6));
     }
 }

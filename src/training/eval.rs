@@ -161,7 +161,7 @@ pub fn evaluate_averaged(
             let colour = if input.uses_rgb() { rgb_planes(s.rgb.as_deref().expect("colour checked at load"), SIDE) } else { Vec::new() };
             x.extend(assemble(input, &s.depth, &colour, SIDE));
         }
-        let y = averaged_maps(&x, chunk.len(), input.channels(), SIDE, views, nets, |net, batch, k| {
+        let y = averaged_maps(x, chunk.len(), input.channels(), SIDE, views, nets, |net, batch, k| {
             let x = Tensor::<4>::from_data(TensorData::new(batch, [k, input.channels(), SIDE, SIDE]), device);
             forward(net, x).into_data().try_into_vec::<f32>().expect("f32 output")
         });

@@ -13,10 +13,11 @@ use graspsim::training::eval::evaluate;
 
 /// Each shipped net and the accuracy it must reach here. Measured with the d435-trained weights:
 /// hggcnn-s 68/80, ggcnn 61/80, ggcnn2 68/80 (the exact-depth weights before them: 64, 64 and 66
-/// of 80 on exact-depth images). On 80 images the binomial σ is 4.0 points at 85 % and 4.8 at
-/// 76 %, so the floors (76 %, 65 %) sit 2.2σ or more below the measured rates; the 364-image
-/// unseen test set gives 89.6 / 79.4 / 81.3 % (weights/README.md).
-const SHIPPED: [(&str, f64); 3] = [("hggcnn-s", 0.76), ("ggcnn", 0.65), ("ggcnn2", 0.76)];
+/// of 80 on exact-depth images); since the extra views put the camera, not the gripper, over the
+/// tool (session 32): 68/79, 61/79 and 65/79. On 79 images the binomial σ is 3.9 points at 86 %,
+/// 4.3 at 82 % and 4.7 at 77 %, so the floors (76 %, 72 %, 65 %) sit 2.3σ or more below the
+/// measured rates; the 364-image unseen test set gives 89.6 / 79.4 / 81.3 % (weights/README.md).
+const SHIPPED: [(&str, f64); 3] = [("hggcnn-s", 0.76), ("ggcnn", 0.65), ("ggcnn2", 0.72)];
 
 #[test]
 fn shipped_weights_reach_their_floor_on_unseen_tools() {

@@ -11,7 +11,7 @@
 //! verified; an oracle label from its pixel, as the dataset's sensor sees it.
 use std::path::Path;
 
-use nalgebra::Point3;
+use nalgebra::{Point3, Vector3};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
@@ -46,6 +46,9 @@ pub const RECT_SPACING: f32 = 4.0;
 pub const MIN_QUALITY: f32 = 0.1;
 /// Camera heights above the table of the extra views, metres.
 pub const VIEW_HEIGHTS: (f64, f64) = (0.18, 0.46);
+/// The extra views' optical axes meet the table at most this far (per axis) from a tool's centre
+/// of mass, metres.
+pub const VIEW_OFFSET: f64 = 0.06;
 /// How far above its minimum range the sensor must be held over the table: a tool's top (the
 /// tallest stands about 2 cm) must still be in range.
 pub const RANGE_CLEARANCE: f64 = 0.03;
@@ -310,12 +313,19 @@ fn best_label(s: &Sample) -> Option<GraspCandidate> {
 }
 
 /// Moves the arm (kinematically) so the wrist camera looks down from a random height over a
-/// tool, at a random yaw. False when inverse kinematics finds no pose.
+/// tool (within [`VIEW_OFFSET`] of its centre of mass), at a random yaw. The camera, not the
+/// gripper, is put over the point: the camera sits 5 cm off the gripper's axis, which would
+/// otherwise shift every extra view's tool the same way across the image (80 px at the lowest
+/// views, so that their tools' far ends left the frame). False when inverse kinematics finds
+/// no pose.
 fn place_camera(world: &mut World, rng: &mut ChaCha8Rng, sensor: &SensorSpec) -> bool {
     let robot = world.robot.clone();
     world.data.kinematics();
     let cam = world.model.id(crate::mujoco::ObjKind::Camera, WRIST_CAMERA).expect("robot has a wrist camera");
-    let cam_above_tcp = world.data.cam_xpos()[3 * cam + 2] - robot.tcp_position(&world.data).z;
+    let cam_xpos = world.data.cam_xpos();
+    let cam_pos = Vector3::new(cam_xpos[3 * cam], cam_xpos[3 * cam + 1], cam_xpos[3 * cam + 2]);
+    // The camera's place in the TCP's frame: fixed by the gripper model.
+    let camera_in_tcp = robot.tcp_rotation(&world.data).inverse() * (cam_pos - robot.tcp_position(&world.data).coords);
     let on_table: Vec<usize> = (0..world.objects.len()).filter(|&i| crate::trial::judge::on_table(world, i)).collect();
     for _ in 0..8 {
         let centre = match on_table.len() {
@@ -323,10 +333,12 @@ fn place_camera(world: &mut World, rng: &mut ChaCha8Rng, sensor: &SensorSpec) ->
             n => world.object_com(on_table[rng.gen_range(0..n)]),
         };
         let h = view_height(rng.gen_range(VIEW_HEIGHTS.0..VIEW_HEIGHTS.1), sensor);
-        let target = Point3::new(centre.x + rng.gen_range(-0.06..0.06), centre.y + rng.gen_range(-0.06..0.06), h - cam_above_tcp);
+        let over = Point3::new(centre.x + rng.gen_range(-VIEW_OFFSET..VIEW_OFFSET), centre.y + rng.gen_range(-VIEW_OFFSET..VIEW_OFFSET), h);
         let yaw = rng.gen_range(-std::f64::consts::PI..std::f64::consts::PI);
+        let rotation = top_down_rotation(yaw);
+        let target = over - rotation * camera_in_tcp;
         let seed_q = robot.arm_q(&world.data);
-        if let Ok(q) = solve_ik(&mut world.scratch, &robot, robot.tcp_site, &target, &top_down_rotation(yaw), &seed_q) {
+        if let Ok(q) = solve_ik(&mut world.scratch, &robot, robot.tcp_site, &target, &rotation, &seed_q) {
             robot.set_arm_q(&mut world.data, &q);
             robot.set_opening(&mut world.data, MAX_OPENING);
             return true;
@@ -390,4 +402,42 @@ fn physics_check(world: &mut World, camera: &mut WristSensing, mut source: Sourc
     let mut pictures = crate::trial::frames::Pictures::default();
     let a = run_attempt(world, camera, &mut source, &cfg, &mut pictures);
     a.reason.map(|r| format!("{}: {}", r.as_str(), a.detail))
+}
+
+#[cfg(test)]
+mod place_camera_tests {
+    use rand::SeedableRng;
+    use rand_chacha::ChaCha8Rng;
+
+    use super::{place_camera, VIEW_HEIGHTS, VIEW_OFFSET};
+    use crate::robot::camera::WRIST_CAMERA;
+    use crate::scenes::cli::SceneSource;
+    use crate::scenes::World;
+    use crate::sensor::SensorSpec;
+    use crate::tools::Split;
+
+    /// Every extra view's camera stands over a point within the offset of the tool's centre of
+    /// mass, looking straight down, at a height in the drawn range.
+    #[test]
+    fn the_camera_not_the_gripper_stands_over_the_tool() {
+        let src = SceneSource { scene: "single".into(), seed: 2_000_003, split: Some(Split::Unseen), ..Default::default() };
+        let mut world = World::open(&src).unwrap();
+        let d435 = SensorSpec::resolve("d435").unwrap();
+        let com = world.object_com(0);
+        let cam = world.model.id(crate::mujoco::ObjKind::Camera, WRIST_CAMERA).unwrap();
+        let mut rng = ChaCha8Rng::seed_from_u64(7);
+        let mut worst: f64 = 0.0;
+        for _ in 0..6 {
+            assert!(place_camera(&mut world, &mut rng, &d435));
+            world.data.kinematics();
+            let p = &world.data.cam_xpos()[3 * cam..3 * cam + 3];
+            let off = (p[0] - com.x).abs().max((p[1] - com.y).abs());
+            worst = worst.max(off);
+            assert!(off <= VIEW_OFFSET + 2e-3, "camera {:.3} m from the tool's centre of mass along an axis", off);
+            assert!(p[2] > VIEW_HEIGHTS.0 - 2e-3 && p[2] < VIEW_HEIGHTS.1 + 2e-3, "camera at {:.3} m", p[2]);
+            let axis_z = world.data.cam_xmat()[9 * cam + 8];
+            assert!(axis_z > 0.999, "the optical axis is not vertical: {axis_z}");
+        }
+        assert!(worst > 0.01, "the offsets were not drawn: at most {worst:.4} m");
+    }
 }

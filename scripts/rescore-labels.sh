@@ -7,12 +7,18 @@
 #
 # Usage: scripts/rescore-labels.sh RUN_DIR...   then `make tables`
 # Environment: DATA=data/labels, VIEWS="one dihedral", DEV=missing (score the development images
-# only where a run has no such score yet; `all` re-scores them too).
+# only where a run has no such score yet; `all` re-scores them too), TEST=single-unseen (the test
+# set under DATA/LABELS/), TAG (default: empty for single-unseen, else -TEST): scores go to
+# eval-object-RUN-on-LABELSTAG[-VIEWS].json, so another set's sit beside the standard set's;
+# DEV=none skips the development images.
 set -euo pipefail
 SIM=${SIM:-${CARGO_TARGET_DIR:-$HOME/.cache/graspsim-target}/release/sim}
 DATA=${DATA:-data/labels}
 VIEWS=${VIEWS:-one dihedral}
 DEV=${DEV:-missing}
+TEST=${TEST:-single-unseen}
+default_tag=""; [ "$TEST" != single-unseen ] && default_tag="-$TEST"
+name=${TAG-$default_tag}
 [ $# -gt 0 ] || { echo "usage: scripts/rescore-labels.sh RUN_DIR..." >&2; exit 2; }
 for dir in "$@"; do
   for state in "$dir"/train-state-*.json; do
@@ -33,13 +39,13 @@ for dir in "$@"; do
     for views in $VIEWS; do
       tail=""; [ "$views" != one ] && tail="-$views"
       dev="$dir/eval-dev-$run$tail.json"
-      if [ "$DEV" = all ] || [ ! -f "$dev" ]; then
+      if [ "$DEV" = all ] || { [ "$DEV" != none ] && [ ! -f "$dev" ]; }; then
         "$SIM" eval --net "$net" --weights "$w" --views "$views" --data "$DATA/$train/single-seen" --split image --json > "$dev"
       fi
       for test in oracle verified; do
-        [ -f "$DATA/$test/single-unseen/index.json" ] || continue
-        "$SIM" eval --net "$net" --weights "$w" --views "$views" --data "$DATA/$test/single-unseen" --split object --json \
-          > "$dir/eval-object-$run-on-$test$tail.json"
+        [ -f "$DATA/$test/$TEST/index.json" ] || continue
+        "$SIM" eval --net "$net" --weights "$w" --views "$views" --data "$DATA/$test/$TEST" --split object --json \
+          > "$dir/eval-object-$run-on-$test$name$tail.json"
       done
     done
     echo "$dir: $run re-scored ($w)"

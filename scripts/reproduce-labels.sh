@@ -14,6 +14,9 @@
 #   WEIGHTS=data/weights the trained weights, WEIGHTS/labels-LABELS/NET.bpk (not committed)
 #   COUNT=2400 UNSEEN=400 images in the training and unseen sets (4 views per scene); checking
 #                        every candidate costs about 5 s per single-tool scene on one core
+#   FRESH=1              a second unseen test set of UNSEEN images from scenes no session looked at
+#                        before scoring on it (seeds 2500000…, DATA/LABELS/single-unseen-fresh),
+#                        scored into eval-object-…-on-LABELS-fresh[-VIEWS].json; 0: none
 #   SETS=1               training sets of COUNT images each; set k > 1 is DATA/LABELS/single-seen-k,
 #                        scene seeds from 1000000 + 100000·(k−1)
 #   LABELS="oracle verified"  the labellings to train on and score against
@@ -51,6 +54,7 @@ NETS=${NETS:-hggcnn-s ggcnn}
 TRIALS=${TRIALS:-200}
 PILES=${PILES:-0}
 JOBS=${JOBS:-2}
+FRESH=${FRESH:-1}
 VIEWS=${VIEWS:-one dihedral}
 LABELS=${LABELS:-oracle verified}
 mkdir -p "$OUT"
@@ -68,6 +72,9 @@ for labels in $LABELS; do
     gen "$labels" "$(seen "$k")" --scene single --count "$COUNT" --views 4 --seed $((1000000 + 100000 * (k - 1)))
   done
   gen "$labels" single-unseen --scene single --count "$UNSEEN" --views 4 --seed 2000000 --split unseen
+  if [ "$FRESH" = 1 ]; then
+    gen "$labels" single-unseen-fresh --scene single --count "$UNSEEN" --views 4 --seed 2500000 --split unseen
+  fi
 done
 
 # Closed loop with one net's weights trained on one labelling, each scenario its own results file.
@@ -98,6 +105,9 @@ done
 # for choosing settings without touching the test set) and the unseen tools' test set against
 # each labelling, with each set of test-time views.
 SIM="$SIM" DATA="$DATA" VIEWS="$VIEWS" DEV=all "$(dirname "$0")/rescore-labels.sh" "$OUT"
+if [ "$FRESH" = 1 ]; then
+  SIM="$SIM" DATA="$DATA" VIEWS="$VIEWS" DEV=none TEST=single-unseen-fresh TAG=-fresh "$(dirname "$0")/rescore-labels.sh" "$OUT"
+fi
 
 # The study's description, with this run's nets and whatever it changed from the default recipe.
 sched=""; [ "$SCHEDULE" != constant ] && sched=", a $SCHEDULE learning-rate schedule"

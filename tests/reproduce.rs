@@ -221,7 +221,7 @@ fn reproduce_labels_trains_on_both_labellings_of_the_same_images_and_renders_the
     }
     let log = std::fs::read_to_string(out.join("train-ggcnn-verified.log")).unwrap();
     assert!(log.contains("trained ggcnn on 8 images"), "{log}");
-    for f in ["eval-dev-ggcnn-verified.json", "eval-object-ggcnn-oracle-on-oracle.json", "eval-object-ggcnn-oracle-on-verified.json", "eval-object-ggcnn-verified-on-oracle.json", "eval-object-ggcnn-verified-on-verified.json", "train-state-ggcnn-verified.json", "single-unseen-ggcnn-oracle.jsonl", "single-unseen-ggcnn-verified.jsonl", "study.json"] {
+    for f in ["eval-dev-ggcnn-verified.json", "eval-object-ggcnn-oracle-on-oracle.json", "eval-object-ggcnn-oracle-on-verified.json", "eval-object-ggcnn-verified-on-oracle.json", "eval-object-ggcnn-verified-on-verified.json", "eval-object-ggcnn-verified-on-verified-fresh.json", "eval-object-ggcnn-verified-on-verified-fresh-dihedral.json", "train-state-ggcnn-verified.json", "single-unseen-ggcnn-oracle.jsonl", "single-unseen-ggcnn-verified.jsonl", "study.json"] {
         assert!(out.join(f).exists(), "no {f}");
     }
     let table = graspsim::benchmark::tables::block(&[out.clone()]).unwrap();

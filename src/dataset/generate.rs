@@ -11,7 +11,7 @@
 //! verified; an oracle label from its pixel, as the dataset's sensor sees it.
 use std::path::Path;
 
-use nalgebra::{Point3, Vector3};
+use nalgebra::Point3;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
@@ -322,8 +322,7 @@ fn place_camera(world: &mut World, rng: &mut ChaCha8Rng, sensor: &SensorSpec) ->
     let robot = world.robot.clone();
     world.data.kinematics();
     let cam = world.model.id(crate::mujoco::ObjKind::Camera, WRIST_CAMERA).expect("robot has a wrist camera");
-    let cam_xpos = world.data.cam_xpos();
-    let cam_pos = Vector3::new(cam_xpos[3 * cam], cam_xpos[3 * cam + 1], cam_xpos[3 * cam + 2]);
+    let cam_pos = crate::robot::camera::camera_pose(&world.data, cam).translation.vector;
     // The camera's place in the TCP's frame: fixed by the gripper model.
     let camera_in_tcp = robot.tcp_rotation(&world.data).inverse() * (cam_pos - robot.tcp_position(&world.data).coords);
     let on_table: Vec<usize> = (0..world.objects.len()).filter(|&i| crate::trial::judge::on_table(world, i)).collect();
@@ -430,13 +429,15 @@ mod place_camera_tests {
         for _ in 0..6 {
             assert!(place_camera(&mut world, &mut rng, &d435));
             world.data.kinematics();
-            let p = &world.data.cam_xpos()[3 * cam..3 * cam + 3];
+            let pose = crate::robot::camera::camera_pose(&world.data, cam);
+            let p = pose.translation.vector;
             let off = (p[0] - com.x).abs().max((p[1] - com.y).abs());
             worst = worst.max(off);
             assert!(off <= VIEW_OFFSET + 2e-3, "camera {:.3} m from the tool's centre of mass along an axis", off);
             assert!(p[2] > VIEW_HEIGHTS.0 - 2e-3 && p[2] < VIEW_HEIGHTS.1 + 2e-3, "camera at {:.3} m", p[2]);
-            let axis_z = world.data.cam_xmat()[9 * cam + 8];
-            assert!(axis_z > 0.999, "the optical axis is not vertical: {axis_z}");
+            // OpenCV axes: the optical axis is the camera's +z, which must point straight down.
+            let axis_z = (pose.rotation * nalgebra::Vector3::z()).z;
+            assert!(axis_z < -0.999, "the optical axis is not vertical: {axis_z}");
         }
         assert!(worst > 0.01, "the offsets were not drawn: at most {worst:.4} m");
     }

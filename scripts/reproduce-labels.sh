@@ -14,9 +14,10 @@
 #   WEIGHTS=data/weights the trained weights, WEIGHTS/labels-LABELS/NET.bpk (not committed)
 #   COUNT=2400 UNSEEN=400 images in the training and unseen sets (4 views per scene); checking
 #                        every candidate costs about 5 s per single-tool scene on one core
-#   FRESH=1              a second unseen test set of UNSEEN images from scenes no session looked at
-#                        before scoring on it (seeds 2500000…, DATA/LABELS/single-unseen-fresh),
-#                        scored into eval-object-…-on-LABELS-fresh[-VIEWS].json; 0: none
+#   FRESH=2              further unseen test sets of UNSEEN images each, from scenes no session had
+#                        looked at before scoring on them: set k (1…FRESH) from seeds
+#                        2500000 + 200000·(k−1), in DATA/LABELS/single-unseen-fresh (k = 1) or
+#                        …-freshK, scored into eval-object-…-on-LABELS-fresh[K][-VIEWS].json; 0: none
 #   SETS=1               training sets of COUNT images each; set k > 1 is DATA/LABELS/single-seen-k,
 #                        scene seeds from 1000000 + 100000·(k−1)
 #   LABELS="oracle verified"  the labellings to train on and score against
@@ -54,7 +55,7 @@ NETS=${NETS:-hggcnn-s ggcnn}
 TRIALS=${TRIALS:-200}
 PILES=${PILES:-0}
 JOBS=${JOBS:-2}
-FRESH=${FRESH:-1}
+FRESH=${FRESH:-2}
 VIEWS=${VIEWS:-one dihedral}
 LABELS=${LABELS:-oracle verified}
 mkdir -p "$OUT"
@@ -67,14 +68,15 @@ gen() {
   "$SIM" dataset "$@" $([ "$labels" = verified ] && echo --verify) --sensor d435 --jobs "$JOBS" --out "$dir"
 }
 seen() { [ "$1" = 1 ] && echo single-seen || echo "single-seen-$1"; }
+fresh() { [ "$1" = 1 ] && echo fresh || echo "fresh$1"; }
 for labels in $LABELS; do
   for k in $(seq 1 "$SETS"); do
     gen "$labels" "$(seen "$k")" --scene single --count "$COUNT" --views 4 --seed $((1000000 + 100000 * (k - 1)))
   done
   gen "$labels" single-unseen --scene single --count "$UNSEEN" --views 4 --seed 2000000 --split unseen
-  if [ "$FRESH" = 1 ]; then
-    gen "$labels" single-unseen-fresh --scene single --count "$UNSEEN" --views 4 --seed 2500000 --split unseen
-  fi
+  for k in $(seq 1 "$FRESH"); do
+    gen "$labels" "single-unseen-$(fresh "$k")" --scene single --count "$UNSEEN" --views 4 --seed $((2500000 + 200000 * (k - 1))) --split unseen
+  done
 done
 
 # Closed loop with one net's weights trained on one labelling, each scenario its own results file.
@@ -105,9 +107,10 @@ done
 # for choosing settings without touching the test set) and the unseen tools' test set against
 # each labelling, with each set of test-time views.
 SIM="$SIM" DATA="$DATA" VIEWS="$VIEWS" DEV=all "$(dirname "$0")/rescore-labels.sh" "$OUT"
-if [ "$FRESH" = 1 ]; then
-  SIM="$SIM" DATA="$DATA" VIEWS="$VIEWS" DEV=none TEST=single-unseen-fresh TAG=-fresh "$(dirname "$0")/rescore-labels.sh" "$OUT"
-fi
+for k in $(seq 1 "$FRESH"); do
+  set=$(fresh "$k")
+  SIM="$SIM" DATA="$DATA" VIEWS="$VIEWS" DEV=none TEST="single-unseen-$set" TAG="-$set" "$(dirname "$0")/rescore-labels.sh" "$OUT"
+done
 
 # The study's description, with this run's nets and whatever it changed from the default recipe.
 sched=""; [ "$SCHEDULE" != constant ] && sched=", a $SCHEDULE learning-rate schedule"

@@ -221,7 +221,7 @@ fn reproduce_labels_trains_on_both_labellings_of_the_same_images_and_renders_the
     }
     let log = std::fs::read_to_string(out.join("train-ggcnn-verified.log")).unwrap();
     assert!(log.contains("trained ggcnn on 8 images"), "{log}");
-    for f in ["eval-dev-ggcnn-verified.json", "eval-object-ggcnn-oracle-on-oracle.json", "eval-object-ggcnn-oracle-on-verified.json", "eval-object-ggcnn-verified-on-oracle.json", "eval-object-ggcnn-verified-on-verified.json", "eval-object-ggcnn-verified-on-verified-fresh.json", "eval-object-ggcnn-verified-on-verified-fresh-dihedral.json", "train-state-ggcnn-verified.json", "single-unseen-ggcnn-oracle.jsonl", "single-unseen-ggcnn-verified.jsonl", "study.json"] {
+    for f in ["eval-dev-ggcnn-verified.json", "eval-object-ggcnn-oracle-on-oracle.json", "eval-object-ggcnn-oracle-on-verified.json", "eval-object-ggcnn-verified-on-oracle.json", "eval-object-ggcnn-verified-on-verified.json", "eval-object-ggcnn-verified-on-verified-fresh.json", "eval-object-ggcnn-verified-on-verified-fresh-dihedral.json", "eval-object-ggcnn-verified-on-verified-fresh2-dihedral.json", "train-state-ggcnn-verified.json", "single-unseen-ggcnn-oracle.jsonl", "single-unseen-ggcnn-verified.jsonl", "study.json"] {
         assert!(out.join(f).exists(), "no {f}");
     }
     let table = graspsim::benchmark::tables::block(&[out.clone()]).unwrap();
@@ -250,6 +250,13 @@ fn reproduce_labels_trains_on_both_labellings_of_the_same_images_and_renders_the
     let tta: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("eval-object-ggcnn-verified-on-verified-dihedral.json")).unwrap()).unwrap();
     assert_eq!((tta["views"].as_str(), tta["nets"].as_u64()), (Some("dihedral"), Some(1)), "{tta}");
     assert!(runs.contains("| development, image-wise |") && runs.contains("right but for the opening"), "{runs}");
+    // The fresh test sets' scores, a column pair per set and labelling, on every row of the run.
+    for set in ["fresh", "fresh2"] {
+        assert!(runs.contains(&format!(" set `{set}`, `oracle` labels | 95 % CI | set `{set}`, `verified` labels | 95 % CI |")), "no columns of set {set}:\n{runs}");
+    }
+    let dihedral_row = runs.lines().find(|l| l.starts_with(&format!("{row}8 (dihedral) | "))).unwrap();
+    assert_eq!(dihedral_row.matches("not run").count(), 0, "a score of the 8 views is missing: {dihedral_row}");
+    assert_eq!(dihedral_row.matches(" | ").count(), runs.lines().nth(2).unwrap().matches(" | ").count(), "the row's cells do not fill the header's columns:\n{runs}");
     let e = graspsim::benchmark::tables::block(&[out.clone(), root.join("data")]).err().expect("a directory that is no run");
     assert!(e.contains("label-study directories"), "{e}");
     std::fs::write(out.join("study.json"), r#"{"title": "x", "recipe": "y", "nets": [], "labels": []}"#).unwrap();

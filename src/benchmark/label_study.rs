@@ -92,7 +92,10 @@ pub fn table(dir: &Path, study: &LabelStudy) -> Result<String, String> {
 /// development score (`eval-dev-NET-TRAIN.json`: image-wise, the training set's held-out images)
 /// and its object-wise scores on each labelling of the test set, with how many of its misses on
 /// those were right but for the opening; a further row per run for each set of test-time views
-/// it was also scored with (`eval-…-dihedral.json`, `sim eval --views dihedral`).
+/// it was also scored with (`eval-…-dihedral.json`, `sim eval --views dihedral`). Scores on
+/// other test sets (`eval-object-NET-TRAIN-on-TEST-SET[-VIEWS].json`, as
+/// `scripts/rescore-labels.sh` names them with `TAG=-SET`) get a column pair each, per labelling,
+/// where any of the runs has one.
 pub fn runs_table(dirs: &[&Path], studies: &[LabelStudy]) -> Result<String, String> {
     let first = &studies[0];
     let mut labels: Vec<&Labels> = Vec::new();
@@ -112,7 +115,11 @@ pub fn runs_table(dirs: &[&Path], studies: &[LabelStudy]) -> Result<String, Stri
     for l in &labels {
         write!(o, " object-wise, `{}` labels | 95 % CI | of its misses, right but for the opening |", l.name).unwrap();
     }
-    writeln!(o, "\n|---|---|---|---|---|---|---|---|---|{}", "---|---|---|".repeat(labels.len())).unwrap();
+    let others = other_sets(dirs, studies, &labels)?;
+    for (set, l) in &others {
+        write!(o, " set `{set}`, `{}` labels | 95 % CI |", l.name).unwrap();
+    }
+    writeln!(o, "\n|---|---|---|---|---|---|---|---|---|{}{}", "---|---|---|".repeat(labels.len()), "---|---|".repeat(others.len())).unwrap();
     for (dir, study) in dirs.iter().zip(studies) {
         let run = dir.file_name().map_or_else(|| dir.display().to_string(), |n| n.to_string_lossy().into_owned());
         for net in &study.nets {
@@ -151,12 +158,45 @@ pub fn runs_table(dirs: &[&Path], studies: &[LabelStudy]) -> Result<String, Stri
                             o.push_str(" not run | — | — |");
                         }
                     }
+                    for (set, test) in &others {
+                        let path = dir.join(format!("eval-object-{net}-{}-on-{}-{set}{tail}.json", train.name, test.name));
+                        let (rate, ci) = if path.exists() { read::<Eval>(&path)?.overall.shown() } else { ("not run".into(), "—".into()) };
+                        write!(o, " {rate} | {ci} |").unwrap();
+                    }
                     o.push('\n');
                 }
             }
         }
     }
     Ok(o)
+}
+
+/// The test sets other than the standard one that any run was scored on, each with a labelling
+/// it was scored against, in name order: read off the names of the runs' score files.
+fn other_sets<'a>(dirs: &[&Path], studies: &[LabelStudy], labels: &[&'a Labels]) -> Result<Vec<(String, &'a Labels)>, String> {
+    let mut found: Vec<(String, usize)> = Vec::new();
+    for (dir, study) in dirs.iter().zip(studies) {
+        let entries = std::fs::read_dir(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+        for entry in entries {
+            let name = entry.map_err(|e| format!("{}: {e}", dir.display()))?.file_name().to_string_lossy().into_owned();
+            let Some(stem) = name.strip_suffix(".json") else { continue };
+            let stem = VIEWS.iter().filter(|(_, t)| !t.is_empty()).find_map(|(_, t)| stem.strip_suffix(t)).unwrap_or(stem);
+            for net in &study.nets {
+                for train in &study.labels {
+                    for (i, test) in labels.iter().enumerate() {
+                        let prefix = format!("eval-object-{net}-{}-on-{}-", train.name, test.name);
+                        if let Some(set) = stem.strip_prefix(&prefix) {
+                            if !set.is_empty() && !found.iter().any(|(s, j)| s == set && *j == i) {
+                                found.push((set.to_string(), i));
+                            }
+                        }
+                    }
+                }
+            }
+        }
+    }
+    found.sort();
+    Ok(found.into_iter().map(|(set, i)| (set, labels[i])).collect())
 }
 
 /// The test-time views a runs table shows (`sim eval --views`) and its files' name endings; a

@@ -24,6 +24,9 @@
 #   EPOCHS=12 STEPS= CROP=192 BATCH=8   paper 000's recipe (STEPS empty: one pass per epoch)
 #   SCHEDULE=constant    the learning rate's schedule (`sim train --lr-schedule`; cosine anneals it)
 #   SEED=1               the training seed (initialisation, batch order, augmentation)
+#   MAX_VAL=100          held-out images of the training set validated after each epoch (`sim train
+#                        --max-val`), the best epoch kept; all of them (480 of 2400) is the
+#                        development set the runs are also scored on
 #   WIDTH_WEIGHT=1       weight of the width map's MSE in the loss (`sim train --width-weight`)
 #   EMA=                 validate and keep a moving average of the weights with this decay per
 #                        step (`sim train --ema`, e.g. 0.999); empty: the last step's weights
@@ -49,6 +52,7 @@ BATCH=${BATCH:-8}
 SCHEDULE=${SCHEDULE:-constant}
 SETS=${SETS:-1}
 SEED=${SEED:-1}
+MAX_VAL=${MAX_VAL:-100}
 EMA=${EMA:-}
 WIDTH_WEIGHT=${WIDTH_WEIGHT:-1}
 NETS=${NETS:-hggcnn-s ggcnn}
@@ -96,7 +100,7 @@ for net in $NETS; do
     w="$WEIGHTS/labels-$train/$net.bpk"
     mkdir -p "$WEIGHTS/labels-$train"
     sets=(); for k in $(seq 1 "$SETS"); do sets+=(--data "$DATA/$train/$(seen "$k")"); done
-    "$SIM" train --net "$net" "${sets[@]}" --batch "$BATCH" --seed "$SEED" --max-val 100 \
+    "$SIM" train --net "$net" "${sets[@]}" --batch "$BATCH" --seed "$SEED" --max-val "$MAX_VAL" \
       --epochs "$EPOCHS" --lr-schedule "$SCHEDULE" ${EMA:+--ema "$EMA"} --width-weight "$WIDTH_WEIGHT" ${STEPS:+--steps-per-epoch "$STEPS"} --crop "$CROP" --out "$w" 2>&1 | tee -a "$OUT/train-$net-$train.log"
     cp "$w.ckpt/state.json" "$OUT/train-state-$net-$train.json"
     trials "$net" "$train"
@@ -118,6 +122,6 @@ width_text=""; [ "$WIDTH_WEIGHT" != 1 ] && width_text=", the width map's error w
 ema_text=""; [ -n "$EMA" ] && ema_text=" of the weights' moving average (EMA, decay $EMA per step)"
 sets_text=""; [ "$SETS" -gt 1 ] && sets_text=", $SETS sets of $COUNT images, each from its own scenes"
 nets_json=$(printf '"%s", ' $NETS); nets_json=${nets_json%, }
-sed -e "s/seed 1, 12 epochs,/seed $SEED, $EPOCHS epochs$sched$width_text,/" -e "s/the best-validating epoch/the best-validating epoch$ema_text/" -e "s/seen single-tool set (d435 depth)/seen single-tool set (d435 depth$sets_text)/" \
+sed -e "s/seed 1, 12 epochs,/seed $SEED, $EPOCHS epochs$sched$width_text,/" -e "s/the best-validating epoch/the best-validating epoch$ema_text/" -e "s/on the first 100 held-out images/on the first $MAX_VAL held-out images/" -e "s/seen single-tool set (d435 depth)/seen single-tool set (d435 depth$sets_text)/" \
   -e "s/\"nets\": \[[^]]*\]/\"nets\": [$nets_json]/" benchmarks/studies/labels.json > "$OUT/study.json"
 "$SIM" report --markdown-table "$OUT"

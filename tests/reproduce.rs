@@ -196,7 +196,7 @@ fn reproduce_labels_trains_on_both_labellings_of_the_same_images_and_renders_the
         .current_dir(env!("CARGO_MANIFEST_DIR"))
         .env("SIM", env!("CARGO_BIN_EXE_sim"))
         .envs([("COUNT", "5"), ("UNSEEN", "4"), ("EPOCHS", "1"), ("STEPS", "1"), ("BATCH", "2"), ("CROP", "96"), ("JOBS", "1")])
-        .envs([("NETS", "ggcnn"), ("TRIALS", "1"), ("SETS", "2"), ("EMA", "0.9"), ("WIDTH_WEIGHT", "4")])
+        .envs([("NETS", "ggcnn"), ("TRIALS", "1"), ("SETS", "2"), ("EMA", "0.9"), ("WIDTH_WEIGHT", "4"), ("MAX_VAL", "1")])
         .env("DATA", &data)
         .env("WEIGHTS", root.join("weights"))
         .status()
@@ -221,6 +221,9 @@ fn reproduce_labels_trains_on_both_labellings_of_the_same_images_and_renders_the
     }
     let log = std::fs::read_to_string(out.join("train-ggcnn-verified.log")).unwrap();
     assert!(log.contains("trained ggcnn on 8 images"), "{log}");
+    assert!(log.contains("(1 validating)"), "MAX_VAL=1 did not reach sim train: {log}");
+    let study = std::fs::read_to_string(out.join("study.json")).unwrap();
+    assert!(study.contains("on the first 1 held-out images"), "the study does not say how many images validated: {study}");
     for f in ["eval-dev-ggcnn-verified.json", "eval-object-ggcnn-oracle-on-oracle.json", "eval-object-ggcnn-oracle-on-verified.json", "eval-object-ggcnn-verified-on-oracle.json", "eval-object-ggcnn-verified-on-verified.json", "eval-object-ggcnn-verified-on-verified-fresh.json", "eval-object-ggcnn-verified-on-verified-fresh-dihedral.json", "eval-object-ggcnn-verified-on-verified-fresh2-dihedral.json", "train-state-ggcnn-verified.json", "single-unseen-ggcnn-oracle.jsonl", "single-unseen-ggcnn-verified.jsonl", "study.json"] {
         assert!(out.join(f).exists(), "no {f}");
     }

@@ -176,21 +176,22 @@ pub fn runs_table(dirs: &[&Path], studies: &[LabelStudy]) -> Result<String, Stri
 fn other_sets<'a>(dirs: &[&Path], studies: &[LabelStudy], labels: &[&'a Labels]) -> Result<Vec<(String, &'a Labels)>, String> {
     let mut found: Vec<(String, usize)> = Vec::new();
     for (dir, study) in dirs.iter().zip(studies) {
+        // Every score file name this run's nets and labellings can give, up to the set's name.
+        let prefixes: Vec<(String, usize)> = study
+            .nets
+            .iter()
+            .flat_map(|net| study.labels.iter().map(move |train| format!("eval-object-{net}-{}-on-", train.name)))
+            .flat_map(|run| labels.iter().enumerate().map(move |(i, test)| (format!("{run}{}-", test.name), i)))
+            .collect();
         let entries = std::fs::read_dir(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
         for entry in entries {
             let name = entry.map_err(|e| format!("{}: {e}", dir.display()))?.file_name().to_string_lossy().into_owned();
             let Some(stem) = name.strip_suffix(".json") else { continue };
             let stem = VIEWS.iter().filter(|(_, t)| !t.is_empty()).find_map(|(_, t)| stem.strip_suffix(t)).unwrap_or(stem);
-            for net in &study.nets {
-                for train in &study.labels {
-                    for (i, test) in labels.iter().enumerate() {
-                        let prefix = format!("eval-object-{net}-{}-on-{}-", train.name, test.name);
-                        if let Some(set) = stem.strip_prefix(&prefix) {
-                            if !set.is_empty() && !found.iter().any(|(s, j)| s == set && *j == i) {
-                                found.push((set.to_string(), i));
-                            }
-                        }
-                    }
+            for (prefix, i) in &prefixes {
+                match stem.strip_prefix(prefix.as_str()) {
+                    Some(set) if !set.is_empty() && !found.iter().any(|(s, j)| s == set && j == i) => found.push((set.to_string(), *i)),
+                    _ => {}
                 }
             }
         }

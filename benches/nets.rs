@@ -9,7 +9,7 @@ use std::time::Instant;
 
 use burn::tensor::{Device, Tensor, TensorData};
 use graspsim::nets::registry::{self, Net};
-use graspsim::nets::train::Trainer;
+use graspsim::nets::train::{Trainer, WidthLoss};
 use graspsim::training::batch::Batch;
 use graspsim::training::objective::{objective, Penalties};
 use graspsim::nets::{Backend, Kernels, INPUT_SIZE};
@@ -61,7 +61,7 @@ fn time_train(name: &str, d: &Device, runs: usize) -> f64 {
     let mut ts = Vec::new();
     for i in 0..runs + 1 {
         let s = Instant::now();
-        let (m, _) = tr.step_on(model, |m| objective(m, batch(), &Penalties::default(), 1.0));
+        let (m, _) = tr.step_on(model, |m| objective(m, batch(), &Penalties::default(), WidthLoss::default()));
         model = m;
         if i > 0 {
             ts.push(s.elapsed().as_secs_f64() * 1e3);

@@ -28,6 +28,8 @@
 #                        --max-val`), the best epoch kept; all of them (480 of 2400) is the
 #                        development set the runs are also scored on
 #   WIDTH_WEIGHT=1       weight of the width map's MSE in the loss (`sim train --width-weight`)
+#   WIDTH_LOSS=all       the pixels that MSE is averaged over: all, or the labelled grasps' only
+#                        (`sim train --width-loss grasps`)
 #   EMA=                 validate and keep a moving average of the weights with this decay per
 #                        step (`sim train --ema`, e.g. 0.999); empty: the last step's weights
 #   NETS="hggcnn-s ggcnn"
@@ -55,6 +57,7 @@ SEED=${SEED:-1}
 MAX_VAL=${MAX_VAL:-100}
 EMA=${EMA:-}
 WIDTH_WEIGHT=${WIDTH_WEIGHT:-1}
+WIDTH_LOSS=${WIDTH_LOSS:-all}
 NETS=${NETS:-hggcnn-s ggcnn}
 TRIALS=${TRIALS:-200}
 PILES=${PILES:-0}
@@ -101,7 +104,7 @@ for net in $NETS; do
     mkdir -p "$WEIGHTS/labels-$train"
     sets=(); for k in $(seq 1 "$SETS"); do sets+=(--data "$DATA/$train/$(seen "$k")"); done
     "$SIM" train --net "$net" "${sets[@]}" --batch "$BATCH" --seed "$SEED" --max-val "$MAX_VAL" \
-      --epochs "$EPOCHS" --lr-schedule "$SCHEDULE" ${EMA:+--ema "$EMA"} --width-weight "$WIDTH_WEIGHT" ${STEPS:+--steps-per-epoch "$STEPS"} --crop "$CROP" --out "$w" 2>&1 | tee -a "$OUT/train-$net-$train.log"
+      --epochs "$EPOCHS" --lr-schedule "$SCHEDULE" ${EMA:+--ema "$EMA"} --width-weight "$WIDTH_WEIGHT" --width-loss "$WIDTH_LOSS" ${STEPS:+--steps-per-epoch "$STEPS"} --crop "$CROP" --out "$w" 2>&1 | tee -a "$OUT/train-$net-$train.log"
     cp "$w.ckpt/state.json" "$OUT/train-state-$net-$train.json"
     trials "$net" "$train"
   done
@@ -119,6 +122,7 @@ done
 # The study's description, with this run's nets and whatever it changed from the default recipe.
 sched=""; [ "$SCHEDULE" != constant ] && sched=", a $SCHEDULE learning-rate schedule"
 width_text=""; [ "$WIDTH_WEIGHT" != 1 ] && width_text=", the width map's error weighted $WIDTH_WEIGHT×"
+[ "$WIDTH_LOSS" = grasps ] && width_text="${width_text:-, the width map's error}${width_text:+ and} averaged over the labelled grasp pixels only"
 ema_text=""; [ -n "$EMA" ] && ema_text=" of the weights' moving average (EMA, decay $EMA per step)"
 sets_text=""; [ "$SETS" -gt 1 ] && sets_text=", $SETS sets of $COUNT images, each from its own scenes"
 nets_json=$(printf '"%s", ' $NETS); nets_json=${nets_json%, }

@@ -196,7 +196,7 @@ fn reproduce_labels_trains_on_both_labellings_of_the_same_images_and_renders_the
         .current_dir(env!("CARGO_MANIFEST_DIR"))
         .env("SIM", env!("CARGO_BIN_EXE_sim"))
         .envs([("COUNT", "5"), ("UNSEEN", "4"), ("EPOCHS", "1"), ("STEPS", "1"), ("BATCH", "2"), ("CROP", "96"), ("JOBS", "1")])
-        .envs([("NETS", "ggcnn"), ("TRIALS", "1"), ("SETS", "2"), ("EMA", "0.9"), ("WIDTH_WEIGHT", "4"), ("MAX_VAL", "1")])
+        .envs([("NETS", "ggcnn"), ("TRIALS", "1"), ("SETS", "2"), ("EMA", "0.9"), ("WIDTH_WEIGHT", "4"), ("WIDTH_LOSS", "grasps"), ("MAX_VAL", "1")])
         .env("DATA", &data)
         .env("WEIGHTS", root.join("weights"))
         .status()
@@ -233,7 +233,7 @@ fn reproduce_labels_trains_on_both_labellings_of_the_same_images_and_renders_the
         "| net | trained on | object-wise, `oracle` labels | 95 % CI | object-wise, `verified` labels | 95 % CI |",
         "| `ggcnn` | `verified` | ",
         "seen single-tool set (d435 depth, 2 sets of 5 images, each from its own scenes)",
-        "seed 1, 1 epochs, the width map's error weighted 4×,",
+        "seed 1, 1 epochs, the width map's error weighted 4× and averaged over the labelled grasp pixels only,",
         "the best-validating epoch of the weights' moving average (EMA, decay 0.9 per step)",
         "Training `ggcnn` on `oracle` labels: 1 epochs, 1 steps",
         "Closed loop (each row group a results file of this directory, by its name)",
@@ -243,10 +243,11 @@ fn reproduce_labels_trains_on_both_labellings_of_the_same_images_and_renders_the
     }
     let state = std::fs::read_to_string(out.join("train-state-ggcnn-verified.json")).unwrap();
     assert!(state.contains("\"ema\": 0.9") && state.contains("val_live"), "not trained with an average:\n{state}");
+    assert!(state.contains("\"width_pixels\": \"grasps\""), "WIDTH_LOSS=grasps did not reach sim train:\n{state}");
     assert!(!table.contains("`hggcnn-s`"), "a net this run did not train is in its table:\n{table}");
     // Several runs of the study: a row per run and net, with the settings its checkpoint recorded.
     let runs = graspsim::benchmark::tables::block(&[out.clone(), out.clone()]).unwrap();
-    let row = "| out | `ggcnn` | `verified` | 1 | 4 | EMA 0.9 | 1, 1 | ";
+    let row = "| out | `ggcnn` | `verified` | 1 | 4, grasp pixels | EMA 0.9 | 1, 1 | ";
     assert_eq!(runs.matches(&format!("{row}1 | ")).count(), 2, "no row {row:?} per run:\n{runs}");
     assert_eq!(runs.matches(&format!("{row}8 (dihedral) | ")).count(), 2, "no row of the 8 views' scores per run:\n{runs}");
     assert!(!runs.contains("4 (flips)"), "a row of views the run was not scored with:\n{runs}");

@@ -5,6 +5,7 @@ use std::path::PathBuf;
 use burn::tensor::{Device, Tensor, TensorData};
 use graspsim::dataset::generate::{generate, GenSpec};
 use graspsim::dataset::split::SplitKind;
+use graspsim::nets::train::{WidthLoss, WidthPixels};
 use graspsim::nets::{weights, Backend, Input, NetGraspSource};
 use graspsim::tools::Split;
 use graspsim::training::checkpoint::Checkpoint;
@@ -44,7 +45,7 @@ fn spec(data: PathBuf, out: PathBuf, epochs: usize) -> TrainSpec {
         fresh: false,
         init: None,
         ema: None,
-        width_weight: 1.0,
+        width: WidthLoss::default(),
     }
 }
 
@@ -130,11 +131,19 @@ fn training_lowers_the_loss_and_resumes_exactly() {
     let unweighted = root.join("w1.bpk");
     train(&spec(data.clone(), unweighted.clone(), 1), &mut Quiet).unwrap();
     let mut ww = spec(data.clone(), root.join("ww.bpk"), 1);
-    ww.width_weight = 5.0;
+    ww.width.weight = 5.0;
     train(&ww, &mut Quiet).unwrap();
     assert_ne!(output(&root.join("ww.bpk")), output(&unweighted), "the width weight changed nothing");
     let saved = Checkpoint::for_output(&root.join("ww.bpk")).load_state().unwrap();
     assert_eq!(saved.fingerprint["width_weight"], 5.0);
+    // So does averaging it over the grasp pixels only.
+    let mut on_grasps = spec(data.clone(), root.join("wg.bpk"), 1);
+    on_grasps.width.pixels = WidthPixels::Grasps;
+    train(&on_grasps, &mut Quiet).unwrap();
+    assert_ne!(output(&root.join("wg.bpk")), output(&unweighted), "the grasp-pixel width loss changed nothing");
+    let saved = Checkpoint::for_output(&root.join("wg.bpk")).load_state().unwrap();
+    assert_eq!(saved.fingerprint["width_pixels"], "grasps");
+    assert!(saved.fingerprint.get("width_weight").is_none());
 
     // A checkpoint of a different run is refused.
     let mut other = spec(data, part, 4);

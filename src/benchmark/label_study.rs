@@ -132,6 +132,7 @@ pub fn runs_table(dirs: &[&Path], studies: &[LabelStudy]) -> Result<String, Stri
                 let f = &s.fingerprint;
                 let seed = f["seed"].as_u64().map_or("—".into(), |v| v.to_string());
                 let width = f["width_weight"].as_f64().unwrap_or(1.0);
+                let width = if f["width_pixels"] == "grasps" { format!("{width}, grasp pixels") } else { width.to_string() };
                 let ema = f["ema"].as_f64().map_or("none".into(), |d| format!("EMA {d}"));
                 let schedule = f["schedule"]["kind"].as_str().map_or(String::new(), |k| format!(", {k}"));
                 let kept = s.best.map_or("last".into(), |(e, _)| e.to_string());

@@ -6,6 +6,7 @@ use clap::Args;
 use super::CliResult;
 use crate::dataset::split::SplitKind;
 use crate::training::checkpoint::EpochLog;
+use crate::nets::train::{WidthLoss, WidthPixels};
 use crate::training::objective::Penalties;
 use crate::training::run::Progress;
 use crate::training::schedule::LrSchedule;
@@ -40,6 +41,10 @@ pub struct TrainArgs {
     /// (1), although its width target (opening / 150) is about a fifth of the others' scale.
     #[arg(long, default_value_t = 1.0)]
     pub width_weight: f32,
+    /// Which pixels the width map's MSE is averaged over: all (GG-CNN), or only the labelled
+    /// grasps' (the width is read only at the quality peak).
+    #[arg(long, value_enum, default_value_t = WidthPixels::All)]
+    pub width_loss: WidthPixels,
     /// Keep an exponential moving average of the weights, with this decay per step (e.g.
     /// 0.999, about the last thousand steps), and validate and write it instead of the last
     /// step's weights; the epoch log shows both.
@@ -145,7 +150,7 @@ pub fn run(a: &TrainArgs) -> CliResult {
         fresh: a.fresh,
         init: a.init.clone(),
         ema: a.ema,
-        width_weight: a.width_weight,
+        width: WidthLoss { weight: a.width_weight, pixels: a.width_loss },
     };
     let t = std::time::Instant::now();
     let mut bars = Bars { pb: None, last_val: None, epoch: 0, epochs: a.epochs };

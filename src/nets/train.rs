@@ -13,18 +13,56 @@ pub fn loss(pred: Tensor<4>, target: Tensor<4>) -> Tensor<1> {
     (d.clone() * d).mean().mul_scalar(c)
 }
 
-/// [`loss`] with the width map's MSE weighted by `width_weight` (1: GG-CNN's loss). The width
-/// target is the opening / 150, about 0.2 where there is a grasp, so its errors are a small part
-/// of the unweighted sum beside the quality and angle maps' (targets of order 1).
-pub fn weighted_loss(pred: Tensor<4>, target: Tensor<4>, width_weight: f32) -> Tensor<1> {
-    if width_weight == 1.0 {
+/// Which pixels the width map's error is averaged over.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize, clap::ValueEnum)]
+#[serde(rename_all = "lowercase")]
+pub enum WidthPixels {
+    /// Every pixel, as GG-CNN: the background's width target is 0.
+    #[default]
+    All,
+    /// Only the labelled grasp pixels (weighted by the quality target). The width is read only
+    /// at the quality map's peak, and a zero target on the background lets a net lower its loss
+    /// by scaling the width with the quality instead of reading the tool's opening.
+    Grasps,
+}
+
+/// The width map's term of the loss: its MSE over `pixels`, times `weight`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct WidthLoss {
+    pub weight: f32,
+    pub pixels: WidthPixels,
+}
+
+impl Default for WidthLoss {
+    /// GG-CNN's: the unweighted MSE over every pixel.
+    fn default() -> Self {
+        WidthLoss { weight: 1.0, pixels: WidthPixels::All }
+    }
+}
+
+/// [`loss`] with the width map's MSE taken as `width` says (its default: GG-CNN's loss). The
+/// width target is the opening / 150, about 0.2 where there is a grasp, so its errors are a small
+/// part of the unweighted sum beside the quality and angle maps' (targets of order 1).
+pub fn weighted_loss(pred: Tensor<4>, target: Tensor<4>, width: WidthLoss) -> Tensor<1> {
+    if width == WidthLoss::default() {
         return loss(pred, target);
     }
-    let c = pred.dims()[1];
-    assert_eq!(c, 4, "the width weight applies to the four GG-CNN maps");
-    let weights = Tensor::<4>::from_data(burn::tensor::TensorData::new(vec![1.0f32, 1.0, 1.0, width_weight], [1, 4, 1, 1]), &pred.device());
-    let d = pred - target;
-    (d.clone() * d * weights).mean().mul_scalar(c as f32)
+    let [b, c, h, w] = pred.dims();
+    assert_eq!(c, 4, "the width loss applies to the four GG-CNN maps");
+    let d = pred - target.clone();
+    let sq = d.clone() * d;
+    let others = sq.clone().slice([0..b, 0..3, 0..h, 0..w]).mean().mul_scalar(3.0);
+    let width_sq = sq.slice([0..b, 3..4, 0..h, 0..w]);
+    let width_mse = match width.pixels {
+        WidthPixels::All => width_sq.mean(),
+        WidthPixels::Grasps => {
+            let mask = target.slice([0..b, 0..1, 0..h, 0..w]);
+            // At least one pixel's worth, so a crop without grasps adds nothing rather than 0/0.
+            let count = mask.clone().sum().clamp_min(1.0);
+            (width_sq * mask).sum() / count
+        }
+    };
+    others + width_mse.mul_scalar(width.weight)
 }
 
 pub struct Trainer {
@@ -73,8 +111,35 @@ mod tests {
         };
         let plain = value(super::loss(t(&pred), t(&target)));
         assert!((plain - (0..4).map(mse_of).sum::<f32>()).abs() < 1e-5);
-        assert_eq!(value(super::weighted_loss(t(&pred), t(&target), 1.0)), plain);
-        let weighted = value(super::weighted_loss(t(&pred), t(&target), 5.0));
+        let weighing = |weight, pixels| super::WidthLoss { weight, pixels };
+        assert_eq!(value(super::weighted_loss(t(&pred), t(&target), super::WidthLoss::default())), plain);
+        let weighted = value(super::weighted_loss(t(&pred), t(&target), weighing(5.0, super::WidthPixels::All)));
         assert!((weighted - (plain + 4.0 * mse_of(3))).abs() < 1e-5, "{weighted} against {}", plain + 4.0 * mse_of(3));
+    }
+
+    #[test]
+    fn the_grasp_pixels_width_loss_counts_only_where_the_quality_target_is_set() {
+        let dev = Device::flex();
+        let side = 3;
+        let plane = side * side;
+        let pred: Vec<f32> = (0..4 * plane).map(|i| (i as f32 * 0.37).sin()).collect();
+        // Quality target 1 on pixels 0 and 4 only; widths anywhere.
+        let mut target: Vec<f32> = (0..4 * plane).map(|i| (i as f32 * 0.11).cos() * 0.5).collect();
+        for (i, q) in target[..plane].iter_mut().enumerate() {
+            *q = if i == 0 || i == 4 { 1.0 } else { 0.0 };
+        }
+        let t = |v: &Vec<f32>| Tensor::<4>::from_data(TensorData::new(v.clone(), [1, 4, side, side]), &dev);
+        let mse = |ch: usize, pixels: &[usize]| -> f32 {
+            pixels.iter().map(|&i| (pred[ch * plane + i] - target[ch * plane + i]).powi(2)).sum::<f32>() / pixels.len() as f32
+        };
+        let every: Vec<usize> = (0..plane).collect();
+        let expected = (0..3).map(|ch| mse(ch, &every)).sum::<f32>() + 2.0 * mse(3, &[0, 4]);
+        let got = super::weighted_loss(t(&pred), t(&target), super::WidthLoss { weight: 2.0, pixels: super::WidthPixels::Grasps }).into_scalar::<f32>();
+        assert!((got - expected).abs() < 1e-5, "{got} against {expected}");
+        // Changing a background pixel's width changes nothing.
+        let mut moved = pred.clone();
+        moved[3 * plane + 8] += 10.0;
+        let again = super::weighted_loss(t(&moved), t(&target), super::WidthLoss { weight: 2.0, pixels: super::WidthPixels::Grasps }).into_scalar::<f32>();
+        assert!((again - got).abs() < 1e-6);
     }
 }

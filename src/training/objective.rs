@@ -19,7 +19,7 @@ use serde::{Deserialize, Serialize};
 use super::batch::Batch;
 use crate::nets::registry::AnyNet;
 use crate::nets::regressor;
-use crate::nets::train::weighted_loss;
+use crate::nets::train::{weighted_loss, WidthLoss};
 
 /// Noise scale of the contractive estimate, normalised depth units.
 pub const CONTRACTIVE_SIGMA: f64 = 0.01;
@@ -40,9 +40,9 @@ impl Penalties {
     }
 }
 
-/// The loss to minimise for one batch; `width_weight` weighs the width map's MSE (1: GG-CNN's
+/// The loss to minimise for one batch; `width` is the width map's term (its default: GG-CNN's
 /// loss; the regressor has its own).
-pub fn objective(model: &AnyNet, batch: Batch, p: &Penalties, width_weight: f32) -> Tensor<1> {
+pub fn objective(model: &AnyNet, batch: Batch, p: &Penalties, width: WidthLoss) -> Tensor<1> {
     let Batch { input: x, maps: target, rect } = batch;
     let x = if p.denoise > 0.0 {
         let noise = Tensor::random(x.shape(), Distribution::Normal(0.0, p.denoise as f64), &x.device());
@@ -54,7 +54,7 @@ pub fn objective(model: &AnyNet, batch: Batch, p: &Penalties, width_weight: f32)
         return regressor::loss(m.regress(x), rect);
     }
     if !p.any_code_term() {
-        return weighted_loss(model.forward(x), target, width_weight);
+        return weighted_loss(model.forward(x), target, width);
     }
     let code = model.encode(x.clone());
     let decoded_from = if p.vae > 0.0 {
@@ -62,7 +62,7 @@ pub fn objective(model: &AnyNet, batch: Batch, p: &Penalties, width_weight: f32)
     } else {
         code.clone()
     };
-    let mut l = weighted_loss(model.decode(decoded_from), target, width_weight);
+    let mut l = weighted_loss(model.decode(decoded_from), target, width);
     if p.sparse > 0.0 {
         l = l + code.clone().abs().mean().mul_scalar(p.sparse);
     }

@@ -21,7 +21,7 @@ use super::TrainError;
 use crate::dataset::augment::AugmentConfig;
 use crate::dataset::loader::Dataset;
 use crate::dataset::split::{check_trainable, select, SplitKind};
-use crate::nets::train::Trainer;
+use crate::nets::train::{Trainer, WidthLoss, WidthPixels};
 use crate::nets::{registry, weights, AnyNet, Backend, Input, Net};
 
 #[derive(Clone, Debug)]
@@ -53,8 +53,8 @@ pub struct TrainSpec {
     /// Validate and keep an exponential moving average of the weights with this decay per step
     /// instead of the weights of the last step.
     pub ema: Option<f64>,
-    /// Weight of the width map's MSE in the loss (1: GG-CNN's sum of the four).
-    pub width_weight: f32,
+    /// The width map's term of the loss (its default: GG-CNN's sum of the four MSEs).
+    pub width: WidthLoss,
 }
 
 /// The learning rate and crop a net trains at unless told otherwise.
@@ -113,8 +113,11 @@ impl TrainSpec {
         if self.schedule != LrSchedule::Constant {
             f["schedule"] = serde_json::json!({ "kind": self.schedule, "epochs": self.epochs });
         }
-        if self.width_weight != 1.0 {
-            f["width_weight"] = serde_json::json!(self.width_weight);
+        if self.width.weight != 1.0 {
+            f["width_weight"] = serde_json::json!(self.width.weight);
+        }
+        if self.width.pixels != WidthPixels::All {
+            f["width_pixels"] = serde_json::json!(self.width.pixels);
         }
         if let Some(d) = self.ema {
             f["ema"] = serde_json::json!(d);
@@ -133,11 +136,11 @@ pub fn train(spec: &TrainSpec, progress: &mut dyn Progress) -> Result<Outcome, T
     if let Some(d) = spec.ema.filter(|d| !(*d > 0.0 && *d < 1.0)) {
         return Err(TrainError::Invalid(format!("--ema {d}: the decay per step must lie strictly between 0 and 1 (e.g. 0.999)")));
     }
-    if !(spec.width_weight > 0.0 && spec.width_weight.is_finite()) {
-        return Err(TrainError::Invalid(format!("--width-weight {}: must be a positive number", spec.width_weight)));
+    if !(spec.width.weight > 0.0 && spec.width.weight.is_finite()) {
+        return Err(TrainError::Invalid(format!("--width-weight {}: must be a positive number", spec.width.weight)));
     }
-    if registry::config(&spec.net)? == registry::NetConfig::Regressor && spec.width_weight != 1.0 {
-        return Err(TrainError::Invalid(format!("--width-weight weighs a map decoder's width map; {} regresses one rectangle", spec.net)));
+    if registry::config(&spec.net)? == registry::NetConfig::Regressor && spec.width != WidthLoss::default() {
+        return Err(TrainError::Invalid(format!("--width-weight and --width-loss weigh a map decoder's width map; {} regresses one rectangle", spec.net)));
     }
     if registry::config(&spec.net)? == registry::NetConfig::Regressor && spec.penalties.any_code_term() {
         return Err(TrainError::Invalid(format!("--contractive, --sparse and --vae act on a map decoder's bottleneck; {} has none", spec.net)));
@@ -238,7 +241,7 @@ pub fn train(spec: &TrainSpec, progress: &mut dyn Progress) -> Result<Outcome, T
                 let t_data = Instant::now();
                 let batch = rx.recv().expect("the batch thread makes one batch per step");
                 data_s += t_data.elapsed().as_secs_f64();
-                let (stepped, value) = trainer.step_on(model, |m| objective(m, batch, &spec.penalties, spec.width_weight));
+                let (stepped, value) = trainer.step_on(model, |m| objective(m, batch, &spec.penalties, spec.width));
                 model = stepped;
                 if let Some(a) = average_ref.as_mut() {
                     a.update(&model);

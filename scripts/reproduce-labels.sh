@@ -122,7 +122,8 @@ done
 # The study's description, with this run's nets and whatever it changed from the default recipe.
 sched=""; [ "$SCHEDULE" != constant ] && sched=", a $SCHEDULE learning-rate schedule"
 width_text=""; [ "$WIDTH_WEIGHT" != 1 ] && width_text=", the width map's error weighted $WIDTH_WEIGHT×"
-[ "$WIDTH_LOSS" = grasps ] && width_text="${width_text:-, the width map's error}${width_text:+ and} averaged over the labelled grasp pixels only"
+width_map="the width map's error"
+[ "$WIDTH_LOSS" = grasps ] && width_text="${width_text:-, $width_map}${width_text:+ and} averaged over the labelled grasp pixels only"
 ema_text=""; [ -n "$EMA" ] && ema_text=" of the weights' moving average (EMA, decay $EMA per step)"
 sets_text=""; [ "$SETS" -gt 1 ] && sets_text=", $SETS sets of $COUNT images, each from its own scenes"
 nets_json=$(printf '"%s", ' $NETS); nets_json=${nets_json%, }

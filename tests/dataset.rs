@@ -7,7 +7,7 @@ use graspsim::dataset::cornell::{read_sample, write_sample, Sample, SIDE};
 use graspsim::dataset::generate::{generate, GenSpec};
 use graspsim::dataset::loader::Dataset;
 use graspsim::dataset::rect::GraspRect;
-use graspsim::dataset::targets::targets;
+use graspsim::dataset::targets::{targets, targets_of_quality};
 use graspsim::tools::Split;
 
 fn tmp(name: &str) -> std::path::PathBuf {
@@ -157,6 +157,21 @@ fn overlapping_targets_take_the_last_rectangle() {
     assert_eq!(px_of(&t, n, w, 0, 30, 36), 1.0);
     assert_eq!(px_of(&t, n, w, 3, 30, 36), 30.0 / 150.0);
     assert_eq!(px_of(&t, n, w, 1, 30, 36), 1.0);
+}
+
+#[test]
+fn quality_targets_carry_each_rectangles_own_quality() {
+    let (h, w) = (60, 80);
+    let n = h * w;
+    let first = rect(30.0, 40.0, 0.0, 30.0, 12.0);
+    let last = rect(30.0, 40.0, 90.0, 60.0, 4.0);
+    let t = targets_of_quality(&[first, last], &[0.6, 0.8], h, w);
+    assert_eq!(px_of(&t, n, w, 0, 30, 40), 0.8, "the last one's, where they overlap");
+    assert_eq!(px_of(&t, n, w, 0, 30, 36), 0.6);
+    assert_eq!(px_of(&t, n, w, 0, 2, 2), 0.0);
+    // The other maps are those of quality 1.
+    let ones = targets(&[first, last], h, w);
+    assert_eq!(t[n..], ones[n..]);
 }
 
 fn px_of(t: &[f32], n: usize, w: usize, m: usize, row: usize, col: usize) -> f32 {

@@ -46,6 +46,8 @@ fn spec(data: PathBuf, out: PathBuf, epochs: usize) -> TrainSpec {
         init: None,
         ema: None,
         width: WidthLoss::default(),
+        min_label_quality: None,
+        quality_target: graspsim::dataset::targets::QualityTarget::One,
     }
 }
 
@@ -144,6 +146,20 @@ fn training_lowers_the_loss_and_resumes_exactly() {
     let saved = Checkpoint::for_output(&root.join("wg.bpk")).load_state().unwrap();
     assert_eq!(saved.fingerprint["width_pixels"], "grasps");
     assert!(saved.fingerprint.get("width_weight").is_none());
+
+    // Keeping only labels that held in every try needs a set whose labels were checked.
+    let mut strict = spec(data.clone(), root.join("strict.bpk"), 1);
+    strict.min_label_quality = Some(1.0);
+    let e = train(&strict, &mut Quiet).err().expect("an oracle set has no label qualities").to_string();
+    assert!(e.contains("index.json") && e.contains("--verify"), "{e}");
+    strict.min_label_quality = None;
+    strict.quality_target = graspsim::dataset::targets::QualityTarget::Held;
+    let e = train(&strict, &mut Quiet).err().expect("an oracle set has no label qualities").to_string();
+    assert!(e.contains("--quality-target held"), "{e}");
+    strict.quality_target = graspsim::dataset::targets::QualityTarget::One;
+    strict.min_label_quality = Some(0.0);
+    let e = train(&strict, &mut Quiet).err().expect("refuses a share of 0").to_string();
+    assert!(e.contains("--min-label-quality 0"), "{e}");
 
     // A checkpoint of a different run is refused.
     let mut other = spec(data, part, 4);

@@ -61,6 +61,11 @@ fn verified_labels_hold_when_replayed_and_read_back_in_jacquard_format() {
     for (i, s) in data.samples.iter().enumerate() {
         assert_eq!(s.rects.len(), data.entry(i).unwrap().rect_tools.len(), "{}", s.id);
     }
+    // Training on the labels that held in every try keeps exactly those the index says did.
+    let mut strict = Dataset::load(&dir).unwrap();
+    let all: usize = index.images.iter().map(|e| e.rect_quality.len()).sum();
+    let whole = index.images.iter().flat_map(|e| &e.rect_quality).filter(|&&q| q >= 1.0).count();
+    assert_eq!(strict.keep_labels_held(1.0).unwrap(), (whole, all - whole));
     // The d435's depth, with its holes, as written (not the exact depth).
     assert!(std::fs::read_dir(&dir).unwrap().any(|f| f.unwrap().file_name().to_string_lossy().ends_with("_stereo_depth.tiff")));
 

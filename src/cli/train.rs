@@ -45,6 +45,15 @@ pub struct TrainArgs {
     /// grasps' (the width is read only at the quality peak).
     #[arg(long, value_enum, default_value_t = WidthPixels::All)]
     pub width_loss: WidthPixels,
+    /// Train (and validate) only on the labels whose physics check held in at least this share
+    /// of its tries, as if the set had been made with `sim dataset --verify-min`; a verified
+    /// set only (`sim dataset --verify`).
+    #[arg(long)]
+    pub min_label_quality: Option<f64>,
+    /// A labelled pixel's quality target: one (GG-CNN), or held, the share of the physics
+    /// checker's tries its label held (a verified set only).
+    #[arg(long, value_enum, default_value_t = crate::dataset::targets::QualityTarget::One)]
+    pub quality_target: crate::dataset::targets::QualityTarget,
     /// Keep an exponential moving average of the weights, with this decay per step (e.g.
     /// 0.999, about the last thousand steps), and validate and write it instead of the last
     /// step's weights; the epoch log shows both.
@@ -151,6 +160,8 @@ pub fn run(a: &TrainArgs) -> CliResult {
         init: a.init.clone(),
         ema: a.ema,
         width: WidthLoss { weight: a.width_weight, pixels: a.width_loss },
+        min_label_quality: a.min_label_quality,
+        quality_target: a.quality_target,
     };
     let t = std::time::Instant::now();
     let mut bars = Bars { pb: None, last_val: None, epoch: 0, epochs: a.epochs };

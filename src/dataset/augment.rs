@@ -29,6 +29,8 @@ pub struct Augmented {
     pub depth: Vec<f32>,
     pub rgb: Option<Vec<f32>>,
     pub rects: Vec<GraspRect>,
+    /// Per kept rectangle, its index in the input's (the rest fell outside the crop).
+    pub sources: Vec<usize>,
 }
 
 impl AugmentConfig {
@@ -97,22 +99,24 @@ pub fn augment<R: Rng>(depth: &[f32], rgb: Option<&[f32]>, side: usize, rects: &
             }
         }
     }
-    let moved = rects
+    let (sources, moved): (Vec<usize>, Vec<GraspRect>) = rects
         .iter()
-        .map(|g| {
+        .enumerate()
+        .map(|(i, g)| {
             let (x, y) = (g.col - cc, -(g.row - cr));
             let (xo, yo) = ((co * x - s * y) / zoom, (s * x + co * y) / zoom);
-            GraspRect {
+            let moved = GraspRect {
                 row: out_mid - yo,
                 col: out_mid + xo,
                 angle: wrap_half_turn(g.angle + theta),
                 length: g.length / zoom,
                 breadth: g.breadth / zoom,
-            }
+            };
+            (i, moved)
         })
-        .filter(|g| g.row >= 0.0 && g.col >= 0.0 && g.row < c as f32 && g.col < c as f32)
-        .collect();
-    Augmented { depth: out, rgb: colour, rects: moved }
+        .filter(|(_, g)| g.row >= 0.0 && g.col >= 0.0 && g.row < c as f32 && g.col < c as f32)
+        .unzip();
+    Augmented { depth: out, rgb: colour, rects: moved, sources }
 }
 
 fn bilinear(img: &[f32], side: usize, r: f32, c: f32) -> f32 {
@@ -160,5 +164,20 @@ mod tests {
         assert!(planes[1].iter().all(|&v| (v - planes[1][0]).abs() < 1e-6));
         assert!(planes[2].iter().all(|&v| (0.0..=1.0).contains(&v)), "clamped to [0, 1]");
         assert!(planes[0][side - 1] > planes[0][0], "ramp kept its direction");
+    }
+
+    #[test]
+    fn each_kept_rectangle_names_the_input_one_it_came_from() {
+        let side = 100;
+        let depth = vec![0.5f32; side * side];
+        let at = |row: f32, col: f32| GraspRect { row, col, angle: 0.0, length: 20.0, breadth: 10.0 };
+        // A 40 px crop, unrotated and unzoomed, centred near one of the rectangles: the far
+        // corner one falls outside it.
+        let rects = [at(50.0, 50.0), at(2.0, 2.0), at(52.0, 48.0)];
+        let cfg = AugmentConfig { crop: 40, max_rotation: 0.0, ..AugmentConfig::none(side) };
+        let a = augment(&depth, None, side, &rects, &cfg, &mut ChaCha8Rng::seed_from_u64(3));
+        assert_eq!(a.sources, vec![0, 2]);
+        assert_eq!(a.rects.len(), 2);
+        assert!((a.rects[1].row - a.rects[0].row - 2.0).abs() < 1e-4 && (a.rects[0].col - a.rects[1].col - 2.0).abs() < 1e-4);
     }
 }

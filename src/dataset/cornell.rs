@@ -24,6 +24,15 @@ pub struct Sample {
     pub depth: Vec<f32>,
     pub rgb: Option<Vec<u8>>,
     pub rects: Vec<GraspRect>,
+    /// The quality map's target per rectangle (`Dataset::quality_from_checks`); empty: 1 each.
+    pub rect_quality: Vec<f32>,
+}
+
+impl Sample {
+    /// The quality map's target for rectangle `i`.
+    pub fn quality_of(&self, i: usize) -> f32 {
+        self.rect_quality.get(i).copied().unwrap_or(1.0)
+    }
 }
 
 pub fn depth_path(root: &Path, id: &str) -> PathBuf {
@@ -228,7 +237,7 @@ pub fn read_sample(root: &Path, id: &str) -> Result<Sample, DataError> {
         None
     };
     let (r0, c0) = crop_origin(&rects, w, h);
-    let mut sample = Sample { id: id.to_string(), depth: crop(&depth, w, r0, c0, 1), rgb: rgb.map(|v| crop(&v, w, r0, c0, 3)), rects };
+    let mut sample = Sample { id: id.to_string(), depth: crop(&depth, w, r0, c0, 1), rgb: rgb.map(|v| crop(&v, w, r0, c0, 3)), rects, rect_quality: Vec::new() };
     for r in &mut sample.rects {
         r.row -= r0 as f32;
         r.col -= c0 as f32;

@@ -260,7 +260,7 @@ fn scene_views(spec: &GenSpec, k: usize) -> Result<(Vec<View>, VerifyStats), Sce
         };
         let id = format!("s{seed:08}v{v}");
         views.push(View {
-            sample: Sample { id: id.clone(), depth: frame.depth.clone(), rgb: spec.rgb.then(|| frame.rgb.clone()), rects },
+            sample: Sample { id: id.clone(), depth: frame.depth.clone(), rgb: spec.rgb.then(|| frame.rgb.clone()), rects, rect_quality: Vec::new() },
             entry: ImageEntry {
                 id,
                 scene_seed: seed,

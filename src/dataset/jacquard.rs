@@ -120,7 +120,7 @@ pub fn read_sample(root: &Path, id: &str) -> Result<Sample, DataError> {
         r.length *= s;
         r.breadth *= s;
     }
-    Ok(Sample { id: id.to_string(), depth: resize(&depth, w, 1), rgb, rects })
+    Ok(Sample { id: id.to_string(), depth: resize(&depth, w, 1), rgb, rects, rect_quality: Vec::new() })
 }
 
 /// Bilinear resize of a square `side`×`side` image with `ch` interleaved channels to 300×300.
@@ -169,7 +169,7 @@ mod tests {
             GraspRect { row: 150.25, col: 80.5, angle: 0.7, length: 42.0, breadth: 21.0 },
             GraspRect { row: 12.0, col: 290.0, angle: -1.2, length: 10.5, breadth: 5.25 },
         ];
-        let s = Sample { id: "s1v0".into(), depth, rgb: None, rects };
+        let s = Sample { id: "s1v0".into(), depth, rgb: None, rects, rect_quality: Vec::new() };
         write_sample(&dir, &s, false).unwrap();
         let back = read_sample(&dir, "s1v0").unwrap();
         assert_eq!(back.depth, s.depth);

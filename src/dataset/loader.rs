@@ -105,6 +105,58 @@ impl Dataset {
         }
     }
 
+    /// Drops every label whose physics check held in fewer than `min` of its tries, as if the
+    /// set had been made with `sim dataset --verify-min min`; returns (kept, dropped). Only a
+    /// verified set records its labels' shares.
+    pub fn keep_labels_held(&mut self, min: f64) -> Result<(usize, usize), DataError> {
+        let shares = self.checked_shares("--min-label-quality")?;
+        let (mut kept, mut dropped) = (0, 0);
+        for (s, q) in self.samples.iter_mut().zip(shares) {
+            let keep: Vec<bool> = q.iter().map(|&q| q >= min).collect();
+            let mut k = keep.iter();
+            s.rects.retain(|_| *k.next().expect("one share per rectangle"));
+            if !s.rect_quality.is_empty() {
+                let mut k = keep.iter();
+                s.rect_quality.retain(|_| *k.next().expect("one share per rectangle"));
+            }
+            kept += s.rects.len();
+            dropped += keep.len() - s.rects.len();
+        }
+        Ok((kept, dropped))
+    }
+
+    /// Sets each label's quality target to the share of the physics checker's tries it held
+    /// (verified sets only), instead of 1.
+    pub fn quality_from_checks(&mut self) -> Result<(), DataError> {
+        let shares = self.checked_shares("--quality-target held")?;
+        for (s, q) in self.samples.iter_mut().zip(shares) {
+            s.rect_quality = q.iter().map(|&q| q as f32).collect();
+        }
+        Ok(())
+    }
+
+    /// Per sample, its labels' shares of held tries, as the index records them.
+    fn checked_shares(&self, option: &str) -> Result<Vec<Vec<f64>>, DataError> {
+        let index_path = self.root.join(super::index::INDEX_FILE);
+        let Some(index) = self.index.as_ref().filter(|i| i.verify.is_some()) else {
+            return Err(file_err(&index_path, format!("records no label qualities: {option} needs a physics-verified set (sim dataset --verify)")));
+        };
+        self.samples
+            .iter()
+            .zip(&self.entry_of)
+            .map(|(s, slot)| {
+                let e = &index.images[slot.expect("a verified set's index has every sample")];
+                if e.rect_quality.len() != s.rects.len() {
+                    return Err(file_err(
+                        &index_path,
+                        format!("image '{}': {} label qualities for {} rectangles in its cpos.txt", s.id, e.rect_quality.len(), s.rects.len()),
+                    ));
+                }
+                Ok(e.rect_quality.clone())
+            })
+            .collect()
+    }
+
     pub fn entry(&self, i: usize) -> Option<&ImageEntry> {
         Some(&self.index.as_ref()?.images[self.entry_of[i]?])
     }
@@ -115,5 +167,62 @@ impl Dataset {
 
     pub fn is_empty(&self) -> bool {
         self.samples.is_empty()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::dataset::rect::GraspRect;
+
+    fn set(verified: bool, qualities: Vec<f64>, rects: usize) -> Dataset {
+        let rect = GraspRect { row: 10.0, col: 10.0, angle: 0.0, length: 20.0, breadth: 10.0 };
+        let entry = serde_json::json!({
+            "id": "s0v0", "scene_seed": 0, "view": 0, "camera_height": 0.4, "split": "seen", "tools": [],
+            "rect_tools": vec![0; rects], "rect_quality": qualities, "checked": false, "rejected": 0,
+        });
+        let mut index = serde_json::json!({
+            "format": 1, "scene": "single", "seed": 0, "split": "seen", "views_per_scene": 1,
+            "check": { "every": 0, "checked": 0, "rejected": 0 }, "images": [entry],
+        });
+        if verified {
+            index["verify"] = serde_json::json!({ "candidates": 3, "placed": 3, "kept": 3, "tries": 9, "unstable": 0 });
+        }
+        Dataset {
+            root: PathBuf::from("set"),
+            layout: Layout::Cornell,
+            index: Some(serde_json::from_value(index).unwrap()),
+            samples: vec![Sample { id: "s0v0".into(), depth: Vec::new(), rgb: None, rects: (0..rects).map(|k| GraspRect { row: k as f32, ..rect }).collect(), rect_quality: Vec::new() }],
+            entry_of: vec![Some(0)],
+        }
+    }
+
+    #[test]
+    fn labels_held_less_often_than_asked_are_dropped_in_order() {
+        let mut d = set(true, vec![1.0, 2.0 / 3.0, 1.0], 3);
+        assert_eq!(d.keep_labels_held(1.0).unwrap(), (2, 1));
+        assert_eq!(d.samples[0].rects.iter().map(|r| r.row).collect::<Vec<_>>(), vec![0.0, 2.0]);
+        let mut d = set(true, vec![1.0, 2.0 / 3.0, 1.0], 3);
+        assert_eq!(d.keep_labels_held(0.6).unwrap(), (3, 0));
+    }
+
+    #[test]
+    fn quality_targets_are_the_shares_held_and_follow_a_filter() {
+        let mut d = set(true, vec![0.6, 0.8, 1.0], 3);
+        d.quality_from_checks().unwrap();
+        assert_eq!(d.samples[0].rect_quality, vec![0.6, 0.8, 1.0]);
+        assert_eq!(d.keep_labels_held(0.7).unwrap(), (2, 1));
+        let s = &d.samples[0];
+        assert_eq!((s.rects[0].row, s.quality_of(0), s.rects[1].row, s.quality_of(1)), (1.0, 0.8, 2.0, 1.0));
+        let e = set(false, Vec::new(), 1).quality_from_checks().unwrap_err().to_string();
+        assert!(e.contains("--quality-target held"), "{e}");
+    }
+
+    #[test]
+    fn a_set_without_label_qualities_is_refused_by_name() {
+        let e = set(false, Vec::new(), 2).keep_labels_held(1.0).unwrap_err().to_string();
+        assert!(e.contains("index.json") && e.contains("--verify"), "{e}");
+        let e = set(true, vec![1.0], 2).keep_labels_held(1.0).unwrap_err().to_string();
+        assert!(e.contains("s0v0") && e.contains("1 label qualities for 2"), "{e}");
     }
 }

@@ -7,7 +7,7 @@ use rayon::prelude::*;
 
 use crate::dataset::augment::{augment, AugmentConfig};
 use crate::dataset::cornell::{Sample, SIDE};
-use crate::dataset::targets::targets;
+use crate::dataset::targets::targets_of_quality;
 use crate::nets::input::{assemble, rgb_planes, Input};
 use crate::nets::regressor::{target_row, NO_TARGET, TARGET_COLUMNS};
 
@@ -47,7 +47,8 @@ pub fn make_batch(samples: &[&Sample], seeds: &[u64], input: Input, cfg: &Augmen
                     target_row([r.row, r.col, r.angle, r.length, r.breadth], c)
                 }
             };
-            (assemble(input, &a.depth, a.rgb.as_deref().unwrap_or(&[]), c), targets(&a.rects, c, c), pick)
+            let quality: Vec<f32> = a.sources.iter().map(|&i| s.quality_of(i)).collect();
+            (assemble(input, &a.depth, a.rgb.as_deref().unwrap_or(&[]), c), targets_of_quality(&a.rects, &quality, c, c), pick)
         })
         .collect();
     let mut x = Vec::with_capacity(samples.len() * ch * c * c);

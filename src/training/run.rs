@@ -20,6 +20,7 @@ use super::schedule::LrSchedule;
 use super::TrainError;
 use crate::dataset::augment::AugmentConfig;
 use crate::dataset::loader::Dataset;
+use crate::dataset::targets::QualityTarget;
 use crate::dataset::split::{check_trainable, select, SplitKind};
 use crate::nets::train::{Trainer, WidthLoss, WidthPixels};
 use crate::nets::{registry, weights, AnyNet, Backend, Input, Net};
@@ -55,6 +56,11 @@ pub struct TrainSpec {
     pub ema: Option<f64>,
     /// The width map's term of the loss (its default: GG-CNN's sum of the four MSEs).
     pub width: WidthLoss,
+    /// Train and validate only on the labels whose physics check held in at least this share
+    /// of its tries (verified sets only; None: every label).
+    pub min_label_quality: Option<f64>,
+    /// A labelled pixel's quality target: 1, or its label's share of held tries.
+    pub quality_target: QualityTarget,
 }
 
 /// The learning rate and crop a net trains at unless told otherwise.
@@ -119,6 +125,12 @@ impl TrainSpec {
         if self.width.pixels != WidthPixels::All {
             f["width_pixels"] = serde_json::json!(self.width.pixels);
         }
+        if self.quality_target != QualityTarget::One {
+            f["quality_target"] = serde_json::json!(self.quality_target);
+        }
+        if let Some(q) = self.min_label_quality {
+            f["min_label_quality"] = serde_json::json!(q);
+        }
         if let Some(d) = self.ema {
             f["ema"] = serde_json::json!(d);
         }
@@ -142,11 +154,26 @@ pub fn train(spec: &TrainSpec, progress: &mut dyn Progress) -> Result<Outcome, T
     if registry::config(&spec.net)? == registry::NetConfig::Regressor && spec.width != WidthLoss::default() {
         return Err(TrainError::Invalid(format!("--width-weight and --width-loss weigh a map decoder's width map; {} regresses one rectangle", spec.net)));
     }
+    if registry::config(&spec.net)? == registry::NetConfig::Regressor && spec.quality_target != QualityTarget::One {
+        return Err(TrainError::Invalid(format!("--quality-target sets a map decoder's quality map; {} regresses one rectangle", spec.net)));
+    }
     if registry::config(&spec.net)? == registry::NetConfig::Regressor && spec.penalties.any_code_term() {
         return Err(TrainError::Invalid(format!("--contractive, --sparse and --vae act on a map decoder's bottleneck; {} has none", spec.net)));
     }
+    if let Some(q) = spec.min_label_quality.filter(|q| !(*q > 0.0 && *q <= 1.0)) {
+        return Err(TrainError::Invalid(format!("--min-label-quality {q}: a share of the checker's tries, in (0, 1]")));
+    }
     crate::os::allocator::keep_freed_memory();
-    let sets: Vec<Dataset> = spec.data.iter().map(|d| Dataset::load(d)).collect::<Result<_, _>>()?;
+    let mut sets: Vec<Dataset> = spec.data.iter().map(|d| Dataset::load(d)).collect::<Result<_, _>>()?;
+    for d in &mut sets {
+        // Qualities first: the filter keeps them aligned with the labels it keeps.
+        if spec.quality_target == QualityTarget::Held {
+            d.quality_from_checks()?;
+        }
+        if let Some(q) = spec.min_label_quality {
+            d.keep_labels_held(q)?;
+        }
+    }
     for d in &sets {
         d.check_colour(spec.input)?;
     }

@@ -113,12 +113,8 @@ impl Dataset {
         let (mut kept, mut dropped) = (0, 0);
         for (s, q) in self.samples.iter_mut().zip(shares) {
             let keep: Vec<bool> = q.iter().map(|&q| q >= min).collect();
-            let mut k = keep.iter();
-            s.rects.retain(|_| *k.next().expect("one share per rectangle"));
-            if !s.rect_quality.is_empty() {
-                let mut k = keep.iter();
-                s.rect_quality.retain(|_| *k.next().expect("one share per rectangle"));
-            }
+            retain_marked(&mut s.rects, &keep);
+            retain_marked(&mut s.rect_quality, &keep); // empty unless qualities were set
             kept += s.rects.len();
             dropped += keep.len() - s.rects.len();
         }
@@ -168,6 +164,12 @@ impl Dataset {
     pub fn is_empty(&self) -> bool {
         self.samples.is_empty()
     }
+}
+
+/// Keeps the items whose mark is set (an empty `items` stays empty).
+fn retain_marked<T>(items: &mut Vec<T>, keep: &[bool]) {
+    let mut k = keep.iter();
+    items.retain(|_| *k.next().expect("one mark per item"));
 }
 
 #[cfg(test)]
